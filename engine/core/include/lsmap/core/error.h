@@ -1,0 +1,53 @@
+#pragma once
+/// @file error.h
+/// Typed errors. Each class maps to one exit code of the command line
+/// (DESIGN §5): usage 2, bad input 3, numerical failure 4.
+
+#include <stdexcept>
+#include <string>
+
+namespace lsmap {
+
+/// Exit codes of the command line tools.
+enum class ExitCode : int { ok = 0, usage = 2, bad_input = 3, numerical = 4 };
+
+/// Base class of all lsmap errors.
+class Error : public std::runtime_error {
+ public:
+  explicit Error(const std::string& what) : std::runtime_error(what) {}
+  /// The process exit code this error maps to.
+  virtual ExitCode exit_code() const noexcept = 0;
+};
+
+/// Wrong use of an API or command line (bad option value, missing argument).
+class UsageError : public Error {
+ public:
+  using Error::Error;
+  ExitCode exit_code() const noexcept override { return ExitCode::usage; }
+};
+
+/// Bad input data: unreadable or malformed file, index out of range, invalid mesh.
+/// The message names the source (file), the element (line, face, vertex) and what was expected.
+class InputError : public Error {
+ public:
+  using Error::Error;
+  ExitCode exit_code() const noexcept override { return ExitCode::bad_input; }
+};
+
+/// A numerical failure: matrix not positive definite, non-finite result, failed update.
+class NumericalError : public Error {
+ public:
+  using Error::Error;
+  ExitCode exit_code() const noexcept override { return ExitCode::numerical; }
+};
+
+/// Builds "source: element: message" (parts that are empty are left out), the
+/// one format every error message of the project uses.
+std::string error_message(const std::string& source, const std::string& element,
+                          const std::string& message);
+
+/// Throws InputError with error_message(source, element, message).
+[[noreturn]] void throw_input_error(const std::string& source, const std::string& element,
+                                    const std::string& message);
+
+}  // namespace lsmap

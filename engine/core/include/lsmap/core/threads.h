@@ -1,0 +1,31 @@
+#pragma once
+/// @file threads.h
+/// One place that decides how many threads lsmap uses, so that TBB, CHOLMOD and
+/// the BLAS under it never oversubscribe the machine.
+
+#include <memory>
+
+namespace lsmap {
+
+/// Number of hardware threads (at least 1).
+int hardware_threads();
+
+/// Limits TBB to `threads` workers for the lifetime of the object
+/// (threads <= 0 means hardware_threads()). Also sets OpenBLAS' and OpenMP's
+/// thread counts through their environment/API so BLAS calls under CHOLMOD obey the same limit.
+class ThreadLimit {
+ public:
+  explicit ThreadLimit(int threads);
+  ~ThreadLimit();
+  ThreadLimit(const ThreadLimit&) = delete;
+  ThreadLimit& operator=(const ThreadLimit&) = delete;
+  /// The effective thread count.
+  int threads() const { return threads_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  int threads_;
+};
+
+}  // namespace lsmap

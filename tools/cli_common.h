@@ -1,0 +1,37 @@
+#pragma once
+/// @file cli_common.h
+/// Shared plumbing of the lsmap subcommands: registration, progress output.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "lsmap/core/progress.h"
+
+namespace lsmap::cli {
+
+/// A subcommand: `setup` adds its options to the CLI11 subcommand and returns
+/// the function that runs it (returning the process exit code).
+struct Command {
+  std::string name;
+  std::string help;
+  std::function<std::function<int()>(CLI::App&)> setup;
+};
+
+/// All registered subcommands, in registration order.
+std::vector<Command>& commands();
+
+/// Registers a subcommand at static-initialisation time (one per cmd_*.cpp).
+struct Register {
+  explicit Register(Command c);
+};
+
+/// Progress output selected by --progress auto|bar|jsonl|none: a bar on stderr
+/// when it is a terminal (auto), JSON lines otherwise.
+ProgressCallback make_progress(const std::string& mode);
+
+/// Adds --progress to a subcommand, storing the choice in `mode`.
+void add_progress_option(CLI::App& app, std::string& mode);
+
+}  // namespace lsmap::cli
