@@ -1,0 +1,114 @@
+#include "lsmap/spatial/point_index.h"
+
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+
+#include "embree_device.h"
+
+namespace lsmap {
+
+struct PointIndex::Impl {
+  Points points;
+  double scale = 1;
+  RTCScene scene = nullptr;
+  ~Impl() {
+    if (scene) rtcReleaseScene(scene);
+  }
+};
+
+namespace {
+
+void point_bounds(const RTCBoundsFunctionArguments* args) {
+  const auto* impl = static_cast<const Points*>(args->geometryUserPtr);
+  const auto p = impl->row(args->primID);
+  // Round outwards so the float box contains the double point.
+  RTCBounds* b = args->bounds_o;
+  b->lower_x = std::nextafter(static_cast<float>(p(0)), -INFINITY);
+  b->lower_y = std::nextafter(static_cast<float>(p(1)), -INFINITY);
+  b->lower_z = std::nextafter(static_cast<float>(p(2)), -INFINITY);
+  b->upper_x = std::nextafter(static_cast<float>(p(0)), INFINITY);
+  b->upper_y = std::nextafter(static_cast<float>(p(1)), INFINITY);
+  b->upper_z = std::nextafter(static_cast<float>(p(2)), INFINITY);
+}
+
+struct QueryState {
+  const Points* points;
+  Vec3 q;
+  double scale;
+  NearestPoint best;
+};
+
+bool nearest_callback(RTCPointQueryFunctionArguments* args) {
+  auto* s = static_cast<QueryState*>(args->userPtr);
+  const Index i = static_cast<Index>(args->primID);
+  const double d = (s->points->row(i).transpose() - s->q).norm();
+  if (d < s->best.distance || (d == s->best.distance && i < s->best.index)) {
+    s->best = {i, d};
+    const float r = detail::widen(d, s->scale);
+    if (r < args->query->radius) {
+      args->query->radius = r;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+PointIndex::PointIndex(const Points& points) : impl_(std::make_unique<Impl>()) {
+  impl_->points = points;
+  if (points.rows() > 0) {
+    impl_->scale = std::max((points.colwise().maxCoeff() - points.colwise().minCoeff()).norm(),
+                            1e-300);
+  }
+  RTCDevice device = detail::embree_device();
+  impl_->scene = rtcNewScene(device);
+  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+  rtcSetGeometryUserPrimitiveCount(geom, static_cast<unsigned>(points.rows()));
+  rtcSetGeometryUserData(geom, &impl_->points);
+  rtcSetGeometryBoundsFunction(geom, point_bounds, &impl_->points);
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(impl_->scene, geom);
+  rtcReleaseGeometry(geom);
+  rtcCommitScene(impl_->scene);
+  detail::check_embree("PointIndex build");
+}
+
+PointIndex::~PointIndex() = default;
+PointIndex::PointIndex(PointIndex&&) noexcept = default;
+PointIndex& PointIndex::operator=(PointIndex&&) noexcept = default;
+
+Index PointIndex::size() const { return static_cast<Index>(impl_->points.rows()); }
+
+NearestPoint PointIndex::nearest(const Vec3& q, Scalar max_distance) const {
+  QueryState state{&impl_->points, q, impl_->scale, {}};
+  if (impl_->points.rows() == 0) return state.best;
+  RTCPointQuery query;
+  query.x = static_cast<float>(q.x());
+  query.y = static_cast<float>(q.y());
+  query.z = static_cast<float>(q.z());
+  query.time = 0;
+  query.radius = std::isfinite(max_distance) ? detail::widen(max_distance, impl_->scale)
+                                             : std::numeric_limits<float>::infinity();
+  RTCPointQueryContext context;
+  rtcInitPointQueryContext(&context);
+  rtcPointQuery(impl_->scene, &query, &context, nearest_callback, &state);
+  if (state.best.found() && state.best.distance > max_distance) state.best = NearestPoint{};
+  return state.best;
+}
+
+std::vector<NearestPoint> PointIndex::nearest_all(const Points& queries,
+                                                  Scalar max_distance) const {
+  std::vector<NearestPoint> out(static_cast<size_t>(queries.rows()));
+  tbb::parallel_for(tbb::blocked_range<Index>(0, static_cast<Index>(queries.rows()), 256),
+                    [&](const tbb::blocked_range<Index>& r) {
+                      for (Index i = r.begin(); i < r.end(); ++i) {
+                        out[static_cast<size_t>(i)] =
+                            nearest(queries.row(i).transpose(), max_distance);
+                      }
+                    });
+  return out;
+}
+
+}  // namespace lsmap

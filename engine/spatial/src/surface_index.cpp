@@ -1,0 +1,144 @@
+#include "lsmap/spatial/surface_index.h"
+
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+
+#include "embree_device.h"
+#include "lsmap/spatial/closest_point_triangle.h"
+
+namespace lsmap {
+
+struct SurfaceIndex::Impl {
+  RTCScene scene = nullptr;
+  double scale = 1;  // bounding-box diagonal, for the culling slack
+  ~Impl() {
+    if (scene) rtcReleaseScene(scene);
+  }
+};
+
+namespace {
+
+struct QueryState {
+  const Mesh* mesh;
+  Vec3 q;
+  double scale;
+  SurfacePoint best;
+};
+
+bool closest_point_callback(RTCPointQueryFunctionArguments* args) {
+  auto* s = static_cast<QueryState*>(args->userPtr);
+  const Index f = static_cast<Index>(args->primID);
+  const auto& F = s->mesh->faces();
+  const TrianglePoint tp = closest_point_on_triangle(s->q, s->mesh->vertex(F(f, 0)),
+                                                     s->mesh->vertex(F(f, 1)),
+                                                     s->mesh->vertex(F(f, 2)));
+  const double d = std::sqrt(tp.squared_distance);
+  if (d < s->best.distance || (d == s->best.distance && f < s->best.face)) {
+    s->best = {f, tp.weights, tp.point, d};
+    const float r = detail::widen(d, s->scale);
+    if (r < args->query->radius) {
+      args->query->radius = r;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+SurfaceIndex::SurfaceIndex(const Mesh& mesh) : mesh_(&mesh), impl_(std::make_unique<Impl>()) {
+  RTCDevice device = detail::embree_device();
+  impl_->scale = std::max(mesh.bbox_diagonal(), 1e-300);
+  impl_->scene = rtcNewScene(device);
+  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_MEDIUM);
+  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+  const Index n = mesh.num_vertices(), m = mesh.num_faces();
+  if (m == 0) {  // nothing to index: every query misses
+    rtcCommitScene(impl_->scene);
+    return;
+  }
+  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), n));
+  auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m));
+  detail::check_embree("SurfaceIndex buffers");
+  for (Index i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) vb[3 * i + k] = static_cast<float>(mesh.vertices()(i, k));
+  }
+  for (Index f = 0; f < m; ++f) {
+    for (int k = 0; k < 3; ++k) ib[3 * f + k] = static_cast<unsigned>(mesh.faces()(f, k));
+  }
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(impl_->scene, geom);
+  rtcReleaseGeometry(geom);
+  rtcCommitScene(impl_->scene);
+  detail::check_embree("SurfaceIndex build");
+}
+
+SurfaceIndex::~SurfaceIndex() = default;
+SurfaceIndex::SurfaceIndex(SurfaceIndex&&) noexcept = default;
+SurfaceIndex& SurfaceIndex::operator=(SurfaceIndex&&) noexcept = default;
+
+SurfacePoint SurfaceIndex::closest_point(const Vec3& q, Scalar max_distance) const {
+  QueryState state{mesh_, q, impl_->scale, {}};
+  if (mesh_->num_faces() == 0) return state.best;
+  RTCPointQuery query;
+  query.x = static_cast<float>(q.x());
+  query.y = static_cast<float>(q.y());
+  query.z = static_cast<float>(q.z());
+  query.time = 0;
+  query.radius = std::isfinite(max_distance) ? detail::widen(max_distance, impl_->scale)
+                                             : std::numeric_limits<float>::infinity();
+  RTCPointQueryContext context;
+  rtcInitPointQueryContext(&context);
+  rtcPointQuery(impl_->scene, &query, &context, closest_point_callback, &state);
+  if (state.best.found() && state.best.distance > max_distance) state.best = SurfacePoint{};
+  return state.best;
+}
+
+std::vector<SurfacePoint> SurfaceIndex::closest_points(const Points& queries,
+                                                       Scalar max_distance) const {
+  std::vector<SurfacePoint> out(static_cast<size_t>(queries.rows()));
+  tbb::parallel_for(tbb::blocked_range<Index>(0, static_cast<Index>(queries.rows()), 256),
+                    [&](const tbb::blocked_range<Index>& r) {
+                      for (Index i = r.begin(); i < r.end(); ++i) {
+                        out[static_cast<size_t>(i)] =
+                            closest_point(queries.row(i).transpose(), max_distance);
+                      }
+                    });
+  return out;
+}
+
+RayHit SurfaceIndex::intersect(const Vec3& origin, const Vec3& direction, Scalar t_near,
+                               Scalar t_far) const {
+  RayHit out;
+  if (mesh_->num_faces() == 0) return out;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh;
+  rh.ray.org_x = static_cast<float>(origin.x());
+  rh.ray.org_y = static_cast<float>(origin.y());
+  rh.ray.org_z = static_cast<float>(origin.z());
+  rh.ray.dir_x = static_cast<float>(direction.x());
+  rh.ray.dir_y = static_cast<float>(direction.y());
+  rh.ray.dir_z = static_cast<float>(direction.z());
+  rh.ray.tnear = static_cast<float>(t_near);
+  rh.ray.tfar = std::isfinite(t_far) ? static_cast<float>(t_far)
+                                     : std::numeric_limits<float>::infinity();
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.flags = 0;
+  rh.ray.time = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->scene, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return out;
+  out.face = static_cast<Index>(rh.hit.primID);
+  out.t = rh.ray.tfar;
+  // Embree's (u, v) weight the second and third corners.
+  out.weights = Vec3(1 - rh.hit.u - rh.hit.v, rh.hit.u, rh.hit.v);
+  return out;
+}
+
+}  // namespace lsmap

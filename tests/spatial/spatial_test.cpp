@@ -1,0 +1,147 @@
+// Spatial queries checked against exhaustive double-precision search on
+// generated meshes (the exhaustive loop is the independent reference here).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "lsmap/spatial/closest_point_triangle.h"
+#include "lsmap/spatial/point_index.h"
+#include "lsmap/spatial/surface_index.h"
+
+namespace lsmap {
+namespace {
+
+// A bumpy torus grid: irregular enough that nearest answers are not trivial.
+Mesh bumpy_torus(int nu, int nv) {
+  Points v(nu * nv, 3);
+  for (int i = 0; i < nu; ++i) {
+    for (int j = 0; j < nv; ++j) {
+      const double u = 2 * M_PI * i / nu, w = 2 * M_PI * j / nv;
+      const double r = 0.3 + 0.05 * std::sin(5 * u) * std::cos(3 * w);
+      v.row(i * nv + j) << (1 + r * std::cos(w)) * std::cos(u), (1 + r * std::cos(w)) * std::sin(u),
+          r * std::sin(w);
+    }
+  }
+  Triangles f(2 * nu * nv, 3);
+  for (int i = 0; i < nu; ++i) {
+    for (int j = 0; j < nv; ++j) {
+      const int a = i * nv + j, b = ((i + 1) % nu) * nv + j, c = ((i + 1) % nu) * nv + (j + 1) % nv,
+                d = i * nv + (j + 1) % nv;
+      f.row(2 * (i * nv + j)) << a, b, c;
+      f.row(2 * (i * nv + j) + 1) << a, c, d;
+    }
+  }
+  return Mesh(v, f);
+}
+
+}  // namespace
+
+TEST(ClosestPointTriangle, InsideEdgeAndVertexRegions) {
+  const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+  auto r = closest_point_on_triangle(Vec3(0.25, 0.25, 2), a, b, c);
+  EXPECT_NEAR((r.point - Vec3(0.25, 0.25, 0)).norm(), 0, 1e-15);
+  EXPECT_NEAR(r.squared_distance, 4, 1e-14);
+  EXPECT_NEAR((r.weights - Vec3(0.5, 0.25, 0.25)).norm(), 0, 1e-15);
+  r = closest_point_on_triangle(Vec3(2, 2, 0), a, b, c);  // beyond edge bc
+  EXPECT_NEAR((r.point - Vec3(0.5, 0.5, 0)).norm(), 0, 1e-15);
+  EXPECT_NEAR(r.weights.sum(), 1, 1e-15);
+  r = closest_point_on_triangle(Vec3(-1, -1, 1), a, b, c);  // vertex a region
+  EXPECT_NEAR((r.point - a).norm(), 0, 1e-15);
+  EXPECT_NEAR(r.weights[0], 1, 1e-15);
+}
+
+TEST(ClosestPointTriangle, DegenerateTriangleUsesEdges) {
+  const Vec3 a(0, 0, 0), b(1, 0, 0), c(2, 0, 0);  // collinear
+  const auto r = closest_point_on_triangle(Vec3(1.5, 1, 0), a, b, c);
+  EXPECT_NEAR((r.point - Vec3(1.5, 0, 0)).norm(), 0, 1e-15);
+  EXPECT_NEAR(r.squared_distance, 1, 1e-14);
+  EXPECT_TRUE(r.weights.allFinite());
+}
+
+TEST(SurfaceIndex, MatchesExhaustiveSearch) {
+  const Mesh m = bumpy_torus(40, 25);
+  const SurfaceIndex index(m);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.6, 1.6);
+  for (int k = 0; k < 300; ++k) {
+    const Vec3 q(u(rng), u(rng), 0.4 * u(rng));
+    double best = INFINITY;
+    for (Index f = 0; f < m.num_faces(); ++f) {
+      const auto& F = m.faces();
+      best = std::min(best, std::sqrt(closest_point_on_triangle(q, m.vertex(F(f, 0)),
+                                                                m.vertex(F(f, 1)),
+                                                                m.vertex(F(f, 2)))
+                                          .squared_distance));
+    }
+    const SurfacePoint p = index.closest_point(q);
+    ASSERT_TRUE(p.found());
+    EXPECT_NEAR(p.distance, best, 1e-12);
+    // The reported point is the weighted corner combination and lies at that distance.
+    const auto& F = m.faces();
+    const Vec3 rebuilt = p.weights[0] * m.vertex(F(p.face, 0)) + p.weights[1] * m.vertex(F(p.face, 1)) +
+                         p.weights[2] * m.vertex(F(p.face, 2));
+    EXPECT_NEAR((rebuilt - p.point).norm(), 0, 1e-12);
+    EXPECT_NEAR((q - p.point).norm(), p.distance, 1e-12);
+  }
+}
+
+TEST(SurfaceIndex, RadiusLimitsTheSearch) {
+  const Mesh m = bumpy_torus(20, 12);
+  const SurfaceIndex index(m);
+  const Vec3 far(0, 0, 5);
+  EXPECT_FALSE(index.closest_point(far, 1.0).found());
+  EXPECT_TRUE(index.closest_point(far, 10.0).found());
+  // Batched queries agree with single ones.
+  Points q(3, 3);
+  q << 0, 0, 5, 1, 0, 0.5, -1.2, 0.1, 0;
+  const auto all = index.closest_points(q);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(all[i].face, index.closest_point(q.row(i).transpose()).face);
+  }
+}
+
+TEST(SurfaceIndex, RayHitsTheTorusTube) {
+  const Mesh m = bumpy_torus(60, 30);
+  const SurfaceIndex index(m);
+  const RayHit h = index.intersect(Vec3(1, 0, 5), Vec3(0, 0, -1));
+  ASSERT_TRUE(h.hit());
+  EXPECT_GT(h.t, 4.5);
+  EXPECT_LT(h.t, 4.8);
+  EXPECT_NEAR(h.weights.sum(), 1, 1e-6);
+  EXPECT_FALSE(index.intersect(Vec3(0, 0, 5), Vec3(0, 0, -1)).hit());  // through the hole
+}
+
+TEST(PointIndex, MatchesExhaustiveSearch) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0, 1);
+  Points pts(2000, 3);
+  for (Index i = 0; i < pts.rows(); ++i) pts.row(i) << g(rng), g(rng), g(rng);
+  const PointIndex index(pts);
+  EXPECT_EQ(index.size(), 2000);
+  Points queries(500, 3);
+  for (Index i = 0; i < queries.rows(); ++i) queries.row(i) << g(rng), g(rng), g(rng);
+  const auto answers = index.nearest_all(queries);
+  for (Index k = 0; k < queries.rows(); ++k) {
+    Index best = -1;
+    double bd = INFINITY;
+    for (Index i = 0; i < pts.rows(); ++i) {
+      const double d = (pts.row(i) - queries.row(k)).norm();
+      if (d < bd) bd = d, best = i;
+    }
+    EXPECT_EQ(answers[k].index, best);
+    EXPECT_NEAR(answers[k].distance, bd, 1e-14);
+  }
+}
+
+TEST(PointIndex, ExactHitAndEmptySet) {
+  Points pts(3, 3);
+  pts << 0, 0, 0, 1e-9, 0, 0, 5, 5, 5;
+  const PointIndex index(pts);
+  EXPECT_EQ(index.nearest(Vec3(1e-9, 0, 0)).index, 1);  // beyond float resolution of the cull
+  EXPECT_EQ(index.nearest(Vec3(0, 0, 0)).index, 0);
+  const PointIndex empty{Points(0, 3)};
+  EXPECT_FALSE(empty.nearest(Vec3(0, 0, 0)).found());
+}
+
+}  // namespace lsmap
