@@ -1,0 +1,156 @@
+#include "lsmap/lsmesh/least_squares_mesh.h"
+
+#include <string>
+#include <utility>
+
+#include "lsmap/core/error.h"
+#include "lsmap/core/timer.h"
+
+namespace lsmap {
+namespace {
+
+Index find_root(std::vector<Index>& parent, Index i) {
+  while (parent[static_cast<size_t>(i)] != i) {
+    parent[static_cast<size_t>(i)] = parent[static_cast<size_t>(parent[static_cast<size_t>(i)])];
+    i = parent[static_cast<size_t>(i)];
+  }
+  return i;
+}
+
+// K is singular exactly when some connected component of L's graph holds no
+// constraint; CHOLMOD cannot be relied on to notice (the last pivot of such a
+// block is round-off of either sign), so check the structure up front.
+void check_every_component_constrained(const SparseMatrix& L, const std::vector<MeshPoint>& points,
+                                       const std::string& source) {
+  const Index n = static_cast<Index>(L.rows());
+  std::vector<Index> parent(static_cast<size_t>(n));
+  for (Index i = 0; i < n; ++i) parent[static_cast<size_t>(i)] = i;
+  for (Index c = 0; c < L.outerSize(); ++c) {
+    for (SparseMatrix::InnerIterator it(L, c); it; ++it) {
+      if (it.value() == 0) continue;
+      const Index a = find_root(parent, static_cast<Index>(it.row())), b = find_root(parent, c);
+      if (a != b) parent[static_cast<size_t>(a)] = b;
+    }
+  }
+  std::vector<char> constrained(static_cast<size_t>(n), 0);
+  for (const MeshPoint& p : points) {
+    for (int c = 0; c < (p.is_vertex() ? 1 : 3); ++c) {
+      if (p.weights[c] != 0) constrained[static_cast<size_t>(find_root(parent, p.vertices[c]))] = 1;
+    }
+  }
+  for (Index v = 0; v < n; ++v) {
+    const Index r = find_root(parent, v);
+    if (!constrained[static_cast<size_t>(r)]) {
+      Index size = 0;
+      for (Index u = 0; u < n; ++u) size += find_root(parent, u) == r;
+      throw_input_error(source, "vertex " + std::to_string(v),
+                        "its connected component (" + std::to_string(size) +
+                            " vertices) has no constraint; expected at least one per component "
+                            "(and one on every isolated vertex)");
+    }
+  }
+}
+
+}  // namespace
+
+LeastSquaresMesh::LeastSquaresMesh(const Mesh& mesh, const LsMeshOptions& options)
+    : mesh_(&mesh), options_(options), solver_(options.solver) {
+  if (!(options.alpha > 0) || !std::isfinite(options.alpha)) {
+    throw UsageError("least-squares mesh: alpha must be a positive finite number");
+  }
+  Timer t;
+  L_ = lsmap::laplacian(mesh, options.laplacian);
+  LtL_ = SparseMatrix(L_.transpose()) * L_;
+  LtL_.makeCompressed();
+  setup_seconds_ = t.seconds();
+}
+
+SparseMatrix LeastSquaresMesh::constraint_columns(const std::vector<MeshPoint>& points) const {
+  // Column j of C is α Sᵀ e_j, so C Cᵀ = α² SᵀS for these rows.
+  const Index n = mesh_->num_vertices();
+  std::vector<Triplet> t;
+  t.reserve(points.size() * 3);
+  for (size_t j = 0; j < points.size(); ++j) {
+    const MeshPoint& p = points[j];
+    const int corners = p.is_vertex() ? 1 : 3;
+    for (int c = 0; c < corners; ++c) {
+      const Index v = p.vertices[c];
+      if (v < 0 || v >= n) {
+        throw_input_error(mesh_->source(), "constraint " + std::to_string(j),
+                          "vertex " + std::to_string(v) + " out of range; expected 0.." +
+                              std::to_string(n - 1));
+      }
+      if (p.weights[c] != 0) t.emplace_back(v, static_cast<Index>(j), options_.alpha * p.weights[c]);
+    }
+  }
+  SparseMatrix C(n, static_cast<Index>(points.size()));
+  C.setFromTriplets(t.begin(), t.end());  // sums repeated corners of a degenerate face
+  C.makeCompressed();
+  return C;
+}
+
+void LeastSquaresMesh::set_constraints(std::vector<MeshPoint> points) {
+  const SparseMatrix C = constraint_columns(points);
+  check_every_component_constrained(L_, points, mesh_->source());
+  SparseMatrix K = LtL_ + SparseMatrix(C * C.transpose());
+  K.makeCompressed();
+  constraints_ = std::move(points);
+  try {
+    solver_.compute(K);
+  } catch (const NumericalError& e) {
+    throw NumericalError(error_message(mesh_->source(), "",
+                                       std::string(e.what()) +
+                                           " (hint: every connected component and every isolated "
+                                           "vertex needs at least one constraint)"));
+  }
+}
+
+void LeastSquaresMesh::add_constraints(const std::vector<MeshPoint>& points) {
+  if (points.empty()) return;
+  if (!solver_.factorized()) throw UsageError("LeastSquaresMesh: set_constraints() comes first");
+  solver_.update(constraint_columns(points));
+  constraints_.insert(constraints_.end(), points.begin(), points.end());
+}
+
+Matrix LeastSquaresMesh::right_hand_side(const Matrix& targets) const {
+  if (targets.rows() != num_constraints()) {
+    throw UsageError("least-squares mesh: " + std::to_string(targets.rows()) +
+                     " target rows for " + std::to_string(num_constraints()) + " constraints");
+  }
+  Matrix B = Matrix::Zero(mesh_->num_vertices(), targets.cols());
+  const Scalar a2 = options_.alpha * options_.alpha;
+  for (Index j = 0; j < num_constraints(); ++j) {
+    const MeshPoint& p = constraints_[static_cast<size_t>(j)];
+    const int corners = p.is_vertex() ? 1 : 3;
+    for (int c = 0; c < corners; ++c) B.row(p.vertices[c]) += a2 * p.weights[c] * targets.row(j);
+  }
+  return B;
+}
+
+Matrix LeastSquaresMesh::solve(const Matrix& targets, int refine_steps) const {
+  const Matrix B = right_hand_side(targets);
+  return refine_steps > 0 ? solver_.solve_refined(B, refine_steps) : solver_.solve(B);
+}
+
+Matrix LeastSquaresMesh::hat_functions(Index first, Index count, int refine_steps) const {
+  if (first < 0 || count < 0 || first + count > num_constraints()) {
+    throw UsageError("hat_functions: constraint range out of bounds");
+  }
+  Matrix B = Matrix::Zero(mesh_->num_vertices(), count);
+  const Scalar a2 = options_.alpha * options_.alpha;
+  for (Index j = 0; j < count; ++j) {
+    const MeshPoint& p = constraints_[static_cast<size_t>(first + j)];
+    const int corners = p.is_vertex() ? 1 : 3;
+    for (int c = 0; c < corners; ++c) B(p.vertices[c], j) += a2 * p.weights[c];
+  }
+  return refine_steps > 0 ? solver_.solve_refined(B, refine_steps) : solver_.solve(B);
+}
+
+Points least_squares_mesh(const Mesh& mesh, const std::vector<MeshPoint>& points,
+                          const Points& targets, const LsMeshOptions& options) {
+  LeastSquaresMesh system(mesh, options);
+  system.set_constraints(points);
+  return system.solve(targets);
+}
+
+}  // namespace lsmap
