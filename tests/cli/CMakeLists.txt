@@ -1,0 +1,4 @@
+# End-to-end tests of the lsmap command line (exit codes, outputs, messages).
+add_test(NAME cli.check
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_test.sh $<TARGET_FILE:lsmap> ${LSMAP_SHARED_DATA_DIR} ${LSMAP_CGAL_DATA_DIR})
+set_tests_properties(cli.check PROPERTIES LABELS cli)
