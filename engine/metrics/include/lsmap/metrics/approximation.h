@@ -1,0 +1,41 @@
+#pragma once
+/// @file approximation.h
+/// Approximation error of a mapped mesh to a target surface (DESIGN §4): for
+/// every vertex of the mapped mesh (e.g. M1'), the distance to the closest
+/// point on the target's surface (e.g. M2), divided by the target's bounding
+/// box diagonal. The symmetric number (M2' to M1) is the same call with the
+/// other pair of meshes.
+
+#include "lsmap/mesh/mesh.h"
+
+namespace lsmap {
+
+/// Summary of approximation_error(). All distances are relative to
+/// `normalizer` (the target's bounding box diagonal).
+struct ApproximationError {
+  Scalar mean = 0;  ///< mean relative distance over the evaluated vertices
+  Scalar rms = 0;   ///< root mean square relative distance
+  Scalar max = 0;   ///< largest relative distance
+  /// Number of evaluated vertices: the vertices of `mapped` that some face
+  /// references (unreferenced vertices carry no surface and are left out).
+  Index evaluated = 0;
+  /// The target's bounding box diagonal that every distance was divided by.
+  Scalar normalizer = 0;
+  /// Relative distance of every vertex of `mapped` (all of them, unreferenced
+  /// ones included, although those do not enter the summary); empty unless
+  /// requested.
+  Vector per_vertex;
+};
+
+/// Distances from the vertices of `mapped` to the surface of `target`,
+/// relative to target.bbox_diagonal(). Closest points come from the Embree
+/// index of lsmap::spatial, queried in parallel (TBB).
+///
+/// @param mapped      the mesh whose vertices are measured (any connectivity).
+/// @param target      the surface they should lie on.
+/// @param per_vertex  also fill ApproximationError::per_vertex.
+/// @throws InputError if `target` has no faces or a zero bounding box diagonal.
+ApproximationError approximation_error(const Mesh& mapped, const Mesh& target,
+                                       bool per_vertex = false);
+
+}  // namespace lsmap

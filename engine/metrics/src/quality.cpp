@@ -1,0 +1,121 @@
+#include "lsmap/metrics/quality.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "lsmap/core/error.h"
+#include "lsmap/spatial/surface_index.h"
+
+namespace lsmap {
+
+namespace {
+
+// Relative tolerance of a zero-area face, as in lsmap::degenerate_faces().
+constexpr Scalar kZeroArea = 1e-12;
+
+// The face's unnormalised normal, or zero when the face is degenerate:
+// |(b-a) x (c-a)| <= kZeroArea * (longest edge)^2.
+Vec3 face_normal(const Points& v, const Triangles& f, Index face) {
+  const Vec3 a = v.row(f(face, 0)).transpose();
+  const Vec3 b = v.row(f(face, 1)).transpose();
+  const Vec3 c = v.row(f(face, 2)).transpose();
+  const Vec3 n = (b - a).cross(c - a);
+  const Scalar longest_sq =
+      std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+  if (!(n.norm() > kZeroArea * longest_sq)) {
+    return Vec3::Zero();
+  }
+  return n;
+}
+
+}  // namespace
+
+Scalar triangle_quality(const Vec3& a, const Vec3& b, const Vec3& c) {
+  // Edge vectors opposite each corner, and their lengths.
+  const Vec3 e[3] = {c - b, a - c, b - a};
+  const Scalar l[3] = {e[0].norm(), e[1].norm(), e[2].norm()};
+  const Scalar product = l[0] * l[1] * l[2];
+  const Scalar perimeter = l[0] + l[1] + l[2];
+  if (!(product > 0) || !std::isfinite(product) || !std::isfinite(perimeter)) {
+    return 0;
+  }
+  // Twice the area from the two shortest edges (the most accurate pair for slivers).
+  const int longest = static_cast<int>(std::max_element(l, l + 3) - l);
+  const Scalar twice_area = e[(longest + 1) % 3].cross(e[(longest + 2) % 3]).norm();
+  // q = 2 r_in / r_circ with r_in = 2A / P and r_circ = l0 l1 l2 / (4A): q = 16 A² / (P l0 l1 l2).
+  const Scalar q = 4 * twice_area * twice_area / (perimeter * product);
+  if (!std::isfinite(q)) {
+    return 0;
+  }
+  return std::clamp(q, Scalar(0), Scalar(1));
+}
+
+TriangleQuality triangle_quality(const Mesh& mesh, bool per_face) {
+  TriangleQuality result;
+  const Index n = mesh.num_faces();
+  result.faces = n;
+  if (per_face) {
+    result.per_face.resize(n);
+  }
+  if (n == 0) {
+    return result;
+  }
+  const Points& v = mesh.vertices();
+  const Triangles& f = mesh.faces();
+  Scalar sum = 0, min = 1;
+  Index bad = 0;
+  for (Index i = 0; i < n; ++i) {
+    const bool repeated = f(i, 0) == f(i, 1) || f(i, 1) == f(i, 2) || f(i, 2) == f(i, 0);
+    const Scalar q = repeated
+                         ? Scalar(0)
+                         : triangle_quality(v.row(f(i, 0)).transpose(), v.row(f(i, 1)).transpose(),
+                                            v.row(f(i, 2)).transpose());
+    if (per_face) {
+      result.per_face[i] = q;
+    }
+    sum += q;
+    min = std::min(min, q);
+    if (q < kBadTriangleQuality) {
+      ++bad;
+    }
+  }
+  result.mean = sum / n;
+  result.min = min;
+  result.share_below = static_cast<Scalar>(bad) / n;
+  return result;
+}
+
+Scalar flipped_share(const Mesh& mapped, const Mesh& target) {
+  if (target.num_faces() == 0) {
+    throw_input_error(target.source(), "", "flipped share: the target mesh has no faces");
+  }
+  const Index n = mapped.num_faces();
+  if (n == 0) {
+    return 0;
+  }
+  const Points& v = mapped.vertices();
+  const Triangles& f = mapped.faces();
+  Points centroids(n, 3);
+  for (Index i = 0; i < n; ++i) {
+    centroids.row(i) = (v.row(f(i, 0)) + v.row(f(i, 1)) + v.row(f(i, 2))) / 3;
+  }
+  const SurfaceIndex index(target);
+  const std::vector<SurfacePoint> closest = index.closest_points(centroids);
+  Index flipped = 0;
+  for (Index i = 0; i < n; ++i) {
+    const SurfacePoint& p = closest[static_cast<std::size_t>(i)];
+    if (!p.found()) {
+      continue;
+    }
+    const Vec3 mine = face_normal(v, f, i);
+    const Vec3 theirs = face_normal(target.vertices(), target.faces(), p.face);
+    // A degenerate face on either side has a zero normal, so a zero dot product: not flipped.
+    if (mine.dot(theirs) < 0) {
+      ++flipped;
+    }
+  }
+  return static_cast<Scalar>(flipped) / n;
+}
+
+}  // namespace lsmap
