@@ -1,0 +1,69 @@
+#pragma once
+/// @file symmetric_sorting.h
+/// Symmetric constraint sorting (thesis §5.3.2). Given new candidate vertices
+/// NC1 on M1 and NC2 on M2, each candidate v of NC1 is paired with the vertex
+/// of M2 nearest to v's position in M1' (and each u of NC2 with the vertex of
+/// M1 nearest to u's position in M2'); the globally closest pair is added to
+/// both least-squares systems, M1' and M2' are re-solved, the remaining pairs
+/// are recomputed, and so on until both candidate sets are empty.
+///
+/// `batch` pairs are taken per round (the `batch` closest, non-conflicting):
+/// batch = 1 is the thesis exactly (one pair, then a re-solve); larger batches
+/// add their pairs as one low-rank update of each factor and re-solve once.
+///
+/// A candidate whose partner vertex is already constrained on the other mesh
+/// (or claimed by a closer pair of the same batch) is re-paired in the next
+/// round; a candidate that is itself constrained by then (as the partner of an
+/// earlier pair) is dropped. So a vertex is never constrained twice.
+
+#include <vector>
+
+#include "lsmap/core/progress.h"
+#include "lsmap/lsmesh/least_squares_mesh.h"
+#include "lsmap/spatial/point_index.h"
+
+namespace lsmap {
+
+/// One side of the mapping: a mesh, its least-squares system and its current
+/// least-squares approximation of the other mesh (M1' for side 1).
+struct MappingSide {
+  const Mesh* mesh = nullptr;
+  LeastSquaresMesh* system = nullptr;
+  Points* mapped = nullptr;           ///< current M' positions (n x 3), updated in place
+  const PointIndex* vertices = nullptr;  ///< nearest-vertex index over mesh->vertices()
+  std::vector<char>* constrained = nullptr;  ///< per vertex: already constrained
+};
+
+/// Options of the sorting loop.
+struct SortingOptions {
+  Index batch = 1;        ///< pairs per round; 1 = the thesis
+  int refine_steps = 0;   ///< iterative refinement steps of every re-solve
+  bool parallel = true;   ///< update and re-solve the two meshes in parallel
+  ProgressCallback progress;
+};
+
+/// Statistics of one sorting run.
+struct SortingStats {
+  Index added = 0;        ///< pairs added to both systems
+  Index dropped = 0;      ///< candidates dropped (already constrained)
+  Index rounds = 0;       ///< update + re-solve rounds
+  double solve_seconds = 0;   ///< time in updates and re-solves
+  double query_seconds = 0;   ///< time in nearest-vertex queries and selection
+};
+
+/// A vertex pair (vertex of M1, vertex of M2) added as a correspondence.
+struct VertexPair {
+  Index v1;
+  Index v2;
+};
+
+/// Targets of a side's constraints must be kept by the caller; this function
+/// appends to `targets1`/`targets2` (one row per constraint of each system)
+/// and to `pairs` as it adds pairs, and re-solves `mapped` after each round.
+SortingStats symmetric_sorting(MappingSide side1, MappingSide side2,
+                               const std::vector<Index>& candidates1,
+                               const std::vector<Index>& candidates2, Points& targets1,
+                               Points& targets2, std::vector<VertexPair>& pairs,
+                               const SortingOptions& options = {});
+
+}  // namespace lsmap

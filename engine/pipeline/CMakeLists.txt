@@ -1,0 +1,4 @@
+lsmap_add_module(pipeline
+  SOURCES src/surface_mapper.cpp
+  PUBLIC_DEPS lsmap::enrich lsmap::pairing lsmap::metrics lsmap::lsmesh lsmap::spatial
+  PRIVATE_DEPS TBB::tbb)

@@ -1,0 +1,41 @@
+#pragma once
+/// @file cli_inputs.h
+/// File-level helpers the subcommands share: reading landmark files, writing
+/// text outputs atomically, metrics as JSON.
+
+#include <nlohmann/json.hpp>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "lsmap/landmarks/landmark_file.h"
+#include "lsmap/landmarks/validate.h"
+#include "lsmap/metrics/approximation.h"
+#include "lsmap/metrics/quality.h"
+#include "lsmap/mesh/mesh.h"
+
+namespace lsmap::cli {
+
+/// Landmarks read from one CSV/JSON file or two .pp files, resolved on the
+/// meshes and validated.
+struct LoadedLandmarks {
+  Landmarks landmarks;
+  std::array<std::vector<Index>, 2> pins;  ///< vertices to keep in place (policy pin)
+  std::vector<std::string> notes;
+};
+
+/// Reads, resolves and validates landmarks. `paths` holds one file (.csv,
+/// .txt, .cons, .json) or two MeshLab .pp files (M1's, then M2's).
+LoadedLandmarks load_landmarks(const std::vector<std::string>& paths, const Mesh& m1,
+                               const Mesh& m2, ComponentPolicy policy, Index index_base = 0);
+
+/// Writes `text` to `path` atomically.
+void write_text(const std::string& path, const std::string& text);
+
+/// The DESIGN §5 metrics block of one mapped mesh.
+nlohmann::json metrics_json(const ApproximationError& e, const TriangleQuality& q, double flipped);
+
+/// Parses "component policy" names: require, pin.
+ComponentPolicy parse_component_policy(const std::string& name);
+
+}  // namespace lsmap::cli

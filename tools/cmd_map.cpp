@@ -1,0 +1,186 @@
+// lsmap map: the inter-surface mapping of thesis §5.3 between two meshes.
+// Everything is computed in memory first; only then are the outputs written,
+// each atomically, so a failed run leaves no half-written result.
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "cli_common.h"
+#include "cli_inputs.h"
+#include "lsmap/core/error.h"
+#include "lsmap/core/threads.h"
+#include "lsmap/core/timer.h"
+#include "lsmap/io/mesh_io.h"
+#include "lsmap/pipeline/surface_mapper.h"
+
+namespace lsmap::cli {
+namespace {
+
+struct MapArgs {
+  std::string m1, m2, out, mode = "fast", laplacian = "combinatorial", distance = "laplace",
+                           format = "obj", policy = "require", progress = "auto";
+  std::vector<std::string> landmarks;
+  int threads = 0, iterations = 3, refine = -1;
+  Index batch = 0, block = 0, index_base = 0;
+  double alpha = 1e6;
+  bool no_metrics = false;
+};
+
+nlohmann::json point_json(const MeshPoint& p) {
+  if (p.is_vertex()) return {{"vertex", p.vertices[0]}};
+  return {{"face", p.face}, {"w", {p.weights[0], p.weights[1], p.weights[2]}}};
+}
+
+int run_map(const MapArgs& a) {
+  const ThreadLimit limit(a.threads);
+  MapOptions opt;
+  opt.mode = parse_map_mode(a.mode);
+  opt.laplacian = parse_laplacian_type(a.laplacian);
+  opt.distance = parse_distance_kind(a.distance);
+  opt.iterations = a.iterations;
+  opt.batch = a.batch;
+  opt.block_columns = a.block;
+  opt.alpha = a.alpha;
+  opt.refine_steps = a.refine;
+  opt.compute_metrics = !a.no_metrics;
+  opt.progress = make_progress(a.progress);
+  const ComponentPolicy policy = parse_component_policy(a.policy);
+
+  Timer total, t;
+  const Mesh m1 = read_mesh(a.m1);
+  const Mesh m2 = read_mesh(a.m2);
+  const LoadedLandmarks lm = load_landmarks(a.landmarks, m1, m2, policy, a.index_base);
+  const double load_s = t.seconds();
+  for (const std::string& note : lm.notes) std::cerr << "lsmap map: note: " << note << "\n";
+
+  const MapResult r = map_surfaces(m1, m2, lm.landmarks, opt, lm.pins);
+  const MapOptions used = opt.resolved();
+
+  // Outputs, built in memory.
+  std::ostringstream csv, corr;
+  csv << "# final correspondences: vertex of M1, vertex of M2 (0-based); points on\n"
+         "# triangles are given by their nearest corner here and exactly in correspondences.json\n";
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const LandmarkPair& p : r.correspondences) {
+    csv << p.src.nearest_vertex() << "," << p.dst.nearest_vertex() << "\n";
+    nlohmann::json j = {{"src", point_json(p.src)}, {"dst", point_json(p.dst)}};
+    if (!p.name.empty()) j["name"] = p.name;
+    pairs.push_back(j);
+  }
+  const nlohmann::json corr_json = {
+      {"format", "landmark-pairs"}, {"version", 1}, {"index_base", 0}, {"pairs", pairs}};
+
+  nlohmann::json iterations = nlohmann::json::array();
+  for (size_t i = 0; i < r.sorting.size(); ++i) {
+    iterations.push_back({{"added", r.sorting[i].added},
+                          {"dropped", r.sorting[i].dropped},
+                          {"rounds", r.sorting[i].rounds},
+                          {"solve_s", r.sorting[i].solve_seconds},
+                          {"query_s", r.sorting[i].query_seconds}});
+  }
+  nlohmann::json report = {
+      {"mode", to_string(opt.mode)},
+      {"threads", limit.threads()},
+      {"inputs", {{"m1", {{"path", a.m1}, {"vertices", m1.num_vertices()}, {"faces", m1.num_faces()}}},
+                  {"m2", {{"path", a.m2}, {"vertices", m2.num_vertices()}, {"faces", m2.num_faces()}}},
+                  {"landmarks", lm.landmarks.size()},
+                  {"landmark_files", a.landmarks}}},
+      {"options", {{"iterations", opt.iterations},
+                   {"laplacian", to_string(opt.laplacian)},
+                   {"distance", to_string(opt.distance)},
+                   {"alpha", opt.alpha},
+                   {"batch", used.batch},
+                   {"block_columns", used.block_columns},
+                   {"refine_steps", used.refine_steps},
+                   {"component_policy", a.policy}}},
+      {"constraints", {{"initial", r.initial_constraints},
+                       {"total", r.correspondences.size()},
+                       {"per_iteration", r.constraints_per_iteration},
+                       {"pinned", r.pinned}}},
+      {"iterations", iterations},
+      {"timings_s", {{"total", 0.0},
+                     {"load", load_s},
+                     {"setup", r.timings.setup},
+                     {"factorize", r.timings.factorize},
+                     {"enrich", r.timings.enrich},
+                     {"pair", r.timings.pair},
+                     {"solve", r.timings.solve},
+                     {"transfer", 0.0},
+                     {"metrics", r.timings.metrics},
+                     {"map", r.timings.total}}},
+      {"notes", lm.notes}};
+  if (opt.compute_metrics) {
+    report["metrics"] = {
+        {"m1_as_m2", metrics_json(r.m1_as_m2_metrics.error, r.m1_as_m2_metrics.quality,
+                                  r.m1_as_m2_metrics.flipped_share)},
+        {"m2_as_m1", metrics_json(r.m2_as_m1_metrics.error, r.m2_as_m1_metrics.quality,
+                                  r.m2_as_m1_metrics.flipped_share)}};
+  }
+
+  std::filesystem::create_directories(a.out);
+  const std::string dir = a.out + "/";
+  write_mesh(dir + "m1_as_m2." + a.format, m1.with_vertices(r.m1_as_m2));
+  write_mesh(dir + "m2_as_m1." + a.format, m2.with_vertices(r.m2_as_m1));
+  write_text(dir + "correspondences.csv", csv.str());
+  write_text(dir + "correspondences.json", corr_json.dump(1) + "\n");
+  report["timings_s"]["total"] = total.seconds();
+  write_text(dir + "report.json", report.dump(2) + "\n");
+
+  std::cout << "lsmap map (" << to_string(opt.mode) << ", " << limit.threads() << " threads): "
+            << r.initial_constraints << " -> " << r.correspondences.size() << " constraints in "
+            << report["timings_s"]["total"].get<double>() << " s";
+  if (opt.compute_metrics) {
+    std::cout << "; error mean/max M1'->M2 " << r.m1_as_m2_metrics.error.mean << "/"
+              << r.m1_as_m2_metrics.error.max << ", M2'->M1 " << r.m2_as_m1_metrics.error.mean
+              << "/" << r.m2_as_m1_metrics.error.max;
+  }
+  std::cout << " -> " << a.out << "\n";
+  return 0;
+}
+
+const Register reg{Command{
+    "map", "Map M1 onto M2 and M2 onto M1 from landmark pairs (thesis 5.3)",
+    [](CLI::App& app) -> std::function<int()> {
+      auto a = std::make_shared<MapArgs>();
+      app.add_option("m1", a->m1, "First mesh M1")->required();
+      app.add_option("m2", a->m2, "Second mesh M2")->required();
+      app.add_option("--landmarks,-l", a->landmarks,
+                     "Landmark pairs: a CSV (i,j per line) or JSON file, or two MeshLab .pp "
+                     "files (M1's then M2's, paired by point name)")
+          ->required()
+          ->expected(1, 2);
+      app.add_option("--out,-o", a->out,
+                     "Output folder: m1_as_m2.*, m2_as_m1.*, correspondences.csv/.json, "
+                     "report.json")
+          ->required();
+      app.add_option("--mode", a->mode, "fast (default) or paper (the thesis as written)")
+          ->check(CLI::IsMember({"paper", "fast"}));
+      app.add_option("--iterations", a->iterations, "Enrichment iterations (default 3)")
+          ->check(CLI::NonNegativeNumber);
+      app.add_option("--laplacian", a->laplacian,
+                     "combinatorial (default), cotangent, normalized-cotangent, "
+                     "symmetrized-cotangent, dec");
+      app.add_option("--distance", a->distance, "Voronoi distance: laplace (default) or dijkstra")
+          ->check(CLI::IsMember({"laplace", "dijkstra"}));
+      app.add_option("--batch", a->batch, "Pairs per re-solve (paper 1, fast 64)");
+      app.add_option("--block", a->block, "Field right-hand sides per solve (paper 1, fast 32)");
+      app.add_option("--refine", a->refine, "Refinement steps per final solve (paper 0, fast 1)");
+      app.add_option("--alpha", a->alpha, "Constraint weight (default 1e6)");
+      app.add_option("--threads", a->threads, "Threads (default: all cores)");
+      app.add_option("--format", a->format, "Mesh output format: obj (default), off, ply")
+          ->check(CLI::IsMember({"obj", "off", "ply"}));
+      app.add_option("--component-policy", a->policy,
+                     "A component without landmarks: require (error, default) or pin (kept in "
+                     "place)")
+          ->check(CLI::IsMember({"require", "pin"}));
+      app.add_option("--index-base", a->index_base, "Index base of CSV landmarks (0 or 1)")
+          ->check(CLI::IsMember({0, 1}));
+      app.add_flag("--no-metrics", a->no_metrics, "Skip the quality metrics");
+      add_progress_option(app, a->progress);
+      return [a] { return run_map(*a); };
+    }}};
+
+}  // namespace
+}  // namespace lsmap::cli
