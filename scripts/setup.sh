@@ -10,7 +10,7 @@ packages=(
   libsuitesparse-dev libmetis-dev libopenblas-dev
   libeigen3-dev libtbb-dev libembree-dev
   libgtest-dev libbenchmark-dev
-  libtinyobjloader-dev libcli11-dev nlohmann-json3-dev libpng-dev
+  libcli11-dev nlohmann-json3-dev libpng-dev
   libcgal-demo
 )
 

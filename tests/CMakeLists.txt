@@ -5,13 +5,13 @@ include(GoogleTest)
 set(LSMAP_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "shared/data folder")
 set(LSMAP_CGAL_DATA_DIR "${PROJECT_SOURCE_DIR}/.cache/cgal-data/data/meshes" CACHE PATH "CGAL meshes folder")
 
-add_library(lsmap_test_support STATIC support/test_data.cpp)
+add_library(lsmap_test_support STATIC support/test_data.cpp support/generated_meshes.cpp)
 target_include_directories(lsmap_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(lsmap_test_support PRIVATE
   LSMAP_SHARED_DATA_DIR="${LSMAP_SHARED_DATA_DIR}"
   LSMAP_CGAL_DATA_DIR="${LSMAP_CGAL_DATA_DIR}"
   LSMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(lsmap_test_support PUBLIC lsmap::core GTest::gtest PRIVATE lsmap_build_flags)
+target_link_libraries(lsmap_test_support PUBLIC lsmap::mesh GTest::gtest PRIVATE lsmap_build_flags)
 
 # lsmap_add_test(<module> LIBS ...): one executable test_<module> from tests/<module>/*.cpp.
 function(lsmap_add_test module)
@@ -53,4 +53,13 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/install/CMakeLists.txt)
   add_subdirectory(install)
+endif()
+if(TARGET lsmap::enrich)
+  lsmap_add_test(enrich LIBS lsmap::enrich)
+endif()
+if(TARGET lsmap::pairing)
+  lsmap_add_test(pairing LIBS lsmap::pairing)
+endif()
+if(TARGET lsmap::pipeline)
+  lsmap_add_test(pipeline LIBS lsmap::pipeline lsmap::io lsmap::landmarks)
 endif()

@@ -99,6 +99,10 @@ int run_lsmesh(const LsmeshArgs& a) {
   }
 
   const double diag = mesh.bbox_diagonal();
+  for (const std::string& file : {a.out, a.report}) {
+    const auto parent = std::filesystem::path(file).parent_path();
+    if (!file.empty() && !parent.empty()) std::filesystem::create_directories(parent);
+  }
   t.reset();
   LeastSquaresMesh system(mesh, opt);
   const SurfaceIndex surface(mesh);

@@ -1,0 +1,150 @@
+#include "detail.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <utility>
+
+namespace lsmap::io_detail {
+
+std::string read_whole_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw_input_error(path, "", "is a directory; expected a mesh file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw_input_error(path, "", std::string("cannot open file (") + std::strerror(errno) + ")");
+  }
+  std::string data;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw_input_error(path, "", "cannot read file (not a regular file?)");
+  data.resize(static_cast<std::size_t>(size));
+  in.seekg(0, std::ios::beg);
+  if (size > 0 && !in.read(data.data(), size)) throw_input_error(path, "", "cannot read file");
+  if (data.empty()) throw_input_error(path, "", "file is empty; expected a mesh");
+  return data;
+}
+
+std::string line_label(std::size_t line) { return "line " + std::to_string(line); }
+
+bool LineReader::next(std::string_view& line) {
+  if (pos_ >= text_.size()) return false;
+  std::size_t end = text_.find('\n', pos_);
+  if (end == std::string_view::npos) end = text_.size();
+  line = text_.substr(pos_, end - pos_);
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  pos_ = end + 1;
+  ++line_;
+  return true;
+}
+
+namespace {
+inline bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f' || c == '\0';
+}
+}  // namespace
+
+void split_tokens(std::string_view line, std::vector<std::string_view>& tokens) {
+  tokens.clear();
+  std::size_t i = 0;
+  const std::size_t n = line.size();
+  while (i < n) {
+    while (i < n && is_space(line[i])) ++i;
+    if (i >= n) break;
+    std::size_t j = i;
+    while (j < n && !is_space(line[j])) ++j;
+    tokens.push_back(line.substr(i, j - i));
+    i = j;
+  }
+}
+
+bool parse_double(std::string_view token, double& value) {
+  if (token.size() > 1 && token[0] == '+' && token[1] != '-') token.remove_prefix(1);
+  const char* first = token.data();
+  const char* last = first + token.size();
+  const auto result = std::from_chars(first, last, value, std::chars_format::general);
+  return result.ec == std::errc() && result.ptr == last;
+}
+
+bool parse_int(std::string_view token, std::int64_t& value) {
+  if (token.size() > 1 && token[0] == '+' && token[1] != '-') token.remove_prefix(1);
+  const char* first = token.data();
+  const char* last = first + token.size();
+  const auto result = std::from_chars(first, last, value);
+  return result.ec == std::errc() && result.ptr == last;
+}
+
+bool looks_integral(std::string_view token) {
+  for (const char c : token) {
+    if (!(c >= '0' && c <= '9') && c != '-' && c != '+') return false;
+  }
+  return !token.empty();
+}
+
+void append_double(std::string& out, double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.append(buffer, result.ptr);
+}
+
+void append_real(std::string& out, double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  const std::string_view text(buffer, static_cast<std::size_t>(result.ptr - buffer));
+  out += text;
+  if (text.find_first_of(".eEn") == std::string_view::npos) out += ".0";
+}
+
+void append_int(std::string& out, std::int64_t value) {
+  char buffer[24];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.append(buffer, result.ptr);
+}
+
+void fan_triangulate(const Index* polygon, std::size_t n, std::vector<Index>& triangles,
+                     MeshReadInfo& info) {
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    triangles.push_back(polygon[0]);
+    triangles.push_back(polygon[i]);
+    triangles.push_back(polygon[i + 1]);
+  }
+  if (n > 3) ++info.fan_triangulated_polygons;
+}
+
+Triangles to_triangles(const std::vector<Index>& flat) {
+  Triangles t(static_cast<Eigen::Index>(flat.size() / 3), 3);
+  if (!flat.empty()) std::memcpy(t.data(), flat.data(), flat.size() * sizeof(Index));
+  return t;
+}
+
+Points to_points(const std::vector<double>& flat) {
+  Points p(static_cast<Eigen::Index>(flat.size() / 3), 3);
+  if (!flat.empty()) std::memcpy(p.data(), flat.data(), flat.size() * sizeof(double));
+  return p;
+}
+
+Mesh finish_mesh(Points vertices, Triangles faces, VertexAttributes attributes,
+                 CornerUVs corner_uvs, const std::string& path, MeshReadInfo& info,
+                 MeshReadInfo* out) {
+  if (vertices.rows() == 0) throw_input_error(path, "", "no vertices; expected a mesh");
+  std::vector<char> used(static_cast<std::size_t>(vertices.rows()), 0);
+  for (Eigen::Index f = 0; f < faces.rows(); ++f) {
+    for (int c = 0; c < 3; ++c) {
+      const Index i = faces(f, c);
+      if (i >= 0 && i < vertices.rows()) used[static_cast<std::size_t>(i)] = 1;
+    }
+  }
+  Index unused = 0;
+  for (const char u : used) unused += u ? 0 : 1;
+  info.unreferenced_vertices = unused;
+  Mesh mesh(std::move(vertices), std::move(faces), std::move(attributes), std::move(corner_uvs),
+            path);
+  if (out) *out = std::move(info);
+  return mesh;
+}
+
+}  // namespace lsmap::io_detail

@@ -1,0 +1,85 @@
+#pragma once
+/// @file validate.h
+/// Checks that a set of landmark pairs can drive a mapping between two meshes:
+/// no point constrained to two different targets, at least one landmark, and a
+/// landmark on every connected component (or a record of which components the
+/// caller must pin in place).
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "lsmap/mesh/mesh.h"
+#include "lsmap/mesh/mesh_point.h"
+
+namespace lsmap {
+
+/// What to do with a connected component that holds no landmark.
+enum class ComponentPolicy {
+  /// Fail with InputError: the Laplacian system of such a component has no
+  /// constraint and no unique solution.
+  require,
+  /// Regularise: the component stays where it is. validate_landmarks() only
+  /// lists such components; the caller constrains each of their vertices to its
+  /// own position (which makes the system well posed without moving them).
+  pin,
+};
+
+/// A connected component of M1 or M2 that holds no landmark.
+struct UnconstrainedComponent {
+  Index component = 0;       ///< id from connected_components() (topology.h)
+  Index vertices = 0;        ///< number of vertices in it
+  Index faces = 0;           ///< number of faces in it
+  Index example_vertex = 0;  ///< its lowest vertex index
+  /// All its vertices, ascending (what the caller pins).
+  std::vector<Index> vertex_list;
+};
+
+/// The result of validate_landmarks().
+struct LandmarkReport {
+  /// The input landmarks without exact duplicates (first occurrences, in order).
+  Landmarks landmarks;
+  /// For each kept landmark, its index in the input.
+  std::vector<std::size_t> input_index;
+  /// Input indices of dropped exact duplicates.
+  std::vector<std::size_t> dropped_duplicates;
+  /// Number of connected components (with faces) of M1 and of M2.
+  Index m1_components = 0;
+  Index m2_components = 0;
+  /// Components without a landmark (non-empty only under ComponentPolicy::pin).
+  std::vector<UnconstrainedComponent> m1_unconstrained;
+  std::vector<UnconstrainedComponent> m2_unconstrained;
+  /// Vertices no face references, ascending; the caller pins them.
+  std::vector<Index> m1_unreferenced;
+  std::vector<Index> m2_unreferenced;
+  /// Human-readable notes (dropped duplicates, pinned components, unreferenced
+  /// vertices, landmarks on unreferenced vertices), one sentence each.
+  std::vector<std::string> notes;
+};
+
+/// Validates landmark pairs between M1 (src sides) and M2 (dst sides).
+///
+/// - Every point must be in range (vertex index, face index and its corners).
+/// - Two pairs that put the same point of M1 (or of M2) on different points of
+///   the other mesh are an error naming both. Points are compared by their
+///   weighted vertices, so a vertex, a face point with weights (1, 0, 0) on a
+///   face of that vertex, and the same edge point given on either adjacent face
+///   are the same point (weights equal to 1e-9).
+/// - Exact duplicate pairs are dropped with a note.
+/// - There must be at least one landmark.
+/// - Every connected component with faces (connected_components() in
+///   topology.h) must contain a landmark point; see ComponentPolicy.
+/// - Unreferenced vertices are listed (not an error).
+///
+/// @param source    the landmark file's name, which messages start with.
+/// @param policy    what to do with components without landmarks.
+/// @param elements  optional, one label per landmark ("line 7"), as
+///   ResolveReport::elements gives; without it messages say "landmark 3" (0-based).
+/// @throws InputError  for any of the errors above; a missing landmark on a
+///   component names the mesh, the component id, its vertex count and a vertex of it.
+LandmarkReport validate_landmarks(const Landmarks& landmarks, const Mesh& m1, const Mesh& m2,
+                                  const std::string& source,
+                                  ComponentPolicy policy = ComponentPolicy::require,
+                                  const std::vector<std::string>& elements = {});
+
+}  // namespace lsmap

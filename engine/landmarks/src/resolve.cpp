@@ -1,0 +1,137 @@
+// Raw landmark records -> MeshPoint pairs: index checks and snapping positions.
+
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "detail.h"
+#include "lsmap/core/error.h"
+#include "lsmap/landmarks/landmark_file.h"
+#include "lsmap/spatial/surface_index.h"
+
+namespace lsmap {
+
+using landmarks_detail::format_double;
+using landmarks_detail::format_vec;
+using landmarks_detail::mesh_label;
+
+namespace {
+
+// One mesh of the pair, with its surface index built on first use.
+struct Target {
+  const Mesh& mesh;
+  const char* which;  // "M1" / "M2"
+  const char* side;   // "src" / "dst"
+  LandmarkSide landmark_side;
+  std::unique_ptr<SurfaceIndex> index;
+
+  const SurfaceIndex& surface() {
+    if (!index) index = std::make_unique<SurfaceIndex>(mesh);
+    return *index;
+  }
+};
+
+std::string range_text(Index count, Index base) {
+  if (count == 0) return "it has none";
+  return "expected " + std::to_string(base) + ".." + std::to_string(count - 1 + base);
+}
+
+MeshPoint resolve_point(const RawPoint& p, Target& target, const RawLandmark& r,
+                        std::size_t landmark, const std::string& source, const std::string& element,
+                        const ResolveOptions& options, ResolveReport* report) {
+  const Mesh& mesh = target.mesh;
+  const std::string what = std::string(target.side) + " ";
+  const std::string base_note =
+      r.index_base == 0 ? "" : " (" + std::to_string(r.index_base) + "-based)";
+  switch (p.kind) {
+    case RawPoint::Kind::vertex: {
+      if (p.vertex < 0 || p.vertex >= mesh.num_vertices()) {
+        throw_input_error(source, element,
+                          what + "vertex " +
+                              std::to_string(static_cast<long long>(p.vertex) + r.index_base) +
+                              base_note + " is out of range for " + mesh_label(target.which, mesh) +
+                              " with " + std::to_string(mesh.num_vertices()) + " vertices; " +
+                              range_text(mesh.num_vertices(), r.index_base));
+      }
+      return MeshPoint::at_vertex(p.vertex);
+    }
+    case RawPoint::Kind::face: {
+      if (p.face < 0 || p.face >= mesh.num_faces()) {
+        throw_input_error(source, element,
+                          what + "face " +
+                              std::to_string(static_cast<long long>(p.face) + r.index_base) +
+                              base_note + " is out of range for " + mesh_label(target.which, mesh) +
+                              " with " + std::to_string(mesh.num_faces()) + " faces; " +
+                              range_text(mesh.num_faces(), r.index_base));
+      }
+      const Vec3& w = p.weights;
+      if (!w.allFinite() || w.minCoeff() < -1e-9 || std::abs(w.sum() - 1) > 1e-6) {
+        throw_input_error(
+            source, element,
+            what + "face " + std::to_string(static_cast<long long>(p.face) + r.index_base) +
+                ": weights " + format_vec(w) + " must be finite, non-negative and sum to 1");
+      }
+      return MeshPoint::on_face(mesh, p.face, w);
+    }
+    case RawPoint::Kind::position: {
+      if (!p.position.allFinite()) {
+        throw_input_error(source, element,
+                          what + "position " + format_vec(p.position) + " is not finite");
+      }
+      if (mesh.num_faces() == 0) {
+        throw_input_error(source, element,
+                          what + "position cannot be snapped: " + mesh_label(target.which, mesh) +
+                              " has no faces");
+      }
+      const SurfacePoint s = target.surface().closest_point(p.position);
+      if (!s.found()) {
+        throw_input_error(source, element,
+                          what + "position " + format_vec(p.position) + ": no closest point on " +
+                              mesh_label(target.which, mesh));
+      }
+      const Scalar diagonal = mesh.bbox_diagonal();
+      const Scalar relative = diagonal > 0     ? s.distance / diagonal
+                              : s.distance > 0 ? std::numeric_limits<Scalar>::infinity()
+                                               : 0;
+      if (report) {
+        report->snaps.push_back({landmark, target.landmark_side, s.distance, relative});
+        if (relative > options.snap_warning_fraction) {
+          report->notes.push_back(source + ": " + element + ": " + what + "position " +
+                                  format_vec(p.position) + " is " + format_double(s.distance) +
+                                  " from the surface of " + mesh_label(target.which, mesh) + " (" +
+                                  format_double(100 * relative) +
+                                  "% of its bounding-box diagonal, more than " +
+                                  format_double(100 * options.snap_warning_fraction) +
+                                  "%); snapped to face " + std::to_string(s.face));
+        }
+      }
+      return MeshPoint::on_face(mesh, s.face, s.weights.cwiseMax(0.0));
+    }
+  }
+  throw_input_error(source, element, "unknown landmark kind");
+}
+
+}  // namespace
+
+Landmarks resolve_landmarks(const RawLandmarks& raw, const Mesh& m1, const Mesh& m2,
+                            const std::string& source, const ResolveOptions& options,
+                            ResolveReport* report) {
+  Target t1{m1, "M1", "src", LandmarkSide::src, nullptr};
+  Target t2{m2, "M2", "dst", LandmarkSide::dst, nullptr};
+  Landmarks out;
+  out.reserve(raw.size());
+  if (report) *report = ResolveReport{};
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    const RawLandmark& r = raw[i];
+    const std::string element = r.element.empty() ? "landmark " + std::to_string(i) : r.element;
+    LandmarkPair pair;
+    pair.name = r.name;
+    pair.src = resolve_point(r.src, t1, r, i, source, element, options, report);
+    pair.dst = resolve_point(r.dst, t2, r, i, source, element, options, report);
+    out.push_back(std::move(pair));
+    if (report) report->elements.push_back(element);
+  }
+  return out;
+}
+
+}  // namespace lsmap

@@ -1,0 +1,278 @@
+// Landmark validation: conflicts, duplicates, and a landmark on every component.
+
+#include "lsmap/landmarks/validate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <utility>
+
+#include "detail.h"
+#include "lsmap/core/error.h"
+#include "lsmap/mesh/topology.h"
+
+namespace lsmap {
+
+using landmarks_detail::format_vec;
+using landmarks_detail::mesh_label;
+
+namespace {
+
+constexpr Scalar weight_tolerance = 1e-9;
+
+// A point as its weighted vertices: (vertex, weight) with weight > tolerance,
+// sorted by vertex, so equal points given on different faces compare equal.
+struct PointKey {
+  std::vector<Index> vertices;
+  std::vector<Scalar> weights;
+};
+
+PointKey key_of(const MeshPoint& p) {
+  std::vector<std::pair<Index, Scalar>> terms;
+  if (p.is_vertex()) {
+    terms.emplace_back(p.vertices[0], 1.0);
+  } else {
+    for (int c = 0; c < 3; ++c) {
+      if (p.weights[c] <= weight_tolerance) continue;
+      auto it = std::find_if(terms.begin(), terms.end(),
+                             [&](const auto& t) { return t.first == p.vertices[c]; });
+      if (it == terms.end()) {
+        terms.emplace_back(p.vertices[c], p.weights[c]);
+      } else {
+        it->second += p.weights[c];
+      }
+    }
+    std::sort(terms.begin(), terms.end());
+  }
+  PointKey key;
+  for (const auto& [v, w] : terms) {
+    key.vertices.push_back(v);
+    key.weights.push_back(w);
+  }
+  return key;
+}
+
+bool same_point(const PointKey& a, const PointKey& b) {
+  if (a.vertices != b.vertices) return false;
+  for (std::size_t i = 0; i < a.weights.size(); ++i) {
+    if (std::abs(a.weights[i] - b.weights[i]) > weight_tolerance) return false;
+  }
+  return true;
+}
+
+std::string describe(const MeshPoint& p) {
+  if (p.is_vertex()) return "vertex " + std::to_string(p.vertices[0]);
+  return "the point with weights " + format_vec(p.weights) + " on face " + std::to_string(p.face);
+}
+
+// Points with the same vertex set, by index of their landmark (kept landmarks only).
+class PointTable {
+ public:
+  // The kept landmark whose point equals `key`, or -1.
+  long find(const PointKey& key) const {
+    const auto it = buckets_.find(key.vertices);
+    if (it == buckets_.end()) return -1;
+    for (const auto& [other, index] : it->second) {
+      if (same_point(key, other)) return static_cast<long>(index);
+    }
+    return -1;
+  }
+  void add(PointKey key, std::size_t index) {
+    std::vector<Index> vertices = key.vertices;
+    buckets_[std::move(vertices)].emplace_back(std::move(key), index);
+  }
+
+ private:
+  std::map<std::vector<Index>, std::vector<std::pair<PointKey, std::size_t>>> buckets_;
+};
+
+void check_range(const MeshPoint& p, const Mesh& mesh, const char* which, const std::string& source,
+                 const std::string& element) {
+  const auto bad_vertex = [&](Index v) { return v < 0 || v >= mesh.num_vertices(); };
+  if (p.is_vertex()) {
+    if (bad_vertex(p.vertices[0])) {
+      throw_input_error(source, element,
+                        "vertex " + std::to_string(p.vertices[0]) + " is out of range for " +
+                            mesh_label(which, mesh) + " with " +
+                            std::to_string(mesh.num_vertices()) + " vertices");
+    }
+    return;
+  }
+  if (p.face >= mesh.num_faces()) {
+    throw_input_error(source, element,
+                      "face " + std::to_string(p.face) + " is out of range for " +
+                          mesh_label(which, mesh) + " with " + std::to_string(mesh.num_faces()) +
+                          " faces");
+  }
+  for (int c = 0; c < 3; ++c) {
+    if (p.vertices[c] != mesh.faces()(p.face, c)) {
+      throw_input_error(source, element,
+                        "the point on face " + std::to_string(p.face) + " of " +
+                            mesh_label(which, mesh) +
+                            " does not list that face's corners (use MeshPoint::on_face)");
+    }
+  }
+  if (!p.weights.allFinite()) {
+    throw_input_error(source, element,
+                      "the point on face " + std::to_string(p.face) + " of " +
+                          mesh_label(which, mesh) + " has non-finite weights");
+  }
+}
+
+// Component of a landmark point (-1 for an unreferenced vertex).
+Index component_of(const MeshPoint& p, const Components& components) {
+  if (p.is_vertex()) return components.vertex_component[p.vertices[0]];
+  return components.face_component[p.face];
+}
+
+// Checks mesh `which` (M1: src sides, M2: dst sides); fills the report's lists.
+void check_components(const Landmarks& kept, const std::vector<std::string>& labels,
+                      const Mesh& mesh, const char* which, bool src_side, const std::string& source,
+                      ComponentPolicy policy, Index& count,
+                      std::vector<UnconstrainedComponent>& unconstrained,
+                      std::vector<Index>& unreferenced, std::vector<std::string>& notes) {
+  const Components components = connected_components(mesh);
+  count = components.count;
+  unreferenced = components.isolated_vertices;
+  std::vector<bool> has_landmark(static_cast<std::size_t>(components.count), false);
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const MeshPoint& p = src_side ? kept[i].src : kept[i].dst;
+    const Index c = component_of(p, components);
+    if (c < 0) {
+      notes.push_back(source + ": " + labels[i] + ": " + mesh_label(which, mesh) + " " +
+                      describe(p) + " is on no face; this landmark constrains no surface");
+      continue;
+    }
+    has_landmark[static_cast<std::size_t>(c)] = true;
+  }
+
+  std::vector<UnconstrainedComponent> missing;
+  for (Index c = 0; c < components.count; ++c) {
+    if (has_landmark[static_cast<std::size_t>(c)]) continue;
+    UnconstrainedComponent u;
+    u.component = c;
+    missing.push_back(std::move(u));
+  }
+  if (!missing.empty()) {
+    // One pass over vertices and faces fills all missing components.
+    std::vector<long> slot(static_cast<std::size_t>(components.count), -1);
+    for (std::size_t k = 0; k < missing.size(); ++k) {
+      slot[static_cast<std::size_t>(missing[k].component)] = static_cast<long>(k);
+    }
+    for (Index v = 0; v < mesh.num_vertices(); ++v) {
+      const Index c = components.vertex_component[v];
+      if (c < 0 || slot[static_cast<std::size_t>(c)] < 0) continue;
+      missing[static_cast<std::size_t>(slot[static_cast<std::size_t>(c)])].vertex_list.push_back(v);
+    }
+    for (Index f = 0; f < mesh.num_faces(); ++f) {
+      const long k = slot[static_cast<std::size_t>(components.face_component[f])];
+      if (k >= 0) ++missing[static_cast<std::size_t>(k)].faces;
+    }
+    for (UnconstrainedComponent& u : missing) {
+      u.vertices = static_cast<Index>(u.vertex_list.size());
+      u.example_vertex = u.vertex_list.empty() ? -1 : u.vertex_list.front();
+    }
+  }
+
+  const auto component_text = [&](const UnconstrainedComponent& u) {
+    return "component " + std::to_string(u.component) + " (" + std::to_string(u.vertices) +
+           " vertices, " + std::to_string(u.faces) + " faces, e.g. vertex " +
+           std::to_string(u.example_vertex) + ")";
+  };
+  if (!missing.empty() && policy == ComponentPolicy::require) {
+    std::string message = mesh_label(which, mesh) + ": " + component_text(missing.front()) +
+                          " of its " + std::to_string(components.count) +
+                          " connected components has no landmark";
+    if (missing.size() > 1) {
+      message += " (nor do " + std::to_string(missing.size() - 1) + " more components)";
+    }
+    message +=
+        "; every component needs at least one, or use the pin policy to keep unconstrained "
+        "components in place";
+    throw_input_error(source, "", message);
+  }
+  for (const UnconstrainedComponent& u : missing) {
+    notes.push_back(mesh_label(which, mesh) + ": " + component_text(u) +
+                    " has no landmark; it will be pinned in place");
+  }
+  unconstrained = std::move(missing);
+  if (!unreferenced.empty()) {
+    notes.push_back(mesh_label(which, mesh) + ": " + std::to_string(unreferenced.size()) +
+                    " vertices are on no face (e.g. vertex " +
+                    std::to_string(unreferenced.front()) + "); they will be pinned in place");
+  }
+}
+
+}  // namespace
+
+LandmarkReport validate_landmarks(const Landmarks& landmarks, const Mesh& m1, const Mesh& m2,
+                                  const std::string& source, ComponentPolicy policy,
+                                  const std::vector<std::string>& elements) {
+  if (!elements.empty() && elements.size() != landmarks.size()) {
+    throw UsageError("validate_landmarks: " + std::to_string(elements.size()) +
+                     " element labels for " + std::to_string(landmarks.size()) + " landmarks");
+  }
+  const auto label = [&](std::size_t i) {
+    if (!elements.empty()) return elements[i];
+    std::string out = "landmark " + std::to_string(i);
+    if (!landmarks[i].name.empty()) out += " (\"" + landmarks[i].name + "\")";
+    return out;
+  };
+
+  LandmarkReport report;
+  if (landmarks.empty()) {
+    throw_input_error(source, "", "no landmarks; at least one landmark pair is needed");
+  }
+
+  PointTable src_points, dst_points;
+  std::vector<std::string> kept_labels;
+  for (std::size_t i = 0; i < landmarks.size(); ++i) {
+    const LandmarkPair& pair = landmarks[i];
+    const std::string element = label(i);
+    check_range(pair.src, m1, "M1", source, element);
+    check_range(pair.dst, m2, "M2", source, element);
+    PointKey src_key = key_of(pair.src);
+    PointKey dst_key = key_of(pair.dst);
+
+    if (const long j = src_points.find(src_key); j >= 0) {
+      const LandmarkPair& other = report.landmarks[static_cast<std::size_t>(j)];
+      const std::string& other_label = kept_labels[static_cast<std::size_t>(j)];
+      if (same_point(dst_key, key_of(other.dst))) {
+        report.dropped_duplicates.push_back(i);
+        report.notes.push_back(source + ": " + element + " repeats " + other_label +
+                               " and was dropped");
+        continue;
+      }
+      throw_input_error(source, "",
+                        mesh_label("M1", m1) + " " + describe(pair.src) +
+                            " is constrained twice to different targets: " + other_label +
+                            " maps it to M2 " + describe(other.dst) + ", " + element + " to M2 " +
+                            describe(pair.dst));
+    }
+    if (const long j = dst_points.find(dst_key); j >= 0) {
+      const LandmarkPair& other = report.landmarks[static_cast<std::size_t>(j)];
+      const std::string& other_label = kept_labels[static_cast<std::size_t>(j)];
+      throw_input_error(source, "",
+                        mesh_label("M2", m2) + " " + describe(pair.dst) +
+                            " is constrained twice to different targets: " + other_label +
+                            " maps it to M1 " + describe(other.src) + ", " + element + " to M1 " +
+                            describe(pair.src));
+    }
+    const std::size_t k = report.landmarks.size();
+    src_points.add(std::move(src_key), k);
+    dst_points.add(std::move(dst_key), k);
+    report.landmarks.push_back(pair);
+    report.input_index.push_back(i);
+    kept_labels.push_back(element);
+  }
+
+  check_components(report.landmarks, kept_labels, m1, "M1", true, source, policy,
+                   report.m1_components, report.m1_unconstrained, report.m1_unreferenced,
+                   report.notes);
+  check_components(report.landmarks, kept_labels, m2, "M2", false, source, policy,
+                   report.m2_components, report.m2_unconstrained, report.m2_unreferenced,
+                   report.notes);
+  return report;
+}
+
+}  // namespace lsmap

@@ -1,0 +1,110 @@
+// Symmetric constraint sorting (§5.3.2).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <iterator>
+#include <set>
+
+#include "generated_meshes.h"
+#include "lsmap/lsmesh/sampling.h"
+#include "lsmap/pairing/symmetric_sorting.h"
+
+namespace lsmap {
+namespace {
+
+struct Fixture {
+  Mesh m1, m2;
+  std::unique_ptr<LeastSquaresMesh> s1, s2;
+  std::unique_ptr<PointIndex> i1, i2;
+  Points x1, x2, t1, t2;
+  std::vector<char> c1, c2;
+
+  Fixture(Mesh a, Mesh b, const std::vector<Index>& landmarks) : m1(std::move(a)), m2(std::move(b)) {
+    s1 = std::make_unique<LeastSquaresMesh>(m1);
+    s2 = std::make_unique<LeastSquaresMesh>(m2);
+    i1 = std::make_unique<PointIndex>(m1.vertices());
+    i2 = std::make_unique<PointIndex>(m2.vertices());
+    std::vector<MeshPoint> p;
+    t1.resize(static_cast<Index>(landmarks.size()), 3);
+    t2.resize(static_cast<Index>(landmarks.size()), 3);
+    c1.assign(static_cast<size_t>(m1.num_vertices()), 0);
+    c2.assign(static_cast<size_t>(m2.num_vertices()), 0);
+    for (size_t j = 0; j < landmarks.size(); ++j) {
+      p.push_back(MeshPoint::at_vertex(landmarks[j]));
+      t1.row(static_cast<Index>(j)) = m2.vertices().row(landmarks[j]);
+      t2.row(static_cast<Index>(j)) = m1.vertices().row(landmarks[j]);
+      c1[static_cast<size_t>(landmarks[j])] = c2[static_cast<size_t>(landmarks[j])] = 1;
+    }
+    s1->set_constraints(p);
+    s2->set_constraints(p);
+    x1 = s1->solve(t1);
+    x2 = s2->solve(t2);
+  }
+  MappingSide side1() { return {&m1, s1.get(), &x1, i1.get(), &c1}; }
+  MappingSide side2() { return {&m2, s2.get(), &x2, i2.get(), &c2}; }
+};
+
+}  // namespace
+
+TEST(SymmetricSorting, PairsEveryCandidateOnceAndKeepsSystemsInStep) {
+  Fixture fx(test::torus(30, 12), test::torus(30, 12, 1.0, 0.25), farthest_point_sampling(test::torus(30, 12), 12));
+  const std::vector<Index> c1 = {5, 50, 95, 140, 185, 230, 275}, c2 = {10, 60, 110, 160, 210, 260};
+  std::vector<VertexPair> pairs;
+  SortingOptions opt;
+  opt.batch = 1;
+  const SortingStats st = symmetric_sorting(fx.side1(), fx.side2(), c1, c2, fx.t1, fx.t2, pairs, opt);
+  EXPECT_EQ(st.added, static_cast<Index>(pairs.size()));
+  EXPECT_EQ(st.added + st.dropped, static_cast<Index>(c1.size() + c2.size()));
+  EXPECT_EQ(st.rounds, st.added);  // batch 1: one re-solve per pair
+  EXPECT_EQ(fx.s1->num_constraints(), 12 + st.added);
+  EXPECT_EQ(fx.t1.rows(), fx.s1->num_constraints());
+  // No vertex is constrained twice on either mesh.
+  std::set<Index> seen1, seen2;
+  for (const auto& p : pairs) {
+    EXPECT_TRUE(seen1.insert(p.v1).second);
+    EXPECT_TRUE(seen2.insert(p.v2).second);
+  }
+  // After the final re-solve each new constraint holds: M1' at v1 is M2's vertex v2.
+  const double diag = fx.m2.bbox_diagonal();
+  for (const auto& p : pairs) {
+    EXPECT_LT((fx.x1.row(p.v1) - fx.m2.vertices().row(p.v2)).norm(), 1e-6 * diag);
+    EXPECT_LT((fx.x2.row(p.v2) - fx.m1.vertices().row(p.v1)).norm(), 1e-6 * diag);
+  }
+}
+
+TEST(SymmetricSorting, IdenticalMeshesPairIdentically) {
+  // M1 = M2 with identity landmarks: M1' = M1, so each candidate's nearest vertex is itself.
+  const Mesh m = test::torus(36, 14, 1.0, 0.3, 0.1);
+  Fixture fx(m, m, farthest_point_sampling(m, 80));
+  const std::vector<Index> c1 = {3, 77, 150, 300}, c2 = {3, 200, 401};
+  std::vector<VertexPair> pairs;
+  SortingOptions opt;
+  opt.batch = 4;
+  symmetric_sorting(fx.side1(), fx.side2(), c1, c2, fx.t1, fx.t2, pairs, opt);
+  ASSERT_FALSE(pairs.empty());
+  for (const auto& p : pairs) EXPECT_EQ(p.v1, p.v2);
+}
+
+TEST(SymmetricSorting, BatchedAndSingleAgreeOnSmallSets) {
+  const Mesh a = test::torus(30, 12), b = test::torus(30, 12, 1.1, 0.3);
+  const auto lm = farthest_point_sampling(a, 16);
+  const std::vector<Index> c1 = {7, 67, 127, 187, 247, 307}, c2 = {17, 97, 177, 257};
+  Fixture f1(a, b, lm), f2(a, b, lm);
+  std::vector<VertexPair> p1, p2;
+  SortingOptions one, many;
+  one.batch = 1;
+  many.batch = 8;
+  symmetric_sorting(f1.side1(), f1.side2(), c1, c2, f1.t1, f1.t2, p1, one);
+  symmetric_sorting(f2.side1(), f2.side2(), c1, c2, f2.t1, f2.t2, p2, many);
+  // Candidates far apart barely influence each other: nearly the same pairs
+  // come out (the order of additions may drop or move a pair or two).
+  std::set<std::pair<Index, Index>> s1, s2, common;
+  for (auto p : p1) s1.insert({p.v1, p.v2});
+  for (auto p : p2) s2.insert({p.v1, p.v2});
+  std::set_intersection(s1.begin(), s1.end(), s2.begin(), s2.end(),
+                        std::inserter(common, common.begin()));
+  EXPECT_GE(common.size() + 2, std::max(s1.size(), s2.size()));
+  EXPECT_GE(s2.size(), 6u);
+}
+
+}  // namespace lsmap

@@ -1,0 +1,101 @@
+// The mapping pipeline (§5.3) end to end on generated tori (the thesis' E2 setup).
+#include <gtest/gtest.h>
+
+#include "generated_meshes.h"
+#include "lsmap/core/error.h"
+#include "lsmap/pipeline/surface_mapper.h"
+
+namespace lsmap {
+namespace {
+
+constexpr int kNu = 40, kNv = 25;  // 1000 vertices, as the thesis' tori
+
+// 16 landmarks at the same grid positions on both tori (4 around the ring x 4 around the tube).
+Landmarks grid_landmarks() {
+  Landmarks l;
+  for (int a = 0; a < 4; ++a) {
+    for (int b = 0; b < 4; ++b) {
+      const Index v = (a * kNu / 4) * kNv + (b * kNv / 4 + a) % kNv;
+      l.push_back({"", MeshPoint::at_vertex(v), MeshPoint::at_vertex(v)});
+    }
+  }
+  return l;
+}
+
+MapOptions options(MapMode mode) {
+  MapOptions o;
+  o.mode = mode;
+  return o;
+}
+
+}  // namespace
+
+TEST(MapSurfaces, TorusPairMeetsTheThesisErrorBoundsInBothModes) {
+  const Mesh large = test::torus(kNu, kNv, 1.0, 0.5), small = test::torus(kNu, kNv, 1.0, 0.2);
+  const Landmarks lm = grid_landmarks();
+  const MapResult paper = map_surfaces(large, small, lm, options(MapMode::paper));
+  const MapResult fast = map_surfaces(large, small, lm, options(MapMode::fast));
+  for (const MapResult* r : {&paper, &fast}) {
+    ASSERT_EQ(r->constraints_per_iteration.size(), 4u);
+    EXPECT_EQ(r->constraints_per_iteration.front(), 16);
+    EXPECT_GT(r->constraints_per_iteration.back(), 16);
+    EXPECT_EQ(static_cast<size_t>(r->constraints_per_iteration.back()), r->correspondences.size());
+    // Thesis §6.2: under 10% max and (here) 1% mean of the diagonal, both directions.
+    EXPECT_LT(r->m1_as_m2_metrics.error.max, 0.10);
+    EXPECT_LT(r->m2_as_m1_metrics.error.max, 0.10);
+    EXPECT_LT(r->m1_as_m2_metrics.error.mean, 0.01);
+    EXPECT_LT(r->m2_as_m1_metrics.error.mean, 0.01);
+    EXPECT_GT(r->m1_as_m2_metrics.quality.mean, 0.3);
+    // The landmarks come first in the correspondences, unchanged.
+    for (size_t j = 0; j < lm.size(); ++j) {
+      EXPECT_EQ(r->correspondences[j].src.vertices[0], lm[j].src.vertices[0]);
+    }
+  }
+  // Quality guard of the design: fast within 10% of paper (plus round-off slack).
+  EXPECT_LE(fast.m1_as_m2_metrics.error.mean, 1.1 * paper.m1_as_m2_metrics.error.mean + 1e-4);
+  EXPECT_LE(fast.m2_as_m1_metrics.error.mean, 1.1 * paper.m2_as_m1_metrics.error.mean + 1e-4);
+}
+
+TEST(MapSurfaces, EnrichmentReducesTheApproximationError) {
+  const Mesh a = test::torus(kNu, kNv, 1.0, 0.5), b = test::torus(kNu, kNv, 1.0, 0.2, 0.15);
+  MapOptions o0 = options(MapMode::fast);
+  o0.iterations = 0;
+  const MapResult before = map_surfaces(a, b, grid_landmarks(), o0);
+  const MapResult after = map_surfaces(a, b, grid_landmarks(), options(MapMode::fast));
+  EXPECT_LT(after.m1_as_m2_metrics.error.mean, 0.5 * before.m1_as_m2_metrics.error.mean);
+  EXPECT_LT(after.m2_as_m1_metrics.error.mean, 0.5 * before.m2_as_m1_metrics.error.mean);
+}
+
+TEST(MapSurfaces, DifferentTopologyHoleVersusClosed) {
+  // A hole in one torus, not in the other (the E4 situation): it maps without error.
+  const Mesh closed = test::torus(kNu, kNv, 1.0, 0.4);
+  const Mesh holed = test::torus_with_hole(kNu, kNv, 10, 13, 5, 8, 1.0, 0.4);
+  const MapResult r = map_surfaces(holed, closed, grid_landmarks(), options(MapMode::fast));
+  EXPECT_GT(r.pinned[0], 0);  // the hole's interior vertices are unreferenced: pinned
+  EXPECT_LT(r.m1_as_m2_metrics.error.mean, 0.01);
+  EXPECT_LT(r.m2_as_m1_metrics.error.mean, 0.01);
+}
+
+TEST(SurfaceMapper, StepwiseIterationsMatchTheOneCall) {
+  const Mesh a = test::torus(kNu, kNv, 1.0, 0.5), b = test::torus(kNu, kNv, 1.0, 0.25);
+  MapOptions o = options(MapMode::paper);
+  o.iterations = 2;
+  SurfaceMapper mapper(a, b, grid_landmarks(), o);
+  mapper.iterate();
+  mapper.iterate();
+  const MapResult stepwise = mapper.result(false);
+  const MapResult once = map_surfaces(a, b, grid_landmarks(), o);
+  EXPECT_EQ(stepwise.correspondences.size(), once.correspondences.size());
+  EXPECT_LT((stepwise.m1_as_m2 - once.m1_as_m2).norm(), 1e-9);
+}
+
+TEST(MapSurfaces, RejectsMissingLandmarksAndBadModes) {
+  const Mesh a = test::torus(10, 8);
+  EXPECT_THROW(map_surfaces(a, a, {}, {}), InputError);
+  EXPECT_THROW(parse_map_mode("slow"), UsageError);
+  EXPECT_EQ(to_string(parse_map_mode("paper")), "paper");
+  const Points mid = morph_frame(Points::Zero(2, 3), Points::Ones(2, 3), 0.25);
+  EXPECT_DOUBLE_EQ(mid(1, 2), 0.25);
+}
+
+}  // namespace lsmap
