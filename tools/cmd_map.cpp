@@ -24,7 +24,7 @@ struct MapArgs {
   std::vector<std::string> landmarks;
   int threads = 0, iterations = 3, refine = -1;
   Index batch = 0, block = 0, index_base = 0;
-  double alpha = 1e6;
+  double alpha = 1e6, separation = 1.0;
   bool no_metrics = false;
 };
 
@@ -44,6 +44,7 @@ int run_map(const MapArgs& a) {
   opt.block_columns = a.block;
   opt.alpha = a.alpha;
   opt.refine_steps = a.refine;
+  opt.separation = a.separation;
   opt.compute_metrics = !a.no_metrics;
   opt.progress = make_progress(a.progress);
   const ComponentPolicy policy = parse_component_policy(a.policy);
@@ -94,6 +95,7 @@ int run_map(const MapArgs& a) {
                    {"batch", used.batch},
                    {"block_columns", used.block_columns},
                    {"refine_steps", used.refine_steps},
+                   {"separation", used.separation},
                    {"component_policy", a.policy}}},
       {"constraints", {{"initial", r.initial_constraints},
                        {"total", r.correspondences.size()},
@@ -104,6 +106,7 @@ int run_map(const MapArgs& a) {
                      {"load", load_s},
                      {"setup", r.timings.setup},
                      {"factorize", r.timings.factorize},
+                     {"refactorize", r.timings.refactorize},
                      {"enrich", r.timings.enrich},
                      {"pair", r.timings.pair},
                      {"solve", r.timings.solve},
@@ -167,6 +170,9 @@ const Register reg{Command{
       app.add_option("--batch", a->batch, "Pairs per re-solve (paper 1, fast 64)");
       app.add_option("--block", a->block, "Field right-hand sides per solve (paper 1, fast 32)");
       app.add_option("--refine", a->refine, "Refinement steps per final solve (paper 0, fast 1)");
+      app.add_option("--separation", a->separation,
+                     "Batches: minimum gap between the pairs of one batch, in constraint "
+                     "spacings sqrt(area/constraints) (default 1; 0 = none)");
       app.add_option("--alpha", a->alpha, "Constraint weight (default 1e6)");
       app.add_option("--threads", a->threads, "Threads (default: all cores)");
       app.add_option("--format", a->format, "Mesh output format: obj (default), off, ply")

@@ -105,6 +105,18 @@ void LeastSquaresMesh::set_constraints(std::vector<MeshPoint> points) {
   }
 }
 
+void LeastSquaresMesh::refactorize() {
+  if (!solver_.analyzed()) throw UsageError("LeastSquaresMesh: set_constraints() comes first");
+  const SparseMatrix C = constraint_columns(constraints_);
+  SparseMatrix K = LtL_ + SparseMatrix(C * C.transpose());
+  K.makeCompressed();
+  try {
+    solver_.factorize(K);  // same pattern: vertex and face rows only touch LᵀL's pattern
+  } catch (const UsageError&) {
+    solver_.compute(K);  // a row coupling vertices LᵀL does not couple: analyze again
+  }
+}
+
 void LeastSquaresMesh::add_constraints(const std::vector<MeshPoint>& points) {
   if (points.empty()) return;
   if (!solver_.factorized()) throw UsageError("LeastSquaresMesh: set_constraints() comes first");

@@ -3,6 +3,7 @@
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
+#include <cmath>
 #include <tuple>
 
 #include "lsmap/core/timer.h"
@@ -52,7 +53,11 @@ SortingStats symmetric_sorting(MappingSide side1, MappingSide side2,
   const Index batch = std::max<Index>(1, options.batch);
   const double total = static_cast<double>(candidates1.size() + candidates2.size());
   std::vector<Proposal> proposals;
+  const Scalar area2 = batch > 1 && options.separation > 0 ? side2.mesh->area() : 0;
   while (true) {
+    const Scalar spacing =
+        area2 > 0 ? std::sqrt(area2 / std::max<Index>(1, side2.system->num_constraints())) : 0;
+    const Scalar min_gap2 = std::pow(options.separation * spacing, 2);
     Timer tq;
     proposals.clear();
     propose(side1, side2, 1, remaining1, proposals, stats.dropped);
@@ -80,8 +85,10 @@ SortingStats symmetric_sorting(MappingSide side1, MappingSide side2,
         ++stats.dropped;
         continue;
       }
+      const auto p2 = side2.mesh->vertices().row(v2);
       const bool clash = std::any_of(chosen.begin(), chosen.end(), [&](const VertexPair& c) {
-        return c.v1 == v1 || c.v2 == v2;
+        return c.v1 == v1 || c.v2 == v2 ||
+               (min_gap2 > 0 && (side2.mesh->vertices().row(c.v2) - p2).squaredNorm() < min_gap2);
       });
       if (clash) continue;
       chosen.push_back({v1, v2});

@@ -157,6 +157,13 @@ void SurfaceMapper::iterate() {
   vo.parallel = s.parallel();
 
   Timer t;
+  if (s.parallel() && s.iterations > 0) {
+    // The updates of the last iteration left simplicial factors; the field
+    // solves below are much faster on fresh supernodal ones.
+    both(true, [&] { s.side[0].system->refactorize(); }, [&] { s.side[1].system->refactorize(); });
+    s.times.refactorize += t.seconds();
+    t.reset();
+  }
   report_progress(s.options.progress, "enrich", s.iterations, s.options.iterations);
   std::vector<Index> candidates[2];
   auto enrich = [&](int i) {
@@ -173,6 +180,7 @@ void SurfaceMapper::iterate() {
   SortingOptions so;
   so.batch = s.options.batch;
   so.parallel = s.parallel();
+  so.separation = s.options.separation;
   so.progress = s.options.progress;
   s.sorting.push_back(symmetric_sorting(s.view(0), s.view(1), candidates[0], candidates[1],
                                         s.side[0].targets, s.side[1].targets, s.added, so));

@@ -51,6 +51,11 @@ class LeastSquaresMesh {
   /// Requires set_constraints() first.
   void add_constraints(const std::vector<MeshPoint>& points);
 
+  /// Refactorizes K with all current constraints (numeric factorization on the
+  /// existing symbolic analysis): a fresh supernodal factor after updates,
+  /// which makes multi-column solves BLAS-3 again and clears update drift.
+  void refactorize();
+
   /// Solves for positions (or any per-vertex field) given one target row per
   /// constraint, in constraint order: returns n x targets.cols().
   /// `refine_steps` steps of iterative refinement against the true K (useful

@@ -11,6 +11,9 @@
 /// batch = 1 is the thesis exactly (one pair, then a re-solve); larger batches
 /// add their pairs as one low-rank update of each factor and re-solve once.
 ///
+/// With batches, pairs of one batch are kept `separation` constraint spacings
+/// apart on M2 (see SortingOptions).
+///
 /// A candidate whose partner vertex is already constrained on the other mesh
 /// (or claimed by a closer pair of the same batch) is re-paired in the next
 /// round; a candidate that is itself constrained by then (as the partner of an
@@ -39,6 +42,12 @@ struct SortingOptions {
   Index batch = 1;        ///< pairs per round; 1 = the thesis
   int refine_steps = 0;   ///< iterative refinement steps of every re-solve
   bool parallel = true;   ///< update and re-solve the two meshes in parallel
+  /// Batches only: a pair closer than `separation` x h to a pair already in
+  /// the batch waits for the next round, h = sqrt(area(M2) / constraints of
+  /// M2) being the current constraint spacing. Far-apart pairs barely
+  /// influence each other, so a batch of them behaves like the same pairs
+  /// added one at a time. 0 disables the rule.
+  Scalar separation = 1.0;
   ProgressCallback progress;
 };
 

@@ -36,6 +36,7 @@ struct MapOptions {
   Index batch = 0;          ///< pairs per re-solve: paper 1, fast 64
   Index block_columns = 0;  ///< field RHS per solve: paper 1, fast 32
   int refine_steps = -1;    ///< refinement per re-solve: paper 0, fast 1 for the final solve
+  Scalar separation = 1.0;  ///< batches: min gap between pairs, in constraint spacings (SortingOptions)
   bool compute_metrics = true;  ///< fill MapResult::metrics
   ProgressCallback progress;
 
@@ -54,6 +55,7 @@ struct MappedMetrics {
 struct PhaseTimes {
   std::array<double, 2> factorize{0, 0};  ///< analyze + factorize of M1's and M2's system
   double setup = 0;      ///< Laplacians, LᵀL, spatial indices
+  double refactorize = 0;  ///< fast mode: fresh factors at each iteration's start
   double enrich = 0;     ///< Voronoi diagrams (field solves, classification, nodes)
   double pair = 0;       ///< symmetric sorting: queries, updates, re-solves
   double solve = 0;      ///< initial and final solves of M1', M2'
