@@ -26,6 +26,7 @@ find_package(TBB REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(CHOLMOD REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(PNG REQUIRED)
 
 add_subdirectory(engine)
 if(LSMAP_BUILD_TOOLS)

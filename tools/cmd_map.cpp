@@ -12,8 +12,10 @@
 #include "lsmap/core/error.h"
 #include "lsmap/core/threads.h"
 #include "lsmap/core/timer.h"
+#include "lsmap/io/atomic_file.h"
 #include "lsmap/io/mesh_io.h"
 #include "lsmap/pipeline/surface_mapper.h"
+#include "lsmap/render/figures.h"
 
 namespace lsmap::cli {
 namespace {
@@ -25,7 +27,7 @@ struct MapArgs {
   int threads = 0, iterations = 3, refine = -1;
   Index batch = 0, block = 0, index_base = 0;
   double alpha = 1e6, separation = 1.0;
-  bool no_metrics = false;
+  bool no_metrics = false, pictures = false;
 };
 
 nlohmann::json point_json(const MeshPoint& p) {
@@ -122,12 +124,29 @@ int run_map(const MapArgs& a) {
                                   r.m2_as_m1_metrics.flipped_share)}};
   }
 
+  std::vector<unsigned char> figure;
+  if (a.pictures) {
+    Timer tp;
+    std::vector<Index> c1, c2;
+    for (const LandmarkPair& p : r.correspondences) {
+      c1.push_back(p.src.nearest_vertex());
+      c2.push_back(p.dst.nearest_vertex());
+    }
+    figure = figure_6_2_png(m1, m1.with_vertices(r.m1_as_m2), m2, m2.with_vertices(r.m2_as_m1), c1, c2);
+    report["timings_s"]["pictures"] = tp.seconds();
+  }
+
   std::filesystem::create_directories(a.out);
   const std::string dir = a.out + "/";
   write_mesh(dir + "m1_as_m2." + a.format, m1.with_vertices(r.m1_as_m2));
   write_mesh(dir + "m2_as_m1." + a.format, m2.with_vertices(r.m2_as_m1));
   write_text(dir + "correspondences.csv", csv.str());
   write_text(dir + "correspondences.json", corr_json.dump(1) + "\n");
+  if (a.pictures) {
+    write_file_atomically(dir + "figure_6_2.png", [&](std::ostream& os) {
+      os.write(reinterpret_cast<const char*>(figure.data()), static_cast<std::streamsize>(figure.size()));
+    });
+  }
   report["timings_s"]["total"] = total.seconds();
   write_text(dir + "report.json", report.dump(2) + "\n");
 
@@ -184,6 +203,8 @@ const Register reg{Command{
       app.add_option("--index-base", a->index_base, "Index base of CSV landmarks (0 or 1)")
           ->check(CLI::IsMember({0, 1}));
       app.add_flag("--no-metrics", a->no_metrics, "Skip the quality metrics");
+      app.add_flag("--pictures", a->pictures,
+                   "Also write figure_6_2.png: M1 | M2' | M1' | M2, error colour map (Fig. 6.2)");
       add_progress_option(app, a->progress);
       return [a] { return run_map(*a); };
     }}};

@@ -2,3 +2,5 @@
 add_test(NAME cli.check
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_test.sh $<TARGET_FILE:lsmap> ${LSMAP_SHARED_DATA_DIR} ${LSMAP_CGAL_DATA_DIR})
 set_tests_properties(cli.check PROPERTIES LABELS cli)
+add_test(NAME cli.map COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/map_test.sh $<TARGET_FILE:lsmap> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.map PROPERTIES LABELS cli TIMEOUT 300)

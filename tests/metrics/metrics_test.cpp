@@ -151,8 +151,14 @@ TEST(TriangleQuality, GridIsAllRightIsosceles) {
 TEST(FlippedShare, SameFlippedAndDegenerate) {
   const Mesh s = icosphere(3);
   EXPECT_EQ(flipped_share(s, s), 0.0);
-  EXPECT_EQ(flipped_share(flipped(s), s), 1.0);
-  EXPECT_EQ(flipped_share(s, flipped(s)), 1.0);
+  // A globally reversed winding (inward-facing copy) is not a fold ...
+  EXPECT_EQ(flipped_share(flipped(s), s), 0.0);
+  EXPECT_EQ(flipped_share(s, flipped(s)), 0.0);
+  // ... but one folded face is, whichever way the meshes are wound.
+  Triangles one = s.faces();
+  std::swap(one(7, 1), one(7, 2));
+  EXPECT_DOUBLE_EQ(flipped_share(Mesh(s.vertices(), one), s), 1.0 / s.num_faces());
+  EXPECT_DOUBLE_EQ(flipped_share(Mesh(s.vertices(), one), flipped(s)), 1.0 / s.num_faces());
   // Slightly inflated copy: closest points still land on the matching faces.
   Points p = s.vertices() * 1.01;
   EXPECT_EQ(flipped_share(s.with_vertices(p), s), 0.0);

@@ -86,6 +86,25 @@ TriangleQuality triangle_quality(const Mesh& mesh, bool per_face) {
   return result;
 }
 
+namespace {
+
+// Six times the signed volume enclosed by the faces (sum of p0 . (p1 x p2)):
+// positive for outward-facing closed meshes, negative for inward-facing ones.
+Scalar signed_volume6(const Mesh& mesh) {
+  const Points& v = mesh.vertices();
+  const Triangles& f = mesh.faces();
+  const Vec3 c = mesh.vertices().colwise().mean().transpose();  // origin shift: less cancellation
+  Scalar s = 0;
+  for (Index i = 0; i < f.rows(); ++i) {
+    const Vec3 a = v.row(f(i, 0)).transpose() - c, b = v.row(f(i, 1)).transpose() - c,
+               d = v.row(f(i, 2)).transpose() - c;
+    s += a.dot(b.cross(d));
+  }
+  return s;
+}
+
+}  // namespace
+
 Scalar flipped_share(const Mesh& mapped, const Mesh& target) {
   if (target.num_faces() == 0) {
     throw_input_error(target.source(), "", "flipped share: the target mesh has no faces");
@@ -102,6 +121,10 @@ Scalar flipped_share(const Mesh& mapped, const Mesh& target) {
   }
   const SurfaceIndex index(target);
   const std::vector<SurfacePoint> closest = index.closest_points(centroids);
+  // Meshes wound in opposite directions (one facing inwards) are compared with
+  // the target's normals reversed, so a global winding difference is not
+  // counted as flips; only folds are.
+  const Scalar orientation = signed_volume6(mapped) * signed_volume6(target) < 0 ? -1 : 1;
   Index flipped = 0;
   for (Index i = 0; i < n; ++i) {
     const SurfacePoint& p = closest[static_cast<std::size_t>(i)];
@@ -111,7 +134,7 @@ Scalar flipped_share(const Mesh& mapped, const Mesh& target) {
     const Vec3 mine = face_normal(v, f, i);
     const Vec3 theirs = face_normal(target.vertices(), target.faces(), p.face);
     // A degenerate face on either side has a zero normal, so a zero dot product: not flipped.
-    if (mine.dot(theirs) < 0) {
+    if (orientation * mine.dot(theirs) < 0) {
       ++flipped;
     }
   }

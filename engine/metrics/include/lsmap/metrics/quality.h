@@ -41,6 +41,9 @@ TriangleQuality triangle_quality(const Mesh& mesh, bool per_face = false);
 /// flipped; they stay in the denominator, which is mapped.num_faces(). Returns
 /// 0 for a mapped mesh without faces.
 /// @throws InputError if `target` has no faces.
+/// If the two meshes are wound in opposite directions (the signs of their
+/// enclosed signed volumes differ, e.g. one faces inwards), the target's
+/// normals are reversed first: a global winding difference is not a fold.
 Scalar flipped_share(const Mesh& mapped, const Mesh& target);
 
 }  // namespace lsmap

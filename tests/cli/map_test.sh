@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# End-to-end tests of `lsmap map`, `lsmesh`, `morph` and `eval` on the committed
+# E2 tori: outputs, report keys, exit codes, messages, no partial output.
+# Usage: map_test.sh LSMAP_BINARY REPO_DIR
+set -u
+lsmap=$1
+repo=$2
+e2="$repo/data/e2"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+fail() {
+  echo "FAIL: $*" >&2
+  failures=$((failures + 1))
+}
+# expect_exit CODE PATTERN CMD...: exit code and a stderr pattern.
+expect_exit() {
+  local code=$1 pattern=$2
+  shift 2
+  "$@" >"$tmp/out" 2>"$tmp/err"
+  local got=$?
+  [[ $got -eq $code ]] || fail "$* exited $got, expected $code: $(cat "$tmp/err")"
+  [[ -z $pattern ]] || grep -qF -- "$pattern" "$tmp/err" || fail "$*: stderr lacks '$pattern': $(cat "$tmp/err")"
+}
+json_get() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval('d'+sys.argv[2]))" "$@"; }
+
+# A successful map writes every output, with the DESIGN report keys.
+out="$tmp/map"
+expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$out" --threads 2 --progress none
+for f in m1_as_m2.obj m2_as_m1.obj correspondences.csv correspondences.json report.json; do
+  [[ -s "$out/$f" ]] || fail "map did not write $f"
+done
+for key in '["mode"]' '["threads"]' '["inputs"]["m1"]["vertices"]' '["inputs"]["landmarks"]' \
+  '["constraints"]["initial"]' '["constraints"]["total"]' '["constraints"]["per_iteration"]' \
+  '["timings_s"]["total"]' '["timings_s"]["factorize"]' '["timings_s"]["enrich"]' '["timings_s"]["pair"]' \
+  '["timings_s"]["solve"]' '["timings_s"]["transfer"]' '["timings_s"]["load"]' \
+  '["metrics"]["m1_as_m2"]["error_mean"]' '["metrics"]["m2_as_m1"]["flipped_share"]' \
+  '["metrics"]["m1_as_m2"]["quality_min"]'; do
+  json_get "$out/report.json" "$key" >/dev/null 2>&1 || fail "report.json lacks $key"
+done
+[[ $(json_get "$out/report.json" '["inputs"]["m1"]["vertices"]') == 1000 ]] || fail "report: wrong vertex count"
+[[ $(json_get "$out/report.json" '["constraints"]["initial"]') == 16 ]] || fail "report: wrong initial constraints"
+python3 - "$out/report.json" <<'PY' || fail "report: errors above the thesis bounds or constraints not growing"
+import json, sys
+r = json.load(open(sys.argv[1]))
+m = r["metrics"]
+assert m["m1_as_m2"]["error_max"] < 0.1 and m["m2_as_m1"]["error_max"] < 0.1
+assert m["m1_as_m2"]["error_mean"] < 0.01 and m["m2_as_m1"]["error_mean"] < 0.01
+pi = r["constraints"]["per_iteration"]
+assert pi == sorted(pi) and pi[-1] > pi[0] and pi[-1] == r["constraints"]["total"]
+PY
+# correspondences.csv: the landmarks first, then one line per added pair.
+pairs=$(grep -vc '^#' "$out/correspondences.csv")
+[[ $pairs == $(json_get "$out/report.json" '["constraints"]["total"]') ]] || fail "correspondences.csv has $pairs pairs"
+head -20 "$out/correspondences.csv" | grep -v '^#' | head -16 | diff -q - <(grep -v '^#' "$e2/landmarks.csv" | sed 's/ *#.*//' | tr -d ' ' | head -16) >/dev/null ||
+  fail "correspondences.csv does not start with the landmarks"
+
+# Bad input: exit 3, the message names file and line, and nothing is written.
+printf '0,0\n5,7000\n' >"$tmp/bad.csv"
+expect_exit 3 "bad.csv: line 2" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$tmp/bad.csv" -o "$tmp/none" --progress none
+[[ ! -e "$tmp/none" ]] || fail "failed map left $tmp/none behind"
+printf '0,0\n0,1\n' >"$tmp/conflict.csv"
+expect_exit 3 "line 1" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$tmp/conflict.csv" -o "$tmp/none" --progress none
+expect_exit 3 "missing.off" "$lsmap" map "$tmp/missing.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none"
+[[ ! -e "$tmp/none" ]] || fail "failed map left $tmp/none behind"
+# Bad usage: exit 2.
+expect_exit 2 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --mode slow
+expect_exit 2 "" "$lsmap" map "$e2/m1.off"
+expect_exit 2 "Laplacian" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --laplacian nope
+[[ ! -e "$tmp/none" ]] || fail "failed map left $tmp/none behind"
+
+# morph: N frames, the first is M1 and the last M1'.
+expect_exit 0 "" "$lsmap" morph "$e2/m1.off" "$out/m1_as_m2.obj" --frames 3 --out "$tmp/morph"
+[[ $(ls "$tmp/morph" | wc -l) == 3 ]] || fail "morph wrote $(ls "$tmp/morph" | wc -l) frames, expected 3"
+cmp -s "$tmp/morph/frame_002.obj" "$out/m1_as_m2.obj" || fail "last morph frame differs from M1'"
+printf 'OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n' >"$tmp/tet.off"
+expect_exit 3 "connectivity" "$lsmap" morph "$e2/m1.off" "$tmp/tet.off" --frames 3 --out "$tmp/morph2"
+
+# eval: the tori share their grid, so identity is the true map; the error is small.
+expect_exit 0 "" "$lsmap" eval "$out/m1_as_m2.obj" "$e2/m2.off" --gt identity --out "$tmp/eval.json"
+python3 -c "
+import json; r=json.load(open('$tmp/eval.json'))
+assert r['evaluated'] == 1000 and 0 <= r['mean'] < 0.1, r['mean']
+c = [f for t, f in r['curve']]; assert c == sorted(c) and c[-1] == 1.0
+" || fail "eval: unexpected result"
+
+# lsmesh: three counts, error falls, constraints reproduced.
+expect_exit 0 "" "$lsmap" lsmesh "$e2/m1.off" -c 10,50,200 -o "$tmp/ls/m.obj" --report "$tmp/ls/r.json" --progress none
+python3 -c "
+import json; r=json.load(open('$tmp/ls/r.json'))
+e=[x['vertex_error']['mean'] for x in r['runs']]; assert e[0] > e[1] > e[2], e
+assert all(x['constrained_max_error'] < 1e-6 for x in r['runs'])
+" || fail "lsmesh: errors do not fall or constraints not reproduced"
+expect_exit 3 "line 1" "$lsmap" lsmesh "$e2/m1.off" -c <(echo 5000) -o "$tmp/ls2.obj"
+
+if ((failures)); then
+  echo "$failures failure(s)"
+  exit 1
+fi
+echo "map_test: all passed"

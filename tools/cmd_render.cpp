@@ -1,0 +1,341 @@
+// lsmap render: headless PNG pictures of a mesh, or the thesis' Fig. 6.2 of a
+// finished `lsmap map` run. Files are read and written here; the pictures are
+// made in memory by lsmap::render.
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli_common.h"
+#include "lsmap/core/error.h"
+#include "lsmap/io/atomic_file.h"
+#include "lsmap/io/mesh_io.h"
+#include "lsmap/render/compose.h"
+#include "lsmap/render/figures.h"
+#include "lsmap/render/png.h"
+#include "lsmap/render/render.h"
+
+namespace lsmap::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RenderArgs {
+  std::string mesh, map_dir, out, view = "front", size, scalar, dots, range;
+  int dots_column = 0;
+  bool flat = false;
+};
+
+// "WxH" -> (W, H); empty keeps the defaults.
+void parse_size(const std::string& text, int& w, int& h) {
+  if (text.empty()) return;
+  const size_t x = text.find_first_of("xX");
+  auto number = [&](const std::string& s) {
+    char* end = nullptr;
+    errno = 0;
+    const long v = std::strtol(s.c_str(), &end, 10);
+    if (s.empty() || *end != '\0' || errno != 0 || v < 1 || v > 16384) {
+      throw UsageError("--size '" + text + "': expected WxH with 1 to 16384 pixels per side");
+    }
+    return static_cast<int>(v);
+  };
+  if (x == std::string::npos) throw UsageError("--size '" + text + "': expected WxH, e.g. 800x600");
+  w = number(text.substr(0, x));
+  h = number(text.substr(x + 1));
+}
+
+// "lo,hi" -> range.
+void parse_range(const std::string& text, Scalar& lo, Scalar& hi) {
+  const size_t c = text.find(',');
+  char* e1 = nullptr;
+  char* e2 = nullptr;
+  if (c != std::string::npos) {
+    const std::string a = text.substr(0, c), b = text.substr(c + 1);
+    lo = std::strtod(a.c_str(), &e1);
+    hi = std::strtod(b.c_str(), &e2);
+    if (!a.empty() && !b.empty() && *e1 == '\0' && *e2 == '\0' && std::isfinite(lo) &&
+        std::isfinite(hi) && lo < hi) {
+      return;
+    }
+  }
+  throw UsageError("--range '" + text + "': expected LO,HI with LO < HI");
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw_input_error(path, "", "cannot be opened for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Lines of a text file with `#` comments and surrounding blanks removed;
+// `number` receives the 1-based line number of each.
+std::vector<std::pair<int, std::string>> content_lines(const std::string& path) {
+  std::istringstream in(read_text(path));
+  std::vector<std::pair<int, std::string>> out;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    const size_t hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    const size_t b = line.find_first_not_of(" \t\r");
+    if (b == std::string::npos) continue;
+    const size_t e = line.find_last_not_of(" \t\r");
+    out.emplace_back(number, line.substr(b, e - b + 1));
+  }
+  return out;
+}
+
+// Fields of a line separated by commas and/or blanks.
+std::vector<std::string> fields(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (const char ch : line) {
+    if (ch == ',' || ch == ' ' || ch == '\t') {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else {
+      cur.push_back(ch);
+    }
+  }
+  if (!cur.empty()) out.push_back(cur);
+  return out;
+}
+
+Index parse_index(const std::string& path, int line, const std::string& s, Index n,
+                  const std::string& what) {
+  char* end = nullptr;
+  errno = 0;
+  const long long v = std::strtoll(s.c_str(), &end, 10);
+  const std::string where = "line " + std::to_string(line);
+  if (s.empty() || *end != '\0' || errno != 0) {
+    throw_input_error(path, where,
+                      "'" + s + "' is not an integer; expected a vertex index of " + what);
+  }
+  if (v < 0 || v >= n) {
+    throw_input_error(path, where,
+                      "vertex " + s + " out of range; expected 0 to " + std::to_string(n - 1) +
+                          " (" + what + " has " + std::to_string(n) + " vertices)");
+  }
+  return static_cast<Index>(v);
+}
+
+// One value per vertex: numbers separated by blanks, commas or newlines.
+Vector read_scalar(const std::string& path, Index n) {
+  std::vector<Scalar> values;
+  for (const auto& [line, text] : content_lines(path)) {
+    for (const std::string& f : fields(text)) {
+      char* end = nullptr;
+      const Scalar v = std::strtod(f.c_str(), &end);
+      if (*end != '\0') {
+        throw_input_error(path, "line " + std::to_string(line),
+                          "'" + f + "' is not a number; expected one value per vertex");
+      }
+      values.push_back(v);
+    }
+  }
+  if (static_cast<Index>(values.size()) != n) {
+    throw_input_error(path, "",
+                      "has " + std::to_string(values.size()) +
+                          " values; expected one per vertex (" + std::to_string(n) + ")");
+  }
+  return Eigen::Map<const Vector>(values.data(), n);
+}
+
+// Column `column` of every line: vertex indices of the mesh.
+std::vector<Index> read_vertex_column(const std::string& path, int column, Index n,
+                                      const std::string& what) {
+  std::vector<Index> out;
+  for (const auto& [line, text] : content_lines(path)) {
+    const std::vector<std::string> f = fields(text);
+    if (static_cast<int>(f.size()) <= column) {
+      throw_input_error(path, "line " + std::to_string(line),
+                        "has " + std::to_string(f.size()) + " fields; expected at least " +
+                            std::to_string(column + 1));
+    }
+    out.push_back(parse_index(path, line, f[column], n, what));
+  }
+  return out;
+}
+
+void write_png(const std::string& path, const std::vector<unsigned char>& bytes) {
+  write_file_atomically(path, [&](std::ostream& os) {
+    os.write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
+  });
+}
+
+// The mesh DIR/<stem>.{obj,off,ply}.
+std::string find_output_mesh(const std::string& dir, const std::string& stem) {
+  for (const char* ext : {".obj", ".off", ".ply"}) {
+    const fs::path p = fs::path(dir) / (stem + ext);
+    if (fs::exists(p)) return p.string();
+  }
+  throw_input_error((fs::path(dir) / (stem + ".obj")).string(), "",
+                    "not found (nor ." + stem + ".off / .ply); expected the output of lsmap map");
+}
+
+// An input path recorded in report.json: as given, else relative to the folder.
+std::string input_path(const nlohmann::json& report, const std::string& report_path,
+                       const std::string& dir, const char* which) {
+  std::string path;
+  try {
+    path = report.at("inputs").at(which).at("path").get<std::string>();
+  } catch (const nlohmann::json::exception&) {
+    throw_input_error(report_path, std::string("inputs.") + which + ".path",
+                      "missing or not a string; expected the path of the input mesh");
+  }
+  if (fs::exists(path)) return path;
+  const fs::path alt = fs::path(dir) / path;
+  if (fs::path(path).is_relative() && fs::exists(alt)) return alt.string();
+  throw_input_error(report_path, std::string("inputs.") + which + ".path",
+                    "'" + path +
+                        "' does not exist (relative paths are tried from the current "
+                        "folder and from " +
+                        dir + ")");
+}
+
+std::vector<Index> unique_sorted(std::vector<Index> v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+int run_map_figure(const RenderArgs& a, const FigureOptions& fo) {
+  const std::string report_path = (fs::path(a.map_dir) / "report.json").string();
+  nlohmann::json report;
+  try {
+    report = nlohmann::json::parse(read_text(report_path));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw_input_error(report_path, "", std::string("is not valid JSON: ") + e.what());
+  }
+  const std::string p1 = input_path(report, report_path, a.map_dir, "m1");
+  const std::string p2 = input_path(report, report_path, a.map_dir, "m2");
+  const Mesh m1 = read_mesh(p1);
+  const Mesh m2 = read_mesh(p2);
+  const std::string q1 = find_output_mesh(a.map_dir, "m1_as_m2");
+  const std::string q2 = find_output_mesh(a.map_dir, "m2_as_m1");
+  const Mesh m1_as_m2 = read_mesh(q1);
+  const Mesh m2_as_m1 = read_mesh(q2);
+  if (m1_as_m2.num_vertices() != m1.num_vertices()) {
+    throw_input_error(q1, "",
+                      "has " + std::to_string(m1_as_m2.num_vertices()) + " vertices; expected " +
+                          std::to_string(m1.num_vertices()) + " like M1 (" + p1 + ")");
+  }
+  if (m2_as_m1.num_vertices() != m2.num_vertices()) {
+    throw_input_error(q2, "",
+                      "has " + std::to_string(m2_as_m1.num_vertices()) + " vertices; expected " +
+                          std::to_string(m2.num_vertices()) + " like M2 (" + p2 + ")");
+  }
+  const std::string csv = (fs::path(a.map_dir) / "correspondences.csv").string();
+  const std::vector<Index> c1 = unique_sorted(read_vertex_column(csv, 0, m1.num_vertices(), "M1"));
+  const std::vector<Index> c2 = unique_sorted(read_vertex_column(csv, 1, m2.num_vertices(), "M2"));
+  write_png(a.out, figure_6_2_png(m1, m1_as_m2, m2, m2_as_m1, c1, c2, fo));
+  std::cout << "lsmap render: Fig. 6.2 of " << a.map_dir << " (" << c1.size() << " + " << c2.size()
+            << " constrained vertices) -> " << a.out << "\n";
+  return 0;
+}
+
+int run_render(const RenderArgs& a) {
+  if (a.mesh.empty() == a.map_dir.empty()) {
+    throw UsageError("render: give either a MESH or --map DIR (exactly one)");
+  }
+  int w = 0, h = 0;
+  parse_size(a.size, w, h);
+  const View view = parse_view(a.view);
+  if (!a.map_dir.empty()) {
+    if (!a.scalar.empty() || !a.dots.empty()) {
+      throw UsageError("render --map: --scalar and --dots apply to a single MESH only");
+    }
+    FigureOptions fo;
+    if (w > 0) {
+      fo.panel_width = w;
+      fo.panel_height = h;
+    }
+    fo.view = view;
+    fo.smooth = !a.flat;
+    if (!a.range.empty()) {
+      Scalar lo = 0, hi = 0;
+      parse_range(a.range, lo, hi);
+      fo.range_max = hi;
+    }
+    return run_map_figure(a, fo);
+  }
+
+  const Mesh mesh = read_mesh(a.mesh);
+  RenderStyle style;
+  if (w > 0) {
+    style.width = w;
+    style.height = h;
+  }
+  style.view = view;
+  style.smooth = !a.flat;
+  if (!a.scalar.empty()) {
+    style.color_source = ColorSource::scalar;
+    style.scalar = read_scalar(a.scalar, mesh.num_vertices());
+    if (!a.range.empty()) parse_range(a.range, style.scalar_min, style.scalar_max);
+  } else if (mesh.attributes().colors.rows() == mesh.num_vertices() && mesh.num_vertices() > 0) {
+    style.color_source = ColorSource::vertex_colors;
+    style.colors = mesh.attributes().colors.leftCols(3);
+  }
+  if (!a.dots.empty()) {
+    for (const Index v : read_vertex_column(a.dots, a.dots_column, mesh.num_vertices(), a.mesh)) {
+      style.dots.push_back(mesh.vertex(v));
+    }
+  }
+  Image image = render_mesh(mesh, style);
+  if (style.color_source == ColorSource::scalar) {
+    const auto [lo, hi] = scalar_range(style);
+    ComposeOptions co;
+    co.title_scale = image.width() >= 400 ? 2 : 1;
+    image = compose_column({image, legend_bar(std::clamp(image.width() / 2, 100, 640), 14, lo, hi,
+                                              fs::path(a.scalar).filename().string(), co)},
+                           co);
+  }
+  write_png(a.out, encode_png(image));
+  std::cout << "lsmap render: " << a.mesh << " (" << to_string(view) << ", " << image.width() << "x"
+            << image.height() << ") -> " << a.out << "\n";
+  return 0;
+}
+
+const Register reg{Command{
+    "render", "Headless PNG pictures of a mesh, or of a map result (thesis Fig. 6.2)",
+    [](CLI::App& app) -> std::function<int()> {
+      auto a = std::make_shared<RenderArgs>();
+      app.add_option("mesh", a->mesh,
+                     "Mesh to render (OBJ/OFF/PLY/STL; its vertex colours are used if it has any); "
+                     "or use --map");
+      app.add_option("--map", a->map_dir,
+                     "Output folder of lsmap map: render thesis Fig. 6.2 (M1 | M2' | M1' | M2, "
+                     "coloured by approximation error, constraints as green dots)");
+      app.add_option("--out,-o", a->out, "PNG file to write (atomically)")->required();
+      app.add_option("--view", a->view, "front (default), side, top, three-quarter")
+          ->check(CLI::IsMember({"front", "side", "top", "three-quarter"}));
+      app.add_option("--size", a->size,
+                     "Image size WxH (default 800x800; with --map the size of one panel, "
+                     "default 400x400)");
+      app.add_option("--scalar", a->scalar,
+                     "Colour by a per-vertex scalar (viridis), one value per vertex; adds a "
+                     "legend under the picture");
+      app.add_option("--range", a->range,
+                     "Colormap range LO,HI (default: the data's extent; with --map only HI is "
+                     "used, the error range is 0..HI)");
+      app.add_option("--dots", a->dots,
+                     "Draw vertices as green dots: a CSV whose lines start with vertex "
+                     "indices (# comments), e.g. correspondences.csv");
+      app.add_option("--dots-column", a->dots_column,
+                     "Which comma-separated column of --dots holds the indices (default 0)")
+          ->check(CLI::NonNegativeNumber);
+      app.add_flag("--flat", a->flat, "Flat shading (triangle normals) instead of smooth");
+      return [a] { return run_render(*a); };
+    }}};
+
+}  // namespace
+}  // namespace lsmap::cli
