@@ -26,6 +26,7 @@ m1[e2]="$here/data/e2/m1.off";   m2[e2]="$here/data/e2/m2.off";    lm[e2]="$here
 m1[e3]="$cache/e3/m1.ply";       m2[e3]="$cache/e3/m2.ply";        lm[e3]="$cache/e3/landmarks.csv"
 m1[e4]="$cache/e4/m1.ply";       m2[e4]="$cache/e4/m2.ply";        lm[e4]="$cache/e4/landmarks.csv"
 
+mkdir -p "$out"
 for e in "${experiments[@]}"; do
   echo "== $e ($mode, $threads threads)"
   /usr/bin/time -f "%M" -o "$out-$e.rss" "$lsmap" map "${m1[$e]}" "${m2[$e]}" -l "${lm[$e]}" \
