@@ -20,16 +20,17 @@ ProgressCallback make_progress(const std::string& mode) {
   if (m == "none") return {};
   if (m == "jsonl") {
     return [](const ProgressEvent& e) {
-      std::fprintf(stderr, "{\"phase\":\"%s\",\"done\":%g,\"total\":%g}\n", e.phase.c_str(),
-                   e.done, e.total);
+      std::fprintf(stderr, "{\"phase\":\"%s\",\"done\":%g,\"total\":%g}\n", e.phase.c_str(), e.done,
+                   e.total);
     };
   }
   return [](const ProgressEvent& e) {
     const int width = 30;
     const double frac = e.total > 0 ? e.done / e.total : 0;
     const int filled = static_cast<int>(frac * width);
-    std::fprintf(stderr, "\r%-12s [%s%s] %5.1f%%", e.phase.c_str(), std::string(filled, '#').c_str(),
-                 std::string(width - filled, ' ').c_str(), 100 * frac);
+    std::fprintf(stderr, "\r%-12s [%s%s] %5.1f%%", e.phase.c_str(),
+                 std::string(filled, '#').c_str(), std::string(width - filled, ' ').c_str(),
+                 100 * frac);
     if (e.total > 0 && e.done >= e.total) std::fputc('\n', stderr);
     std::fflush(stderr);
   };

@@ -65,9 +65,8 @@ void write_text(const std::string& path, const std::string& text) {
 }
 
 nlohmann::json metrics_json(const ApproximationError& e, const TriangleQuality& q, double flipped) {
-  return {{"error_mean", e.mean},         {"error_rms", e.rms},
-          {"error_max", e.max},           {"quality_mean", q.mean},
-          {"quality_min", q.min},         {"quality_below_0_1", q.share_below},
+  return {{"error_mean", e.mean},    {"error_rms", e.rms},   {"error_max", e.max},
+          {"quality_mean", q.mean},  {"quality_min", q.min}, {"quality_below_0_1", q.share_below},
           {"flipped_share", flipped}};
 }
 

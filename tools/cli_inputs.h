@@ -3,16 +3,16 @@
 /// File-level helpers the subcommands share: reading landmark files, writing
 /// text outputs atomically, metrics as JSON.
 
-#include <nlohmann/json.hpp>
 #include <array>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "lsmap/landmarks/landmark_file.h"
 #include "lsmap/landmarks/validate.h"
+#include "lsmap/mesh/mesh.h"
 #include "lsmap/metrics/approximation.h"
 #include "lsmap/metrics/quality.h"
-#include "lsmap/mesh/mesh.h"
 
 namespace lsmap::cli {
 

@@ -1,11 +1,10 @@
 // lsmap eval: ground-truth map error of a mapping (DESIGN §4): for each vertex
 // v of M1, phi(v) = closest point on M2 to v's position in M1'; the error is
 // the geodesic distance on M2 from phi(v) to v's true image over sqrt(area(M2)).
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "cli_common.h"
 #include "cli_inputs.h"

@@ -1,10 +1,9 @@
 // lsmap lsmesh: least-squares mesh of one mesh from a set of its own vertices
 // (thesis §5.1, Fig. 5.1), with a JSON report of errors and timings.
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli_common.h"
@@ -23,7 +22,7 @@ namespace {
 
 struct LsmeshArgs {
   std::string mesh, constraints, out, laplacian = "combinatorial", sampling = "fps", report,
-                                     progress = "auto";
+                                      progress = "auto";
   double alpha = 1e6;
   std::uint64_t seed = 1;
   int threads = 0;
@@ -52,9 +51,9 @@ std::vector<Index> read_index_file(const std::string& path, Index n) {
     long long v;
     while (ls >> v) {
       if (v < 0 || v >= n) {
-        throw_input_error(path, "line " + std::to_string(lineno),
-                          "vertex " + std::to_string(v) + " out of range; expected 0.." +
-                              std::to_string(n - 1));
+        throw_input_error(
+            path, "line " + std::to_string(lineno),
+            "vertex " + std::to_string(v) + " out of range; expected 0.." + std::to_string(n - 1));
       }
       ids.push_back(static_cast<Index>(v));
     }
@@ -127,7 +126,8 @@ int run_lsmesh(const LsmeshArgs& a) {
     const Vector vertex_err = (x - mesh.vertices()).rowwise().norm() / diag;
     const auto hits = surface.closest_points(x);
     Vector surf_err(static_cast<Index>(hits.size()));
-    for (size_t i = 0; i < hits.size(); ++i) surf_err[static_cast<Index>(i)] = hits[i].distance / diag;
+    for (size_t i = 0; i < hits.size(); ++i)
+      surf_err[static_cast<Index>(i)] = hits[i].distance / diag;
     double constrained_max = 0;
     for (Index v : sets[s]) constrained_max = std::max(constrained_max, vertex_err[v]);
 
@@ -137,36 +137,43 @@ int run_lsmesh(const LsmeshArgs& a) {
     runs.push_back({{"constraints", sets[s].size()},
                     {"pinned_isolated_vertices", isolated.size()},
                     {"output", path},
-                    {"vertex_error", {{"mean", vertex_err.mean()},
-                                      {"rms", std::sqrt(vertex_err.squaredNorm() / vertex_err.size())},
-                                      {"max", vertex_err.maxCoeff()}}},
-                    {"surface_error", {{"mean", surf_err.mean()},
-                                       {"rms", std::sqrt(surf_err.squaredNorm() / surf_err.size())},
-                                       {"max", surf_err.maxCoeff()}}},
+                    {"vertex_error",
+                     {{"mean", vertex_err.mean()},
+                      {"rms", std::sqrt(vertex_err.squaredNorm() / vertex_err.size())},
+                      {"max", vertex_err.maxCoeff()}}},
+                    {"surface_error",
+                     {{"mean", surf_err.mean()},
+                      {"rms", std::sqrt(surf_err.squaredNorm() / surf_err.size())},
+                      {"max", surf_err.maxCoeff()}}},
                     {"constrained_max_error", constrained_max},
                     {"factor_nnz", info.factor_nnz},
-                    {"timings_s", {{"analyze", info.analyze_seconds},
-                                   {"factorize", info.factorize_seconds},
-                                   {"analyze_factorize", factor_s},
-                                   {"solve_xyz", solve_s}}}});
+                    {"timings_s",
+                     {{"analyze", info.analyze_seconds},
+                      {"factorize", info.factorize_seconds},
+                      {"analyze_factorize", factor_s},
+                      {"solve_xyz", solve_s}}}});
     std::cout << "lsmesh: " << sets[s].size() << " constraints: mean vertex error "
               << vertex_err.mean() * 100 << "% of diagonal, max " << vertex_err.maxCoeff() * 100
               << "%, constrained max " << constrained_max << " -> " << path << "\n";
   }
   report_progress(progress, "lsmesh", static_cast<double>(sets.size()),
                   static_cast<double>(sets.size()));
-  nlohmann::json report = {
-      {"command", "lsmesh"},
-      {"threads", limit.threads()},
-      {"mesh", {{"path", a.mesh}, {"vertices", mesh.num_vertices()}, {"faces", mesh.num_faces()},
-                {"bbox_diagonal", diag}}},
-      {"laplacian", to_string(opt.laplacian)},
-      {"alpha", opt.alpha},
-      {"sampling", counts.empty() ? "file" : a.sampling},
-      {"errors_are", "fractions of the bounding-box diagonal"},
-      {"runs", runs},
-      {"timings_s", {{"load", load_s}, {"setup_laplacian", system.setup_seconds()},
-                     {"total", total.seconds()}}}};
+  nlohmann::json report = {{"command", "lsmesh"},
+                           {"threads", limit.threads()},
+                           {"mesh",
+                            {{"path", a.mesh},
+                             {"vertices", mesh.num_vertices()},
+                             {"faces", mesh.num_faces()},
+                             {"bbox_diagonal", diag}}},
+                           {"laplacian", to_string(opt.laplacian)},
+                           {"alpha", opt.alpha},
+                           {"sampling", counts.empty() ? "file" : a.sampling},
+                           {"errors_are", "fractions of the bounding-box diagonal"},
+                           {"runs", runs},
+                           {"timings_s",
+                            {{"load", load_s},
+                             {"setup_laplacian", system.setup_seconds()},
+                             {"total", total.seconds()}}}};
   if (!a.report.empty()) {
     write_file_atomically(a.report, [&](std::ostream& os) { os << report.dump(2) << "\n"; });
   }
@@ -174,8 +181,7 @@ int run_lsmesh(const LsmeshArgs& a) {
 }
 
 const Register reg{Command{
-    "lsmesh",
-    "Least-squares mesh (thesis 5.1): rebuild MESH from a subset of its own vertices",
+    "lsmesh", "Least-squares mesh (thesis 5.1): rebuild MESH from a subset of its own vertices",
     [](CLI::App& app) -> std::function<int()> {
       auto a = std::make_shared<LsmeshArgs>();
       app.add_option("mesh", a->mesh, "Input mesh (OBJ, OFF, PLY, STL)")->required();

@@ -1,10 +1,9 @@
 // lsmap map: the inter-surface mapping of thesis §5.3 between two meshes.
 // Everything is computed in memory first; only then are the outputs written,
 // each atomically, so a failed run leaves no half-written result.
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli_common.h"
@@ -86,35 +85,39 @@ int run_map(const MapArgs& a) {
   nlohmann::json report = {
       {"mode", to_string(opt.mode)},
       {"threads", limit.threads()},
-      {"inputs", {{"m1", {{"path", a.m1}, {"vertices", m1.num_vertices()}, {"faces", m1.num_faces()}}},
-                  {"m2", {{"path", a.m2}, {"vertices", m2.num_vertices()}, {"faces", m2.num_faces()}}},
-                  {"landmarks", lm.landmarks.size()},
-                  {"landmark_files", a.landmarks}}},
-      {"options", {{"iterations", opt.iterations},
-                   {"laplacian", to_string(opt.laplacian)},
-                   {"distance", to_string(opt.distance)},
-                   {"alpha", opt.alpha},
-                   {"batch", used.batch},
-                   {"block_columns", used.block_columns},
-                   {"refine_steps", used.refine_steps},
-                   {"separation", used.separation},
-                   {"component_policy", a.policy}}},
-      {"constraints", {{"initial", r.initial_constraints},
-                       {"total", r.correspondences.size()},
-                       {"per_iteration", r.constraints_per_iteration},
-                       {"pinned", r.pinned}}},
+      {"inputs",
+       {{"m1", {{"path", a.m1}, {"vertices", m1.num_vertices()}, {"faces", m1.num_faces()}}},
+        {"m2", {{"path", a.m2}, {"vertices", m2.num_vertices()}, {"faces", m2.num_faces()}}},
+        {"landmarks", lm.landmarks.size()},
+        {"landmark_files", a.landmarks}}},
+      {"options",
+       {{"iterations", opt.iterations},
+        {"laplacian", to_string(opt.laplacian)},
+        {"distance", to_string(opt.distance)},
+        {"alpha", opt.alpha},
+        {"batch", used.batch},
+        {"block_columns", used.block_columns},
+        {"refine_steps", used.refine_steps},
+        {"separation", used.separation},
+        {"component_policy", a.policy}}},
+      {"constraints",
+       {{"initial", r.initial_constraints},
+        {"total", r.correspondences.size()},
+        {"per_iteration", r.constraints_per_iteration},
+        {"pinned", r.pinned}}},
       {"iterations", iterations},
-      {"timings_s", {{"total", 0.0},
-                     {"load", load_s},
-                     {"setup", r.timings.setup},
-                     {"factorize", r.timings.factorize},
-                     {"refactorize", r.timings.refactorize},
-                     {"enrich", r.timings.enrich},
-                     {"pair", r.timings.pair},
-                     {"solve", r.timings.solve},
-                     {"transfer", 0.0},
-                     {"metrics", r.timings.metrics},
-                     {"map", r.timings.total}}},
+      {"timings_s",
+       {{"total", 0.0},
+        {"load", load_s},
+        {"setup", r.timings.setup},
+        {"factorize", r.timings.factorize},
+        {"refactorize", r.timings.refactorize},
+        {"enrich", r.timings.enrich},
+        {"pair", r.timings.pair},
+        {"solve", r.timings.solve},
+        {"transfer", 0.0},
+        {"metrics", r.timings.metrics},
+        {"map", r.timings.total}}},
       {"notes", lm.notes}};
   if (opt.compute_metrics) {
     report["metrics"] = {
@@ -132,7 +135,8 @@ int run_map(const MapArgs& a) {
       c1.push_back(p.src.nearest_vertex());
       c2.push_back(p.dst.nearest_vertex());
     }
-    figure = figure_6_2_png(m1, m1.with_vertices(r.m1_as_m2), m2, m2.with_vertices(r.m2_as_m1), c1, c2);
+    figure =
+        figure_6_2_png(m1, m1.with_vertices(r.m1_as_m2), m2, m2.with_vertices(r.m2_as_m1), c1, c2);
     report["timings_s"]["pictures"] = tp.seconds();
   }
 
@@ -144,15 +148,16 @@ int run_map(const MapArgs& a) {
   write_text(dir + "correspondences.json", corr_json.dump(1) + "\n");
   if (a.pictures) {
     write_file_atomically(dir + "figure_6_2.png", [&](std::ostream& os) {
-      os.write(reinterpret_cast<const char*>(figure.data()), static_cast<std::streamsize>(figure.size()));
+      os.write(reinterpret_cast<const char*>(figure.data()),
+               static_cast<std::streamsize>(figure.size()));
     });
   }
   report["timings_s"]["total"] = total.seconds();
   write_text(dir + "report.json", report.dump(2) + "\n");
 
-  std::cout << "lsmap map (" << to_string(opt.mode) << ", " << limit.threads() << " threads): "
-            << r.initial_constraints << " -> " << r.correspondences.size() << " constraints in "
-            << report["timings_s"]["total"].get<double>() << " s";
+  std::cout << "lsmap map (" << to_string(opt.mode) << ", " << limit.threads()
+            << " threads): " << r.initial_constraints << " -> " << r.correspondences.size()
+            << " constraints in " << report["timings_s"]["total"].get<double>() << " s";
   if (opt.compute_metrics) {
     std::cout << "; error mean/max M1'->M2 " << r.m1_as_m2_metrics.error.mean << "/"
               << r.m1_as_m2_metrics.error.max << ", M2'->M1 " << r.m2_as_m1_metrics.error.mean

@@ -32,7 +32,8 @@ int run_morph(const MorphArgs& a) {
     const double t = static_cast<double>(k) / (a.frames - 1);
     char name[64];
     std::snprintf(name, sizeof name, "/frame_%03d.", k);
-    write_mesh(a.out + name + a.format, m.with_vertices(morph_frame(m.vertices(), target.vertices(), t)));
+    write_mesh(a.out + name + a.format,
+               m.with_vertices(morph_frame(m.vertices(), target.vertices(), t)));
   }
   std::cout << "lsmap morph: " << a.frames << " frames -> " << a.out << "\n";
   return 0;
@@ -45,7 +46,8 @@ const Register reg{Command{
       app.add_option("mesh", a->from, "The mesh M1")->required();
       app.add_option("mapped", a->to, "Its mapped copy M1' (same connectivity), e.g. m1_as_m2.obj")
           ->required();
-      app.add_option("--out,-o", a->out, "Output folder for frame_000.* ... frame_<N-1>.*")->required();
+      app.add_option("--out,-o", a->out, "Output folder for frame_000.* ... frame_<N-1>.*")
+          ->required();
       app.add_option("--frames,-n", a->frames, "Number of frames including both ends (default 4)");
       app.add_option("--format", a->format, "obj (default), off, ply")
           ->check(CLI::IsMember({"obj", "off", "ply"}));

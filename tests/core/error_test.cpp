@@ -1,6 +1,6 @@
-#include <gtest/gtest.h>
-
 #include "lsmap/core/error.h"
+
+#include <gtest/gtest.h>
 
 namespace lsmap {
 

@@ -1,4 +1,6 @@
 // Approximate Voronoi diagrams (§5.3.1) on generated meshes.
+#include "lsmap/enrich/voronoi.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -6,7 +8,6 @@
 
 #include "generated_meshes.h"
 #include "lsmap/core/error.h"
-#include "lsmap/enrich/voronoi.h"
 #include "lsmap/lsmesh/sampling.h"
 #include "lsmap/mesh/topology.h"
 
@@ -30,7 +31,8 @@ TEST(Voronoi, DijkstraCellsAreTheNearestSiteByFaceAverage) {
   const Adjacency vf = vertex_faces(m);
   for (size_t s = 0; s < sites.size(); ++s) {
     int own = 0;
-    for (Index f : vf.row(sites[s].vertices[0])) own += d.face_cell[static_cast<size_t>(f)] == static_cast<Index>(s);
+    for (Index f : vf.row(sites[s].vertices[0]))
+      own += d.face_cell[static_cast<size_t>(f)] == static_cast<Index>(s);
     EXPECT_GT(own, 0) << "site " << s;
   }
   // All sites get a cell, and there are nodes (a torus with 9 cells has vertices where 3 meet).

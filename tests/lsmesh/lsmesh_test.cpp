@@ -42,7 +42,8 @@ std::vector<MeshPoint> vertex_points(const std::vector<Index>& ids) {
 
 Points targets_of(const Mesh& m, const std::vector<MeshPoint>& pts) {
   Points t(static_cast<Index>(pts.size()), 3);
-  for (size_t j = 0; j < pts.size(); ++j) t.row(static_cast<Index>(j)) = pts[j].position(m.vertices()).transpose();
+  for (size_t j = 0; j < pts.size(); ++j)
+    t.row(static_cast<Index>(j)) = pts[j].position(m.vertices()).transpose();
   return t;
 }
 
@@ -61,13 +62,15 @@ TEST(LeastSquaresMesh, AgreesWithIndependentNormalEquationsSolve) {
     // Independent: assemble A = [L; αS], solve AᵀA x = Aᵀb with Eigen's LDLᵀ.
     const SparseMatrix L = laplacian(m, type);
     std::vector<Triplet> st;
-    for (size_t j = 0; j < pts.size(); ++j) st.emplace_back(static_cast<Index>(j), pts[j].vertices[0], opt.alpha);
+    for (size_t j = 0; j < pts.size(); ++j)
+      st.emplace_back(static_cast<Index>(j), pts[j].vertices[0], opt.alpha);
     SparseMatrix S(static_cast<Index>(pts.size()), m.num_vertices());
     S.setFromTriplets(st.begin(), st.end());
     const SparseMatrix AtA = SparseMatrix(L.transpose()) * L + SparseMatrix(S.transpose()) * S;
     Eigen::SimplicialLDLT<SparseMatrix> ldlt(AtA);
     ASSERT_EQ(ldlt.info(), Eigen::Success);
-    const Matrix ref = ldlt.solve(Matrix(SparseMatrix(S.transpose()) * (opt.alpha * Matrix(targets))));
+    const Matrix ref =
+        ldlt.solve(Matrix(SparseMatrix(S.transpose()) * (opt.alpha * Matrix(targets))));
     EXPECT_LT((Matrix(x) - ref).norm() / ref.norm(), 1e-9) << to_string(type);
   }
 }
@@ -159,7 +162,8 @@ TEST(Sampling, FarthestPointIsDeterministicAndSpread) {
   std::vector<Index> sorted = a;
   std::sort(sorted.begin(), sorted.end());
   EXPECT_EQ(std::unique(sorted.begin(), sorted.end()), sorted.end());
-  const auto r1 = random_sampling(m, 50, 3), r2 = random_sampling(m, 50, 3), r3 = random_sampling(m, 50, 4);
+  const auto r1 = random_sampling(m, 50, 3), r2 = random_sampling(m, 50, 3),
+             r3 = random_sampling(m, 50, 4);
   EXPECT_EQ(r1, r2);
   EXPECT_NE(r1, r3);
 }

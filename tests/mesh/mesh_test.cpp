@@ -1,10 +1,11 @@
+#include "lsmap/mesh/mesh.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
 #include "lsmap/core/error.h"
-#include "lsmap/mesh/mesh.h"
 
 namespace lsmap {
 namespace {

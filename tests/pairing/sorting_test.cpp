@@ -19,7 +19,8 @@ struct Fixture {
   Points x1, x2, t1, t2;
   std::vector<char> c1, c2;
 
-  Fixture(Mesh a, Mesh b, const std::vector<Index>& landmarks) : m1(std::move(a)), m2(std::move(b)) {
+  Fixture(Mesh a, Mesh b, const std::vector<Index>& landmarks)
+      : m1(std::move(a)), m2(std::move(b)) {
     s1 = std::make_unique<LeastSquaresMesh>(m1);
     s2 = std::make_unique<LeastSquaresMesh>(m2);
     i1 = std::make_unique<PointIndex>(m1.vertices());
@@ -47,12 +48,14 @@ struct Fixture {
 }  // namespace
 
 TEST(SymmetricSorting, PairsEveryCandidateOnceAndKeepsSystemsInStep) {
-  Fixture fx(test::torus(30, 12), test::torus(30, 12, 1.0, 0.25), farthest_point_sampling(test::torus(30, 12), 12));
+  Fixture fx(test::torus(30, 12), test::torus(30, 12, 1.0, 0.25),
+             farthest_point_sampling(test::torus(30, 12), 12));
   const std::vector<Index> c1 = {5, 50, 95, 140, 185, 230, 275}, c2 = {10, 60, 110, 160, 210, 260};
   std::vector<VertexPair> pairs;
   SortingOptions opt;
   opt.batch = 1;
-  const SortingStats st = symmetric_sorting(fx.side1(), fx.side2(), c1, c2, fx.t1, fx.t2, pairs, opt);
+  const SortingStats st =
+      symmetric_sorting(fx.side1(), fx.side2(), c1, c2, fx.t1, fx.t2, pairs, opt);
   EXPECT_EQ(st.added, static_cast<Index>(pairs.size()));
   EXPECT_EQ(st.added + st.dropped, static_cast<Index>(c1.size() + c2.size()));
   EXPECT_EQ(st.rounds, st.added);  // batch 1: one re-solve per pair

@@ -69,17 +69,18 @@ TEST(SurfaceIndex, MatchesExhaustiveSearch) {
     double best = INFINITY;
     for (Index f = 0; f < m.num_faces(); ++f) {
       const auto& F = m.faces();
-      best = std::min(best, std::sqrt(closest_point_on_triangle(q, m.vertex(F(f, 0)),
-                                                                m.vertex(F(f, 1)),
-                                                                m.vertex(F(f, 2)))
-                                          .squared_distance));
+      best =
+          std::min(best, std::sqrt(closest_point_on_triangle(q, m.vertex(F(f, 0)),
+                                                             m.vertex(F(f, 1)), m.vertex(F(f, 2)))
+                                       .squared_distance));
     }
     const SurfacePoint p = index.closest_point(q);
     ASSERT_TRUE(p.found());
     EXPECT_NEAR(p.distance, best, 1e-12);
     // The reported point is the weighted corner combination and lies at that distance.
     const auto& F = m.faces();
-    const Vec3 rebuilt = p.weights[0] * m.vertex(F(p.face, 0)) + p.weights[1] * m.vertex(F(p.face, 1)) +
+    const Vec3 rebuilt = p.weights[0] * m.vertex(F(p.face, 0)) +
+                         p.weights[1] * m.vertex(F(p.face, 1)) +
                          p.weights[2] * m.vertex(F(p.face, 2));
     EXPECT_NEAR((rebuilt - p.point).norm(), 0, 1e-12);
     EXPECT_NEAR((q - p.point).norm(), p.distance, 1e-12);

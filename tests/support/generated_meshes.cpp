@@ -12,8 +12,8 @@ Points torus_points(int nu, int nv, double R, double r, double bump) {
     for (int j = 0; j < nv; ++j) {
       const double u = 2 * M_PI * i / nu, w = 2 * M_PI * j / nv;
       const double rr = r * (1 + bump * std::sin(3 * u) * std::cos(2 * w));
-      v.row(i * nv + j) << (R + rr * std::cos(w)) * std::cos(u), (R + rr * std::cos(w)) * std::sin(u),
-          rr * std::sin(w);
+      v.row(i * nv + j) << (R + rr * std::cos(w)) * std::cos(u),
+          (R + rr * std::cos(w)) * std::sin(u), rr * std::sin(w);
     }
   }
   return v;

@@ -18,7 +18,8 @@ int hardware_threads() {
 }
 
 struct ThreadLimit::Impl {
-  explicit Impl(int n) : control(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(n)) {}
+  explicit Impl(int n)
+      : control(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(n)) {}
   tbb::global_control control;
 };
 

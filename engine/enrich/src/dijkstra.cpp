@@ -15,7 +15,8 @@ namespace {
 constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
 
 // Shortest edge-path distances from one site over the mesh's edge graph.
-void dijkstra(const Mesh& mesh, const Adjacency& vv, const MeshPoint& site, std::vector<Scalar>& d) {
+void dijkstra(const Mesh& mesh, const Adjacency& vv, const MeshPoint& site,
+              std::vector<Scalar>& d) {
   std::fill(d.begin(), d.end(), kInf);
   using Item = std::pair<Scalar, Index>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
@@ -62,7 +63,8 @@ VoronoiDiagram dijkstra_voronoi(const Mesh& mesh, const std::vector<MeshPoint>& 
       dijkstra(mesh, vv, sites[static_cast<size_t>(s)], d);
       for (Index f = 0; f < m; ++f) {
         const Scalar value = (d[static_cast<size_t>(F(f, 0))] + d[static_cast<size_t>(F(f, 1))] +
-                              d[static_cast<size_t>(F(f, 2))]) / 3;
+                              d[static_cast<size_t>(F(f, 2))]) /
+                             3;
         if (value < lb[static_cast<size_t>(f)]) {
           lb[static_cast<size_t>(f)] = value;
           lc[static_cast<size_t>(f)] = s;

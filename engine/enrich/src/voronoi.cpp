@@ -77,7 +77,8 @@ VoronoiDiagram laplace_voronoi(const LeastSquaresMesh& system, const VoronoiOpti
   auto run_block = [&](Index b) {
     const Index first = b * block, count = std::min(block, k - first);
     const Matrix H = system.hat_functions(first, count);
-    std::vector<Scalar> local_best(static_cast<size_t>(m), -std::numeric_limits<Scalar>::infinity());
+    std::vector<Scalar> local_best(static_cast<size_t>(m),
+                                   -std::numeric_limits<Scalar>::infinity());
     std::vector<Index> local_cell(static_cast<size_t>(m), -1);
     for (Index j = 0; j < count; ++j) {
       const auto h = H.col(j);
@@ -101,9 +102,10 @@ VoronoiDiagram laplace_voronoi(const LeastSquaresMesh& system, const VoronoiOpti
     }
   };
   if (options.parallel) {
-    tbb::parallel_for(tbb::blocked_range<Index>(0, blocks, 1), [&](const tbb::blocked_range<Index>& r) {
-      for (Index b = r.begin(); b < r.end(); ++b) run_block(b);
-    });
+    tbb::parallel_for(tbb::blocked_range<Index>(0, blocks, 1),
+                      [&](const tbb::blocked_range<Index>& r) {
+                        for (Index b = r.begin(); b < r.end(); ++b) run_block(b);
+                      });
   } else {
     for (Index b = 0; b < blocks; ++b) run_block(b);
   }

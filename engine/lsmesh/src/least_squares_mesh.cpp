@@ -76,11 +76,12 @@ SparseMatrix LeastSquaresMesh::constraint_columns(const std::vector<MeshPoint>& 
     for (int c = 0; c < corners; ++c) {
       const Index v = p.vertices[c];
       if (v < 0 || v >= n) {
-        throw_input_error(mesh_->source(), "constraint " + std::to_string(j),
-                          "vertex " + std::to_string(v) + " out of range; expected 0.." +
-                              std::to_string(n - 1));
+        throw_input_error(
+            mesh_->source(), "constraint " + std::to_string(j),
+            "vertex " + std::to_string(v) + " out of range; expected 0.." + std::to_string(n - 1));
       }
-      if (p.weights[c] != 0) t.emplace_back(v, static_cast<Index>(j), options_.alpha * p.weights[c]);
+      if (p.weights[c] != 0)
+        t.emplace_back(v, static_cast<Index>(j), options_.alpha * p.weights[c]);
     }
   }
   SparseMatrix C(n, static_cast<Index>(points.size()));
@@ -126,8 +127,8 @@ void LeastSquaresMesh::add_constraints(const std::vector<MeshPoint>& points) {
 
 Matrix LeastSquaresMesh::right_hand_side(const Matrix& targets) const {
   if (targets.rows() != num_constraints()) {
-    throw UsageError("least-squares mesh: " + std::to_string(targets.rows()) +
-                     " target rows for " + std::to_string(num_constraints()) + " constraints");
+    throw UsageError("least-squares mesh: " + std::to_string(targets.rows()) + " target rows for " +
+                     std::to_string(num_constraints()) + " constraints");
   }
   Matrix B = Matrix::Zero(mesh_->num_vertices(), targets.cols());
   const Scalar a2 = options_.alpha * options_.alpha;

@@ -75,8 +75,9 @@ Mesh::Mesh(Points vertices, Triangles faces, VertexAttributes attributes, Corner
 
 Mesh Mesh::with_vertices(Points vertices) const {
   if (vertices.rows() != vertices_.rows()) {
-    throw_input_error(source_, "", "new positions have " + std::to_string(vertices.rows()) +
-                                       " rows; expected " + std::to_string(vertices_.rows()));
+    throw_input_error(source_, "",
+                      "new positions have " + std::to_string(vertices.rows()) + " rows; expected " +
+                          std::to_string(vertices_.rows()));
   }
   Mesh out = *this;
   check_vertices(vertices, source_);

@@ -13,9 +13,9 @@ namespace {
 
 struct Proposal {
   Scalar distance;
-  int side;        // 1: candidate on M1, partner on M2; 2: the reverse
-  Index vertex;    // the candidate
-  Index partner;   // nearest vertex on the other mesh
+  int side;       // 1: candidate on M1, partner on M2; 2: the reverse
+  Index vertex;   // the candidate
+  Index partner;  // nearest vertex on the other mesh
 };
 
 bool closer(const Proposal& a, const Proposal& b) {

@@ -101,7 +101,8 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
     x.vertex_index = std::make_unique<PointIndex>(x.mesh->vertices());
     x.constrained.assign(static_cast<size_t>(x.mesh->num_vertices()), 0);
   };
-  both(s.parallel(), [&] { setup(0); }, [&] { setup(1); });
+  both(
+      s.parallel(), [&] { setup(0); }, [&] { setup(1); });
   s.times.setup += t.seconds();
 
   // Landmark constraints: side 0 at src, aimed at dst on M2; side 1 the reverse.
@@ -131,13 +132,15 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
       ++x.pinned;
     }
     x.targets.resize(static_cast<Index>(targets.size()), 3);
-    for (size_t j = 0; j < targets.size(); ++j) x.targets.row(static_cast<Index>(j)) = targets[j].transpose();
+    for (size_t j = 0; j < targets.size(); ++j)
+      x.targets.row(static_cast<Index>(j)) = targets[j].transpose();
     Timer tf;
     x.system->set_constraints(std::move(points));
     s.times.factorize[static_cast<size_t>(i)] = tf.seconds();
   };
   report_progress(s.options.progress, "factorize", 0, 2);
-  both(s.parallel(), [&] { constrain(0); }, [&] { constrain(1); });
+  both(
+      s.parallel(), [&] { constrain(0); }, [&] { constrain(1); });
 
   t.reset();
   both(
@@ -160,7 +163,8 @@ void SurfaceMapper::iterate() {
   if (s.parallel() && s.iterations > 0) {
     // The updates of the last iteration left simplicial factors; the field
     // solves below are much faster on fresh supernodal ones.
-    both(true, [&] { s.side[0].system->refactorize(); }, [&] { s.side[1].system->refactorize(); });
+    both(
+        true, [&] { s.side[0].system->refactorize(); }, [&] { s.side[1].system->refactorize(); });
     s.times.refactorize += t.seconds();
     t.reset();
   }
@@ -171,7 +175,8 @@ void SurfaceMapper::iterate() {
     const VoronoiDiagram d = voronoi_diagram(*x.system, vo);
     candidates[i] = enrichment_candidates(d, x.system->constraints(), x.mesh->num_vertices());
   };
-  both(s.parallel(), [&] { enrich(0); }, [&] { enrich(1); });
+  both(
+      s.parallel(), [&] { enrich(0); }, [&] { enrich(1); });
   s.times.enrich += t.seconds();
   s.last_candidates = {static_cast<Index>(candidates[0].size()),
                        static_cast<Index>(candidates[1].size())};
@@ -191,8 +196,12 @@ void SurfaceMapper::iterate() {
     t.reset();
     both(
         s.parallel(),
-        [&] { s.side[0].mapped = s.side[0].system->solve(s.side[0].targets, s.options.refine_steps); },
-        [&] { s.side[1].mapped = s.side[1].system->solve(s.side[1].targets, s.options.refine_steps); });
+        [&] {
+          s.side[0].mapped = s.side[0].system->solve(s.side[0].targets, s.options.refine_steps);
+        },
+        [&] {
+          s.side[1].mapped = s.side[1].system->solve(s.side[1].targets, s.options.refine_steps);
+        });
     s.times.solve += t.seconds();
   }
   ++s.iterations;

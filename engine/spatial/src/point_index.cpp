@@ -59,8 +59,8 @@ bool nearest_callback(RTCPointQueryFunctionArguments* args) {
 PointIndex::PointIndex(const Points& points) : impl_(std::make_unique<Impl>()) {
   impl_->points = points;
   if (points.rows() > 0) {
-    impl_->scale = std::max((points.colwise().maxCoeff() - points.colwise().minCoeff()).norm(),
-                            1e-300);
+    impl_->scale =
+        std::max((points.colwise().maxCoeff() - points.colwise().minCoeff()).norm(), 1e-300);
   }
   RTCDevice device = detail::embree_device();
   impl_->scene = rtcNewScene(device);

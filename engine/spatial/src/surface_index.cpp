@@ -30,9 +30,8 @@ bool closest_point_callback(RTCPointQueryFunctionArguments* args) {
   auto* s = static_cast<QueryState*>(args->userPtr);
   const Index f = static_cast<Index>(args->primID);
   const auto& F = s->mesh->faces();
-  const TrianglePoint tp = closest_point_on_triangle(s->q, s->mesh->vertex(F(f, 0)),
-                                                     s->mesh->vertex(F(f, 1)),
-                                                     s->mesh->vertex(F(f, 2)));
+  const TrianglePoint tp = closest_point_on_triangle(
+      s->q, s->mesh->vertex(F(f, 0)), s->mesh->vertex(F(f, 1)), s->mesh->vertex(F(f, 2)));
   const double d = std::sqrt(tp.squared_distance);
   if (d < s->best.distance || (d == s->best.distance && f < s->best.face)) {
     s->best = {f, tp.weights, tp.point, d};
@@ -59,8 +58,8 @@ SurfaceIndex::SurfaceIndex(const Mesh& mesh) : mesh_(&mesh), impl_(std::make_uni
     return;
   }
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), n));
+  auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                         RTC_FORMAT_FLOAT3, 3 * sizeof(float), n));
   auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
       geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m));
   detail::check_embree("SurfaceIndex buffers");
@@ -125,8 +124,8 @@ RayHit SurfaceIndex::intersect(const Vec3& origin, const Vec3& direction, Scalar
   rh.ray.dir_y = static_cast<float>(direction.y());
   rh.ray.dir_z = static_cast<float>(direction.z());
   rh.ray.tnear = static_cast<float>(t_near);
-  rh.ray.tfar = std::isfinite(t_far) ? static_cast<float>(t_far)
-                                     : std::numeric_limits<float>::infinity();
+  rh.ray.tfar =
+      std::isfinite(t_far) ? static_cast<float>(t_far) : std::numeric_limits<float>::infinity();
   rh.ray.mask = 0xFFFFFFFFu;
   rh.ray.flags = 0;
   rh.ray.time = 0;

@@ -1,11 +1,12 @@
 // A downstream program linking lsmap::engine from an installed tree: builds a
 // small mesh, solves a least-squares mesh (Laplacian + CHOLMOD underneath) and
 // checks that the constraints are met.
-#include <cmath>
-#include <cstdio>
 #include <lsmap/lsmesh/least_squares_mesh.h>
 #include <lsmap/mesh/mesh.h>
 #include <lsmap/spatial/surface_index.h>
+
+#include <cmath>
+#include <cstdio>
 
 int main() {
   // An octahedron.
@@ -14,7 +15,8 @@ int main() {
   lsmap::Triangles f(8, 3);
   f << 0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5;
   const lsmap::Mesh m(v, f, {}, {}, "octahedron");
-  std::vector<lsmap::MeshPoint> pts = {lsmap::MeshPoint::at_vertex(0), lsmap::MeshPoint::at_vertex(1)};
+  std::vector<lsmap::MeshPoint> pts = {lsmap::MeshPoint::at_vertex(0),
+                                       lsmap::MeshPoint::at_vertex(1)};
   lsmap::Points targets(2, 3);
   targets << 2, 0, 0, -2, 0, 0;
   const lsmap::Points x = lsmap::least_squares_mesh(m, pts, targets);

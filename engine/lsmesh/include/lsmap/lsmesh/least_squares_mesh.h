@@ -28,8 +28,8 @@ namespace lsmap {
 /// Options of a least-squares mesh system.
 struct LsMeshOptions {
   LaplacianType laplacian = LaplacianType::combinatorial;  ///< the paper's default
-  Scalar alpha = 1e6;                                       ///< constraint weight α
-  SolverOptions solver;                                     ///< CHOLMOD options
+  Scalar alpha = 1e6;                                      ///< constraint weight α
+  SolverOptions solver;                                    ///< CHOLMOD options
 };
 
 /// The stateful least-squares mesh system of one mesh: precompute L and LᵀL

@@ -32,16 +32,16 @@ namespace lsmap {
 struct MappingSide {
   const Mesh* mesh = nullptr;
   LeastSquaresMesh* system = nullptr;
-  Points* mapped = nullptr;           ///< current M' positions (n x 3), updated in place
-  const PointIndex* vertices = nullptr;  ///< nearest-vertex index over mesh->vertices()
+  Points* mapped = nullptr;                  ///< current M' positions (n x 3), updated in place
+  const PointIndex* vertices = nullptr;      ///< nearest-vertex index over mesh->vertices()
   std::vector<char>* constrained = nullptr;  ///< per vertex: already constrained
 };
 
 /// Options of the sorting loop.
 struct SortingOptions {
-  Index batch = 1;        ///< pairs per round; 1 = the thesis
-  int refine_steps = 0;   ///< iterative refinement steps of every re-solve
-  bool parallel = true;   ///< update and re-solve the two meshes in parallel
+  Index batch = 1;       ///< pairs per round; 1 = the thesis
+  int refine_steps = 0;  ///< iterative refinement steps of every re-solve
+  bool parallel = true;  ///< update and re-solve the two meshes in parallel
   /// Batches only: a pair closer than `separation` x h to a pair already in
   /// the batch waits for the next round, h = sqrt(area(M2) / constraints of
   /// M2) being the current constraint spacing. Far-apart pairs barely
@@ -53,11 +53,11 @@ struct SortingOptions {
 
 /// Statistics of one sorting run.
 struct SortingStats {
-  Index added = 0;        ///< pairs added to both systems
-  Index dropped = 0;      ///< candidates dropped (already constrained)
-  Index rounds = 0;       ///< update + re-solve rounds
-  double solve_seconds = 0;   ///< time in updates and re-solves
-  double query_seconds = 0;   ///< time in nearest-vertex queries and selection
+  Index added = 0;           ///< pairs added to both systems
+  Index dropped = 0;         ///< candidates dropped (already constrained)
+  Index rounds = 0;          ///< update + re-solve rounds
+  double solve_seconds = 0;  ///< time in updates and re-solves
+  double query_seconds = 0;  ///< time in nearest-vertex queries and selection
 };
 
 /// A vertex pair (vertex of M1, vertex of M2) added as a correspondence.

@@ -29,14 +29,15 @@ std::string to_string(MapMode mode);
 /// "the mode's default" (see resolved()).
 struct MapOptions {
   MapMode mode = MapMode::fast;
-  int iterations = 3;                                       ///< enrichment iterations
-  LaplacianType laplacian = LaplacianType::combinatorial;   ///< §6.2: the paper's choice
-  DistanceKind distance = DistanceKind::laplace;            ///< §6.2: the paper's choice
-  Scalar alpha = 1e6;                                       ///< constraint weight
-  Index batch = 0;          ///< pairs per re-solve: paper 1, fast 64
+  int iterations = 3;                                      ///< enrichment iterations
+  LaplacianType laplacian = LaplacianType::combinatorial;  ///< §6.2: the paper's choice
+  DistanceKind distance = DistanceKind::laplace;           ///< §6.2: the paper's choice
+  Scalar alpha = 1e6;                                      ///< constraint weight
+  Index batch = 0;                                         ///< pairs per re-solve: paper 1, fast 64
   Index block_columns = 0;  ///< field RHS per solve: paper 1, fast 32
   int refine_steps = -1;    ///< refinement per re-solve: paper 0, fast 1 for the final solve
-  Scalar separation = 1.0;  ///< batches: min gap between pairs, in constraint spacings (SortingOptions)
+  Scalar separation =
+      1.0;  ///< batches: min gap between pairs, in constraint spacings (SortingOptions)
   bool compute_metrics = true;  ///< fill MapResult::metrics
   ProgressCallback progress;
 
@@ -54,25 +55,25 @@ struct MappedMetrics {
 /// Wall seconds per phase.
 struct PhaseTimes {
   std::array<double, 2> factorize{0, 0};  ///< analyze + factorize of M1's and M2's system
-  double setup = 0;      ///< Laplacians, LᵀL, spatial indices
-  double refactorize = 0;  ///< fast mode: fresh factors at each iteration's start
-  double enrich = 0;     ///< Voronoi diagrams (field solves, classification, nodes)
-  double pair = 0;       ///< symmetric sorting: queries, updates, re-solves
-  double solve = 0;      ///< initial and final solves of M1', M2'
+  double setup = 0;                       ///< Laplacians, LᵀL, spatial indices
+  double refactorize = 0;                 ///< fast mode: fresh factors at each iteration's start
+  double enrich = 0;  ///< Voronoi diagrams (field solves, classification, nodes)
+  double pair = 0;    ///< symmetric sorting: queries, updates, re-solves
+  double solve = 0;   ///< initial and final solves of M1', M2'
   double metrics = 0;
   double total = 0;
 };
 
 /// Everything a mapping produces.
 struct MapResult {
-  Points m1_as_m2;          ///< M1' : M1's connectivity, M2's shape
-  Points m2_as_m1;          ///< M2'
+  Points m1_as_m2;            ///< M1' : M1's connectivity, M2's shape
+  Points m2_as_m1;            ///< M2'
   Landmarks correspondences;  ///< the final constraint pairs: the landmarks, then the added pairs
   Index initial_constraints = 0;
-  std::vector<Index> constraints_per_iteration;  ///< pairs in the systems after each iteration
-  std::vector<Index> pinned;                     ///< per mesh: vertices pinned in place (sizes)
+  std::vector<Index> constraints_per_iteration;    ///< pairs in the systems after each iteration
+  std::vector<Index> pinned;                       ///< per mesh: vertices pinned in place (sizes)
   std::array<Index, 2> candidates_per_side{0, 0};  ///< candidates of the last iteration
-  std::vector<SortingStats> sorting;             ///< one per iteration
+  std::vector<SortingStats> sorting;               ///< one per iteration
   PhaseTimes timings;
   MappedMetrics m1_as_m2_metrics;  ///< M1' against M2 (if compute_metrics)
   MappedMetrics m2_as_m1_metrics;  ///< M2' against M1

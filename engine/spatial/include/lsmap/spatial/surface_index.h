@@ -14,9 +14,9 @@ namespace lsmap {
 
 /// A point on a mesh surface.
 struct SurfacePoint {
-  Index face = -1;                ///< -1 when nothing was found within the search radius
-  Vec3 weights = Vec3::Zero();    ///< barycentric weights of the face's corners (order of faces())
-  Vec3 point = Vec3::Zero();      ///< the point itself
+  Index face = -1;              ///< -1 when nothing was found within the search radius
+  Vec3 weights = Vec3::Zero();  ///< barycentric weights of the face's corners (order of faces())
+  Vec3 point = Vec3::Zero();    ///< the point itself
   Scalar distance = std::numeric_limits<Scalar>::infinity();  ///< distance to the query
   bool found() const { return face >= 0; }
 };
