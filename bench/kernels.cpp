@@ -1,0 +1,149 @@
+// Kernel benchmarks on real meshes: Laplacian assembly, analyze, factorize,
+// multi-RHS solves, low-rank updates, field blocks, nearest-vertex queries.
+// Mesh argument: 0 = CGAL armadillo (26k vertices), 1 = the thesis' horse (48k).
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "lsmap/core/threads.h"
+#include "lsmap/enrich/voronoi.h"
+#include "lsmap/io/mesh_io.h"
+#include "lsmap/lsmesh/least_squares_mesh.h"
+#include "lsmap/lsmesh/sampling.h"
+#include "lsmap/spatial/point_index.h"
+
+namespace {
+
+const lsmap::Mesh& bench_mesh(int which) {
+  static std::map<int, std::unique_ptr<lsmap::Mesh>> cache;
+  auto& slot = cache[which];
+  if (!slot) {
+    const std::string path = which == 0 ? std::string(LSMAP_BENCH_CGAL_DIR) + "/armadillo.off"
+                                        : std::string(LSMAP_BENCH_SHARED_DIR) + "/paper/horse.ply";
+    slot = std::make_unique<lsmap::Mesh>(lsmap::read_mesh(path));
+  }
+  return *slot;
+}
+
+std::vector<lsmap::MeshPoint> constraints(const lsmap::Mesh& m, lsmap::Index k) {
+  std::vector<lsmap::MeshPoint> p;
+  for (lsmap::Index v : lsmap::farthest_point_sampling(m, k))
+    p.push_back(lsmap::MeshPoint::at_vertex(v));
+  return p;
+}
+
+// One factorized system per mesh, 100 constraints, shared by the solve benchmarks.
+lsmap::LeastSquaresMesh& bench_system(int which) {
+  static std::map<int, std::unique_ptr<lsmap::LeastSquaresMesh>> cache;
+  auto& slot = cache[which];
+  if (!slot) {
+    slot = std::make_unique<lsmap::LeastSquaresMesh>(bench_mesh(which));
+    slot->set_constraints(constraints(bench_mesh(which), 100));
+  }
+  return *slot;
+}
+
+void label(benchmark::State& state, const lsmap::Mesh& m) {
+  state.SetLabel(std::to_string(m.num_vertices()) + " vertices, " +
+                 std::to_string(lsmap::hardware_threads()) + " hw threads");
+}
+
+void BM_Laplacian(benchmark::State& state) {
+  const auto& m = bench_mesh(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(lsmap::combinatorial_laplacian(m));
+  label(state, m);
+}
+
+void BM_AnalyzeFactorize(benchmark::State& state) {
+  const auto& m = bench_mesh(static_cast<int>(state.range(0)));
+  const auto pts = constraints(m, 100);
+  for (auto _ : state) {
+    lsmap::LeastSquaresMesh sys(m);
+    sys.set_constraints(pts);
+    benchmark::DoNotOptimize(sys.solver().factor_nnz());
+  }
+  label(state, m);
+}
+
+void BM_Refactorize(benchmark::State& state) {
+  auto& sys = bench_system(static_cast<int>(state.range(0)));
+  for (auto _ : state) sys.refactorize();
+  label(state, sys.mesh());
+}
+
+void BM_Solve(benchmark::State& state) {
+  auto& sys = bench_system(static_cast<int>(state.range(0)));
+  const lsmap::Matrix targets = lsmap::Matrix::Random(sys.num_constraints(), state.range(1));
+  for (auto _ : state) benchmark::DoNotOptimize(sys.solve(targets));
+  state.counters["rhs"] = static_cast<double>(state.range(1));
+  label(state, sys.mesh());
+}
+
+void BM_HatBlock(benchmark::State& state) {
+  auto& sys = bench_system(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(sys.hat_functions(0, state.range(1)));
+  state.counters["columns"] = static_cast<double>(state.range(1));
+  label(state, sys.mesh());
+}
+
+void BM_UpdateRank(benchmark::State& state) {
+  const auto& m = bench_mesh(static_cast<int>(state.range(0)));
+  const lsmap::Index rank = static_cast<lsmap::Index>(state.range(1));
+  const auto extra = constraints(m, 100 + 64 * rank);
+  for (auto _ : state) {
+    state.PauseTiming();
+    lsmap::LeastSquaresMesh sys(m);
+    sys.set_constraints({extra.begin(), extra.begin() + 100});
+    sys.add_constraints({extra.begin() + 100, extra.begin() + 101});  // supernodal -> simplicial
+    state.ResumeTiming();
+    for (int b = 0; b < 32; ++b) {
+      const auto first = extra.begin() + 101 + b * rank;
+      sys.add_constraints({first, first + rank});
+    }
+  }
+  state.counters["rank"] = static_cast<double>(rank);
+  state.counters["updates"] = 32;
+  label(state, m);
+}
+
+void BM_NearestVertex(benchmark::State& state) {
+  const auto& m = bench_mesh(static_cast<int>(state.range(0)));
+  const lsmap::PointIndex index(m.vertices());
+  const lsmap::Points q = m.vertices().array() + 1e-3;
+  for (auto _ : state) benchmark::DoNotOptimize(index.nearest_all(q));
+  state.SetItemsProcessed(state.iterations() * q.rows());
+  label(state, m);
+}
+
+void BM_LaplaceVoronoi(benchmark::State& state) {
+  auto& sys = bench_system(static_cast<int>(state.range(0)));
+  lsmap::VoronoiOptions opt;
+  opt.block_columns = state.range(1);
+  opt.parallel = state.range(1) > 1;
+  for (auto _ : state) benchmark::DoNotOptimize(lsmap::laplace_voronoi(sys, opt));
+  state.counters["block"] = static_cast<double>(state.range(1));
+  label(state, sys.mesh());
+}
+
+const lsmap::ThreadLimit kThreads(2);  // CI and this machine: 2 cores
+
+}  // namespace
+
+BENCHMARK(BM_Laplacian)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AnalyzeFactorize)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Refactorize)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Solve)->ArgsProduct({{0, 1}, {1, 3, 32}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HatBlock)->ArgsProduct({{0, 1}, {1, 32}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_UpdateRank)
+    ->ArgsProduct({{0}, {1, 8, 32}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK(BM_NearestVertex)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LaplaceVoronoi)
+    ->ArgsProduct({{0}, {1, 32}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
+
+BENCHMARK_MAIN();
