@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "generators.h"
+#include "gt_landmarks.h"
 #include "lsmap/core/error.h"
 
 #ifndef LSMAP_DEFAULT_SHARED_DATA
@@ -31,6 +32,21 @@ int main(int argc, char** argv) {
   add("e3", "E3: Armadillo (~173k v) and deformed, remeshed Armadillo (~175k v), 41 landmarks");
   add("e4", "E4: closed (~53k v) and holed (~103k v) falcon statue, 53 landmarks");
   add("all", "All three into OUT/e2, OUT/e3, OUT/e4");
+  GtLandmarkOptions gt;
+  CLI::App* gt_sub = app.add_subcommand(
+      "gt-landmarks",
+      "K landmark pairs: farthest-point samples on M1 and their ground-truth images");
+  gt_sub->add_option("--m1", gt.m1, "Mesh A (landmark sources)")->required();
+  gt_sub->add_option("--m2", gt.m2, "Mesh B (landmark targets)")->required();
+  gt_sub
+      ->add_option("--gt", gt.gt, "identity, or a dense map file (line k = image of A's vertex k)")
+      ->capture_default_str();
+  gt_sub->add_option("--gt-base", gt.gt_base, "Index base of the dense map (0 or 1)")
+      ->capture_default_str();
+  gt_sub->add_option("--count", gt.count, "Number of landmark pairs")->capture_default_str();
+  gt_sub->add_option("--out", gt.out, "Landmark CSV to write")->required();
+  gt_sub->add_flag("--quiet", quiet, "Print nothing but errors");
+  gt_sub->callback([&which] { which = "gt-landmarks"; });
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -46,6 +62,10 @@ int main(int argc, char** argv) {
     if (which == "tori") generate_tori(options);
     if (which == "e3") generate_e3(options);
     if (which == "e4") generate_e4(options);
+    if (which == "gt-landmarks") {
+      gt.verbose = !quiet;
+      generate_gt_landmarks(gt);
+    }
     if (which == "all") {
       const std::filesystem::path root(options.out_dir);
       GeneratorOptions o = options;

@@ -1,0 +1,162 @@
+// Basis-change detail transfer (thesis §5.3.3), blocked so that the n x k bases
+// never have to exist at once (see basis_transfer.h for the algebra).
+#include "lsmap/transfer/basis_transfer.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "lsmap/core/error.h"
+
+namespace lsmap {
+
+struct BasisTransfer::Side {
+  const LeastSquaresMesh* system = nullptr;
+  bool materialize = false;
+  bool ready = false;
+  Matrix basis;  ///< n x k, only when materialized
+  Matrix gram;   ///< k x k
+  Eigen::LLT<Matrix> llt;
+  Scalar ridge = 0;
+};
+
+namespace {
+
+/// α² S Y: the rows of Y at the constraint points (barycentric for points on faces), k x cols.
+Matrix sample_at_constraints(const LeastSquaresMesh& sys, const Matrix& Y) {
+  const auto& points = sys.constraints();
+  const Scalar a2 = sys.options().alpha * sys.options().alpha;
+  Matrix out = Matrix::Zero(static_cast<Index>(points.size()), Y.cols());
+  for (size_t j = 0; j < points.size(); ++j) {
+    const MeshPoint& p = points[j];
+    const int corners = p.is_vertex() ? 1 : 3;
+    for (int c = 0; c < corners; ++c)
+      out.row(static_cast<Index>(j)) += a2 * p.weights[c] * Y.row(p.vertices[c]);
+  }
+  return out;
+}
+
+Matrix solve_with(const LeastSquaresMesh& sys, const Matrix& B, int refine) {
+  return refine > 0 ? sys.solver().solve_refined(B, refine) : sys.solver().solve(B);
+}
+
+void check_field(const LeastSquaresMesh& sys, const Matrix& f, const char* what) {
+  if (f.rows() != sys.mesh().num_vertices()) {
+    throw UsageError(std::string("basis transfer: ") + what + " has " + std::to_string(f.rows()) +
+                     " rows, expected one per vertex (" +
+                     std::to_string(sys.mesh().num_vertices()) + ")");
+  }
+  if (!f.allFinite()) {
+    throw InputError(std::string("basis transfer: ") + what + " holds a value that is not finite");
+  }
+}
+
+}  // namespace
+
+BasisTransfer::BasisTransfer(const LeastSquaresMesh& m1, const LeastSquaresMesh& m2,
+                             const BasisTransferOptions& options)
+    : options_(options) {
+  if (m1.num_constraints() != m2.num_constraints() || m1.num_constraints() == 0) {
+    throw UsageError("basis transfer: the systems have " + std::to_string(m1.num_constraints()) +
+                     " and " + std::to_string(m2.num_constraints()) +
+                     " constraints; expected the same non-zero count of corresponding pairs");
+  }
+  if (options_.block_columns < 1) options_.block_columns = 64;
+  const LeastSquaresMesh* systems[2] = {&m1, &m2};
+  for (int s = 0; s < 2; ++s) {
+    sides_[s] = std::make_unique<Side>();
+    sides_[s]->system = systems[s];
+    const double bytes = 8.0 * static_cast<double>(systems[s]->mesh().num_vertices()) *
+                         static_cast<double>(systems[s]->num_constraints());
+    sides_[s]->materialize = bytes <= static_cast<double>(options_.materialize_bytes);
+  }
+}
+
+BasisTransfer::~BasisTransfer() = default;
+BasisTransfer::BasisTransfer(BasisTransfer&&) noexcept = default;
+BasisTransfer& BasisTransfer::operator=(BasisTransfer&&) noexcept = default;
+
+Index BasisTransfer::num_constraints() const { return sides_[0]->system->num_constraints(); }
+Scalar BasisTransfer::ridge_1() const { return sides_[0]->ridge; }
+Scalar BasisTransfer::ridge_2() const { return sides_[1]->ridge; }
+bool BasisTransfer::materialized(int s) const { return sides_[s == 0 ? 0 : 1]->materialize; }
+
+BasisTransfer::Side& BasisTransfer::side(int s) {
+  Side& sd = *sides_[s == 0 ? 0 : 1];
+  if (sd.ready) return sd;
+  const LeastSquaresMesh& sys = *sd.system;
+  const Index k = sys.num_constraints();
+  const Index n = sys.mesh().num_vertices();
+  const Index block = options_.block_columns;
+  if (sd.materialize) {
+    sd.basis.resize(n, k);
+    for (Index first = 0; first < k; first += block) {
+      const Index count = std::min(block, k - first);
+      sd.basis.middleCols(first, count) = sys.hat_functions(first, count, options_.refine_steps);
+    }
+    sd.gram = Matrix::Zero(k, k);
+    sd.gram.selfadjointView<Eigen::Lower>().rankUpdate(sd.basis.transpose());
+    sd.gram.triangularView<Eigen::StrictlyUpper>() = sd.gram.transpose();
+  } else {
+    // Column block J of BᵀB = α² S K⁻¹ B_J: two blocked solves per block.
+    sd.gram.resize(k, k);
+    for (Index first = 0; first < k; first += block) {
+      const Index count = std::min(block, k - first);
+      const Matrix hats = sys.hat_functions(first, count, options_.refine_steps);
+      const Matrix y = solve_with(sys, hats, options_.refine_steps);
+      sd.gram.middleCols(first, count) = sample_at_constraints(sys, y);
+    }
+    const Matrix sym = 0.5 * (sd.gram + sd.gram.transpose());
+    sd.gram = sym;
+  }
+  if (!sd.gram.allFinite()) {
+    throw NumericalError("basis transfer: the Gram matrix of " + sys.mesh().source() +
+                         " is not finite");
+  }
+  const Scalar mean_diag = sd.gram.diagonal().mean();
+  sd.llt.compute(sd.gram);
+  for (Scalar eps = 1e-12; sd.llt.info() != Eigen::Success; eps *= 100) {
+    if (eps > 1e-2 || !(mean_diag > 0)) {
+      throw NumericalError("basis transfer: the Gram matrix of " + sys.mesh().source() +
+                           " is not positive definite, even with a ridge");
+    }
+    sd.ridge = eps * mean_diag;
+    Matrix g = sd.gram;
+    g.diagonal().array() += sd.ridge;
+    sd.llt.compute(g);
+  }
+  sd.ready = true;
+  return sd;
+}
+
+const Matrix& BasisTransfer::gram(int s) { return side(s).gram; }
+
+Matrix BasisTransfer::project(int s, const Matrix& f) {
+  Side& sd = side(s);
+  check_field(*sd.system, f, s == 0 ? "the field on M1" : "the field on M2");
+  const Matrix rhs =
+      sd.materialize
+          ? Matrix(sd.basis.transpose() * f)
+          : sample_at_constraints(*sd.system, solve_with(*sd.system, f, options_.refine_steps));
+  return sd.llt.solve(rhs);
+}
+
+Matrix BasisTransfer::synthesize(int s, const Matrix& x) {
+  Side& sd = *sides_[s];
+  if (sd.materialize && sd.ready) return sd.basis * x;
+  return sd.system->solve(x, options_.refine_steps);
+}
+
+Matrix BasisTransfer::coefficients_1(const Matrix& f) { return project(0, f); }
+Matrix BasisTransfer::coefficients_2(const Matrix& f) { return project(1, f); }
+Matrix BasisTransfer::transfer_1_to_2(const Matrix& f) { return synthesize(1, project(0, f)); }
+Matrix BasisTransfer::transfer_2_to_1(const Matrix& f) { return synthesize(0, project(1, f)); }
+
+Matrix basis_transfer(const LeastSquaresMesh& from, const LeastSquaresMesh& to, const Matrix& f,
+                      const BasisTransferOptions& options) {
+  BasisTransfer t(from, to, options);
+  return t.transfer_1_to_2(f);
+}
+
+}  // namespace lsmap
