@@ -12,6 +12,9 @@ packages=(
   libgtest-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libpng-dev
   libcgal-demo
+  # scripts/fuzz.sh: clang with libFuzzer and its sanitizer runtimes, and
+  # assimp's test models (malformed and format-edge-case meshes) as seeds.
+  clang libclang-rt-14-dev assimp-testmodels
 )
 
 missing=()

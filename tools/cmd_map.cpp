@@ -140,7 +140,12 @@ int run_map(const MapArgs& a) {
     report["timings_s"]["pictures"] = tp.seconds();
   }
 
-  std::filesystem::create_directories(a.out);
+  std::error_code ec;
+  std::filesystem::create_directories(a.out, ec);
+  if (ec || !std::filesystem::is_directory(a.out)) {
+    throw_input_error(a.out, "", "cannot create the output folder (" +
+                                     (ec ? ec.message() : std::string("not a folder")) + ")");
+  }
   const std::string dir = a.out + "/";
   write_mesh(dir + "m1_as_m2." + a.format, m1.with_vertices(r.m1_as_m2));
   write_mesh(dir + "m2_as_m1." + a.format, m2.with_vertices(r.m2_as_m1));

@@ -136,6 +136,8 @@ RawLandmarks read_landmarks_json(std::istream& in, const std::string& source) {
     doc = json::parse(text);
   } catch (const json::parse_error& e) {
     throw_input_error(source, "", "invalid JSON: " + parse_error_text(e.what()));
+  } catch (const json::exception& e) {  // e.g. out_of_range 406: a number beyond double
+    throw_input_error(source, "", "invalid JSON: " + parse_error_text(e.what()));
   }
   if (!doc.is_object()) {
     throw_input_error(

@@ -88,6 +88,15 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
   s.landmarks = landmarks;
   if (landmarks.empty()) throw InputError("landmarks: none given; expected at least one pair");
   const Mesh* meshes[2] = {&m1, &m2};
+  for (const Mesh* m : meshes) {
+    if (m->num_faces() == 0) {
+      throw_input_error(m->source(), "", "mesh has no faces; expected a triangle mesh");
+    }
+    if (!(m->bbox_diagonal() > 0)) {
+      throw_input_error(m->source(), "",
+                        "all vertices coincide (zero bounding box); expected a surface");
+    }
+  }
   LsMeshOptions ls;
   ls.laplacian = s.options.laplacian;
   ls.alpha = s.options.alpha;

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# Builds the test suite with AddressSanitizer + UndefinedBehaviorSanitizer in a
+# separate tree and runs it with CTest. Any sanitizer report aborts the test
+# process, so it shows up as a failed test; the script exits non-zero then.
+#
+# Usage: scripts/sanitize.sh [extra ctest arguments]
+# Environment:
+#   LSMAP_ASAN_BUILD_DIR  build tree (default: build-asan)
+#   LSMAP_JOBS            parallel jobs (default: nproc)
+#   CC, CXX               compiler (default: the system's cc/c++, i.e. gcc on Debian)
+#   LSMAP_ASAN_EXCLUDE    ctest -E regex of tests to skip under ASan (default:
+#                         ^install\.consumer$, see below; set it empty to run all)
+#
+# The tree is built -O1 -g (with NDEBUG, like Release, so the code paths are the
+# ones users run), without benchmarks.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${LSMAP_ASAN_BUILD_DIR:-$here/build-asan}"
+jobs="${LSMAP_JOBS:-$(nproc)}"
+
+"$here/scripts/setup.sh"
+
+start=$(date +%s)
+cmake -S "$here" -B "$build" \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
+  -DLSMAP_SANITIZE=ON \
+  -DLSMAP_BUILD_BENCH=OFF \
+  -DLSMAP_BUILD_TESTS=ON \
+  -DLSMAP_BUILD_TOOLS=ON
+cmake --build "$build" -j "$jobs"
+built=$(date +%s)
+echo "sanitize: build took $((built - start)) s"
+
+# detect_leaks: leaks fail the run too. abort_on_error: a report kills the test
+# (gtest cannot swallow it). UBSan: every report is fatal (-fno-sanitize-recover
+# as well), with a stack trace.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$here/scripts/lsan.supp}"
+
+# install.consumer builds a consumer of the installed package without
+# -fsanitize=address but links it against the sanitized libraries: Eigen then
+# allocates with its handmade aligned malloc in the libraries (__SANITIZE_ADDRESS__
+# defined) and frees with plain free() in the consumer, which ASan reports. That
+# mixed build is not a configuration anyone ships, so the test is skipped here;
+# the Release run (scripts/test.sh) covers it.
+exclude="${LSMAP_ASAN_EXCLUDE-^install\.consumer\$}"
+ctest_args=(--test-dir "$build" --output-on-failure -j "$jobs" --timeout 1500)
+if [[ -n "$exclude" ]]; then
+  ctest_args+=(-E "$exclude")
+fi
+status=0
+ctest "${ctest_args[@]}" "$@" || status=$?
+end=$(date +%s)
+echo "sanitize: tests took $((end - built)) s (total $((end - start)) s), status $status"
+exit "$status"

@@ -1,0 +1,312 @@
+#!/usr/bin/env bash
+# Bad-input classes of docs/robustness.md, end to end through `lsmap map` (and
+# `lsmap check` for what it reports): the exit code, a message naming the file
+# and the element, nothing under --out after a failure, and finite outputs after
+# a success. Every run is bounded by a timeout (a hang is a failure).
+# Usage: robustness_test.sh LSMAP_BINARY REPO_DIR
+# Needs python3 (binary PLY and STL inputs), as map_test.sh does.
+set -u
+lsmap=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+repo=$(cd "$2" && pwd)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cd "$tmp" || exit 1
+failures=0
+limit=${LSMAP_ROBUSTNESS_TIMEOUT:-120}
+
+fail() {
+  echo "FAIL: $*" >&2
+  failures=$((failures + 1))
+}
+
+# bad ROW CODE PATTERN M1 M2 LANDMARKS [OPTIONS...]: `map` exits CODE, stderr
+# holds PATTERN (fixed string) and --out does not exist afterwards.
+bad() {
+  local row=$1 code=$2 pattern=$3 m1=$4 m2=$5 lm=$6
+  shift 6
+  local out="$tmp/out-$row"
+  local rc=0
+  timeout "$limit" "$lsmap" map "$m1" "$m2" -l "$lm" -o "$out" --threads 2 --progress none \
+    "$@" >"$tmp/$row.stdout" 2>"$tmp/$row.stderr" || rc=$?
+  [[ $rc -eq $code ]] || fail "$row: exit $rc, expected $code; stderr: $(tail -n 3 "$tmp/$row.stderr")"
+  grep -qF -- "$pattern" "$tmp/$row.stderr" ||
+    fail "$row: stderr lacks '$pattern': $(tail -n 3 "$tmp/$row.stderr")"
+  [[ ! -e $out ]] || fail "$row: left $(ls -A "$out" | tr '\n' ' ') under --out"
+}
+
+# good ROW NOTE M1 M2 LANDMARKS [OPTIONS...]: `map` exits 0, writes every output,
+# the output meshes hold only finite numbers, and stderr holds NOTE (if not empty).
+good() {
+  local row=$1 note=$2 m1=$3 m2=$4 lm=$5
+  shift 5
+  local out="$tmp/out-$row"
+  local rc=0
+  timeout "$limit" "$lsmap" map "$m1" "$m2" -l "$lm" -o "$out" --threads 2 --progress none \
+    "$@" >"$tmp/$row.stdout" 2>"$tmp/$row.stderr" || rc=$?
+  [[ $rc -eq 0 ]] || { fail "$row: exit $rc, expected 0; stderr: $(tail -n 3 "$tmp/$row.stderr")"; return; }
+  local f
+  for f in m1_as_m2.obj m2_as_m1.obj correspondences.csv correspondences.json report.json; do
+    [[ -s $out/$f ]] || fail "$row: $f missing"
+  done
+  if grep -qiE '(^|[ :])-?(nan|inf)' "$out/m1_as_m2.obj" "$out/m2_as_m1.obj" "$out/report.json"; then
+    fail "$row: non-finite numbers in the outputs"
+  fi
+  [[ -z $note ]] || grep -qF -- "$note" "$tmp/$row.stderr" ||
+    fail "$row: stderr lacks the note '$note': $(tail -n 3 "$tmp/$row.stderr")"
+}
+
+# check_json ROW FILE 'key": value'...: `check --json FILE` exits 0 and reports each pattern.
+check_json() {
+  local row=$1 file=$2
+  shift 2
+  local out rc=0
+  out=$(timeout "$limit" "$lsmap" check --json "$file" 2>&1) || rc=$?
+  [[ $rc -eq 0 ]] || { fail "$row: check exited $rc: $out"; return; }
+  local p
+  for p in "$@"; do
+    grep -qF -- "\"$p" <<<"$out" || fail "$row: check --json lacks \"$p"
+  done
+}
+
+# torus R r NU NV [SCALE]: a closed torus grid as OFF (vertex j*NU+i).
+torus() {
+  awk -v R="$1" -v r="$2" -v nu="$3" -v nv="$4" -v s="${5:-1}" 'BEGIN {
+    pi = atan2(0, -1); print "OFF"; print nu * nv, 2 * nu * nv, 0
+    for (j = 0; j < nv; j++) for (i = 0; i < nu; i++) {
+      u = 2 * pi * i / nu; v = 2 * pi * j / nv
+      printf "%.17g %.17g %.17g\n", s * (R + r * cos(v)) * cos(u), s * (R + r * cos(v)) * sin(u), s * r * sin(v)
+    }
+    for (j = 0; j < nv; j++) for (i = 0; i < nu; i++) {
+      a = j * nu + i; b = j * nu + (i + 1) % nu; c = ((j + 1) % nv) * nu + (i + 1) % nu; d = ((j + 1) % nv) * nu + i
+      print 3, a, b, c; print 3, a, c, d
+    } }'
+}
+# two_copies OFF: the mesh and a copy shifted by 5 in x, as one OFF (two components).
+two_copies() {
+  awk 'FNR == 2 { nv = $1; nf = $2; next } FNR == 1 { next }
+       FNR <= nv + 2 { v[++n] = $0; next } { f[++m] = $0 }
+       END { print "OFF"; print 2 * nv, 2 * nf, 0
+             for (i = 1; i <= nv; i++) print v[i]
+             for (i = 1; i <= nv; i++) { split(v[i], p, " "); print p[1] + 5, p[2], p[3] }
+             for (i = 1; i <= nf; i++) print f[i]
+             for (i = 1; i <= nf; i++) { split(f[i], q, " "); print 3, q[2] + nv, q[3] + nv, q[4] + nv } }' "$1"
+}
+
+# The good pair: two tori of 160 vertices (16 x 10 grid), 8 landmarks.
+torus 1 0.5 16 10 >a.off
+torus 1 0.2 16 10 >b.off
+printf '0,0\n4,4\n8,8\n12,12\n80,80\n84,84\n88,88\n92,92\n' >lm.csv
+good baseline "" a.off b.off lm.csv
+
+# PLY (ascii, binary) and STL (ascii, binary) copies of a.off.
+python3 - <<'EOF' || fail "python3 could not write the PLY/STL inputs"
+import struct
+lines = open('a.off').read().split('\n')
+nv, nf, _ = map(int, lines[1].split())
+V = [tuple(map(float, l.split())) for l in lines[2:2 + nv]]
+F = [tuple(map(int, l.split()[1:])) for l in lines[2 + nv:2 + nv + nf]]
+def header(fmt):
+    return ("ply\nformat %s 1.0\nelement vertex %d\nproperty float x\nproperty float y\n"
+            "property float z\nelement face %d\nproperty list uchar int vertex_indices\n"
+            "end_header\n" % (fmt, nv, nf)).encode()
+open('a_ascii.ply', 'wb').write(header('ascii') + ''.join('%r %r %r\n' % v for v in V).encode()
+                                + ''.join('3 %d %d %d\n' % f for f in F).encode())
+open('a_bin.ply', 'wb').write(header('binary_little_endian')
+                              + b''.join(struct.pack('<fff', *v) for v in V)
+                              + b''.join(struct.pack('<Biii', 3, *f) for f in F))
+tri = lambda f: struct.pack('<3f', 0, 0, 0) + b''.join(struct.pack('<3f', *V[i]) for i in f) + b'\0\0'
+stl = b'lsmap robustness'.ljust(80, b' ') + struct.pack('<I', nf) + b''.join(tri(f) for f in F)
+open('a_bin.stl', 'wb').write(stl)
+d = bytearray(stl); d[84 + 12:84 + 16] = struct.pack('<f', float('inf'))
+open('inf_bin.stl', 'wb').write(d)
+open('a_ascii.stl', 'w').write('solid t\n' + ''.join(
+    ' facet normal 0 0 0\n  outer loop\n' + ''.join('   vertex %r %r %r\n' % V[i] for i in f)
+    + '  endloop\n endfacet\n' for f in F) + 'endsolid t\n')
+EOF
+good formats_ply_stl "" a_bin.ply a_ascii.stl lm.csv
+
+# --- missing / unreadable file
+bad missing_mesh 3 "missing.off: cannot open file" missing.off b.off lm.csv
+bad missing_landmarks 3 "missing.csv" a.off b.off missing.csv
+mkdir dir.off
+bad directory_mesh 3 "dir.off: is a directory" dir.off b.off lm.csv
+if [[ $(id -u) -ne 0 ]]; then
+  cp a.off noread.off && chmod 000 noread.off
+  bad unreadable_mesh 3 "noread.off: cannot open file" noread.off b.off lm.csv
+fi
+
+# --- empty
+for ext in obj off ply stl; do
+  : >"empty.$ext"
+  bad "empty_$ext" 3 "empty.$ext: file is empty" "empty.$ext" b.off lm.csv
+done
+: >empty.csv
+bad empty_landmarks 3 "empty.csv: no landmarks" a.off b.off empty.csv
+
+# --- truncated (ascii OFF, ascii and binary PLY and STL)
+head -c 300 a.off >trunc.off
+bad truncated_off 3 "trunc.off: line 11: vertex 8" trunc.off b.off lm.csv
+head -c 2000 a_ascii.ply >trunc_ascii.ply
+bad truncated_ascii_ply 3 "trunc_ascii.ply: line 47: vertex 37: unexpected end of file" trunc_ascii.ply b.off lm.csv
+head -c 1500 a_bin.ply >trunc_bin.ply
+bad truncated_binary_ply 3 "trunc_bin.ply: vertex 110: unexpected end of file" trunc_bin.ply b.off lm.csv
+head -c 3000 a_ascii.stl >trunc_ascii.stl
+bad truncated_ascii_stl 3 "trunc_ascii.stl: line 96: facet 13" trunc_ascii.stl b.off lm.csv
+head -c 5000 a_bin.stl >trunc_bin.stl
+bad truncated_binary_stl 3 "trunc_bin.stl: triangle 98: unexpected end of file" trunc_bin.stl b.off lm.csv
+
+# --- wrong magic / header
+sed '1s/OFF/OOF/' a.off >magic.off
+bad magic_off 3 "magic.off: line 1: 'OOF' is not an OFF header" magic.off b.off lm.csv
+sed '1s/ply/plx/' a_ascii.ply >magic.ply
+bad magic_ply 3 "magic.ply: line 1: not a PLY file" magic.ply b.off lm.csv
+sed '1s/solid/solix/' a_ascii.stl >magic.stl
+bad magic_stl 3 "magic.stl: triangle" magic.stl b.off lm.csv
+printf 'hello world\nfoo bar\n' >magic.obj
+bad magic_obj 3 "magic.obj: no vertices" magic.obj b.off lm.csv
+sed 's/^format ascii 1.0/format binary_middle_endian 1.0/' a_ascii.ply >format.ply
+bad header_ply_format 3 "format.ply: line 2: unknown format" format.ply b.off lm.csv
+sed 's/^property float y/property flaot y/' a_ascii.ply >type.ply
+bad header_ply_type 3 "type.ply: line 5: expected 'property <type> <name>'" type.ply b.off lm.csv
+grep -v end_header a_ascii.ply >noend.ply
+bad header_ply_no_end 3 "noend.ply: line 9: unknown header keyword" noend.ply b.off lm.csv
+
+# --- NaN / inf coordinates
+sed '5s/.*/nan 0 0/' a.off >nan.off
+bad nan_off 3 "nan.off: line 5: vertex 2" nan.off b.off lm.csv
+sed '11s/^[^ ]*/inf/' a_ascii.ply >inf.ply
+bad inf_ply 3 "inf.ply: line 11: vertex 1" inf.ply b.off lm.csv
+bad inf_binary_stl 3 "inf_bin.stl: triangle 0" inf_bin.stl b.off lm.csv
+{ echo "v 0 0 0"; echo "v 1 nan 0"; echo "v 0 1 0"; echo "f 1 2 3"; } >nan.obj
+bad nan_obj 3 "nan.obj: line 2" nan.obj b.off lm.csv
+
+# --- face index out of range or negative
+sed '170s/.*/3 0 1 160/' a.off >oor.off
+bad face_out_of_range 3 "oor.off: line 170: face 7: vertex index 160 out of range" oor.off b.off lm.csv
+sed '170s/.*/3 0 1 -1/' a.off >neg.off
+bad face_negative 3 "neg.off: line 170: face 7: vertex index -1 out of range" neg.off b.off lm.csv
+{ echo "v 0 0 0"; echo "v 1 0 0"; echo "v 0 1 0"; echo "f 1 2 4"; } >oor.obj
+bad face_out_of_range_obj 3 "oor.obj: line 4" oor.obj b.off lm.csv
+{ echo "v 0 0 0"; echo "v 1 0 0"; echo "v 0 1 0"; echo "f 0 1 2"; } >zero.obj
+bad face_zero_obj 3 "zero.obj: line 4" zero.obj b.off lm.csv
+
+# --- faces with < 3 vertices (rejected) or more (fan-triangulated)
+sed '170s/.*/2 0 1/' a.off >two.off
+bad face_two_vertices 3 "two.off: line 170: face 7: has 2 vertices" two.off b.off lm.csv
+# Quads: each pair of triangles (a b c), (a c d) of the grid becomes (a b c d).
+awk 'NR == 2 { print $1, $2 / 2, 0; nv = $1; next } NR <= nv + 2 { print; next }
+     (NR - nv - 3) % 2 == 0 { q = $2 " " $3 " " $4; next } { print 4, q, $4 }' a.off >quad.off
+check_json quads quad.off 'fan_triangulated": 160'
+good quads "" quad.off b.off lm.csv
+
+# --- degenerate and duplicate faces (accepted, reported by check)
+awk 'NR == 2 { print $1, $2 + 1, 0; next } { print } END { print 3, 0, 0, 1 }' a.off >degen.off
+check_json degenerate_faces degen.off 'degenerate_faces": 1'
+good degenerate_faces "" degen.off b.off lm.csv
+awk 'NR == 2 { print $1, $2 + 1, 0; next } { print } END { print 3, 0, 1, 17 }' a.off >dupface.off
+check_json duplicate_faces dupface.off 'duplicate_faces": 1'
+good duplicate_faces "" dupface.off b.off lm.csv
+
+# --- duplicate vertices: vertex 160 repeats vertex 0's position and takes over
+# its first face (a seam); an unreferenced exact copy of vertex 1 is vertex 161.
+awk 'NR == 2 { print $1 + 2, $2, 0; nv = $1; next } NR == 3 { v0 = $0 } NR == 4 { v1 = $0 }
+     NR == nv + 2 { print; print v0; print v1; next }
+     NR == nv + 3 { print 3, 160, $3, $4; next } { print }' a.off >dupvert.off
+good duplicate_vertices "vertices are on no face" dupvert.off b.off lm.csv
+
+# --- non-manifold edge (a third face on edge 0-1) and vertex (two tori sharing vertex 0)
+awk 'NR == 2 { print $1 + 1, $2 + 1, 0; nv = $1; next } NR == nv + 2 { print; print "1.5 0 1"; next }
+     { print } END { print 3, 0, 1, nv }' a.off >nm_edge.off
+check_json non_manifold_edge nm_edge.off 'non_manifold_edges": 1'
+good non_manifold_edge "" nm_edge.off b.off lm.csv
+two_copies a.off | awk 'NR == 2 { nv = $1 / 2 } NR > 2 && NR <= 2 * nv + 2 { print; next }
+  NR > 2 { for (k = 2; k <= 4; k++) if ($k == nv + 8) $k = 0 } { print }' >nm_vertex.off
+check_json non_manifold_vertex nm_vertex.off 'non_manifold_vertices": 1'
+printf '0,0\n4,4\n80,80\n84,84\n164,164\n244,244\n' >lm_two.csv
+two_copies b.off >b2.off
+good non_manifold_vertex "" nm_vertex.off b2.off lm_two.csv
+
+# --- inconsistent orientation (one face flipped)
+awk 'NR == 170 { print 3, $2, $4, $3; next } { print }' a.off >flip.off
+check_json inconsistent_orientation flip.off 'inconsistent_orientation_edges": 3'
+good inconsistent_orientation "" flip.off b.off lm.csv
+
+# --- isolated vertices (pinned, with a note)
+awk 'NR == 2 { print $1 + 1, $2, 0; nv = $1; next } NR == nv + 2 { print; print "5 5 5"; next } { print }' \
+  a.off >isolated.off
+check_json isolated_vertex isolated.off 'unreferenced_vertices": 1'
+good isolated_vertex "1 vertices are on no face" isolated.off b.off lm.csv
+
+# --- several components with and without landmarks
+two_copies a.off >a2.off
+bad component_without_landmark 3 "lm.csv: M1 (a2.off): component 1" a2.off b2.off lm.csv
+good component_without_landmark_pin "has no landmark; it will be pinned" a2.off b2.off lm.csv \
+  --component-policy pin
+awk '{ print } END { n = split("0 4 8 12 80 84 88 92", k, " "); for (i = 1; i <= n; i++) print k[i] + 160 "," k[i] + 160 }' \
+  lm.csv >lm2.csv
+good components_with_landmarks "" a2.off b2.off lm2.csv
+
+# --- landmark index out of range
+printf '0,0\n4,4\n8,170\n' >lm_oor.csv
+bad landmark_out_of_range 3 "lm_oor.csv: line 3: dst vertex 170 is out of range for M2 (b.off)" a.off b.off lm_oor.csv
+printf '0,0\n-4,4\n' >lm_neg.csv
+bad landmark_negative 3 "lm_neg.csv: line 2" a.off b.off lm_neg.csv
+printf '{"format": "landmark-pairs", "version": 1, "pairs": [{"src": {"vertex": 0}, "dst": {"face": 320, "w": [1, 0, 0]}}]}\n' \
+  >lm_face.json
+bad landmark_face_out_of_range 3 "lm_face.json: pair 0" a.off b.off lm_face.json
+
+# --- duplicate and conflicting landmarks
+printf '0,0\n4,4\n8,8\n0,0\n12,12\n' >lm_dup.csv
+good duplicate_landmarks "lm_dup.csv: line 4 repeats line 1 and was dropped" a.off b.off lm_dup.csv
+printf '0,0\n4,4\n8,8\n0,5\n12,12\n' >lm_conflict.csv
+bad conflicting_landmarks 3 "lm_conflict.csv: M1 (a.off) vertex 0 is constrained twice" a.off b.off lm_conflict.csv
+
+# --- no landmarks
+printf '# none\n' >lm_none.csv
+bad no_landmarks 3 "lm_none.csv: no landmarks" a.off b.off lm_none.csv
+printf '{"format": "landmark-pairs", "version": 1, "pairs": []}\n' >lm_none.json
+bad no_landmarks_json 3 "lm_none.json: no landmarks" a.off b.off lm_none.json
+
+# --- a landmark file for another mesh (E1's cow/horse markers on the tori)
+bad landmarks_for_another_mesh 3 "cow_horse_landmarks.csv: line 2: src vertex 2725 is out of range for M1 (a.off)" \
+  a.off b.off "$repo/data/e1/cow_horse_landmarks.csv"
+
+# --- meshes of 1 to 3 vertices
+printf 'OFF\n1 0 0\n0 0 0\n' >v1.off
+printf 'OFF\n2 0 0\n0 0 0\n1 0 0\n' >v2.off
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' >v3.off
+printf '0,0\n' >l1.csv
+printf '0,0\n1,1\n' >l2.csv
+printf '0,0\n1,1\n2,2\n' >l3.csv
+bad one_vertex 3 "v1.off" v1.off v1.off l1.csv
+bad two_vertices 3 "v2.off" v2.off v2.off l2.csv
+bad one_vertex_to_torus 3 "v1.off" v1.off a.off l1.csv
+good three_vertices "" v3.off v3.off l3.csv
+good triangle_to_torus "" v3.off a.off l1.csv
+
+# --- very different scales (1e-6 and 1e6 units): succeed, errors stay small
+# (they are fractions of the target's bounding-box diagonal).
+torus 1 0.5 16 10 1e-6 >tiny.off
+torus 1 0.2 16 10 1e6 >huge.off
+good scale_1e-6 "" tiny.off b.off lm.csv
+good scale_1e6 "" a.off huge.off lm.csv
+good scale_1e-6_to_1e6 "" tiny.off huge.off lm.csv
+for row in scale_1e-6 scale_1e6 scale_1e-6_to_1e6; do
+  report="$tmp/out-$row/report.json"
+  [[ -f $report ]] || continue
+  python3 - "$report" "$row" <<'EOF' || fail "$row: error_mean not finite or above 0.05 of the diagonal"
+import json, math, sys
+m = json.load(open(sys.argv[1]))["metrics"]
+for side in ("m1_as_m2", "m2_as_m1"):
+    e = m[side]["error_mean"]
+    if not (math.isfinite(e) and e < 0.05):
+        print(sys.argv[2], side, "error_mean", e, file=sys.stderr)
+        sys.exit(1)
+EOF
+done
+
+if ((failures)); then
+  echo "robustness_test: $failures failure(s)" >&2
+  exit 1
+fi
+echo "robustness_test: all rows pass"
