@@ -1,9 +1,16 @@
 #pragma once
 // Internal: the process-wide Embree device and error checking.
 #include <embree3/rtcore.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "lsmap/core/types.h"
 
 namespace lsmap::detail {
 
@@ -30,6 +37,35 @@ inline void check_embree(const char* what) {
 /// answers are never culled away by float rounding.
 inline float widen(double r, double scale) {
   return static_cast<float>(r * (1 + 1e-5) + 1e-6 * scale);
+}
+
+/// Runs one single-precision point query around q (radius max_distance, or
+/// unbounded), calling `callback` with `state` for every candidate primitive.
+inline void run_point_query(RTCScene scene, const Vec3& q, double max_distance, double scale,
+                            RTCPointQueryFunction callback, void* state) {
+  RTCPointQuery query;
+  query.x = static_cast<float>(q.x());
+  query.y = static_cast<float>(q.y());
+  query.z = static_cast<float>(q.z());
+  query.time = 0;
+  query.radius = std::isfinite(max_distance) ? widen(max_distance, scale)
+                                             : std::numeric_limits<float>::infinity();
+  RTCPointQueryContext context;
+  rtcInitPointQueryContext(&context);
+  rtcPointQuery(scene, &query, &context, callback, state);
+}
+
+/// `one(row)` for every row of `queries`, in parallel (TBB), results in row order.
+template <class Result, class One>
+std::vector<Result> for_each_query(const Points& queries, const One& one) {
+  std::vector<Result> out(static_cast<size_t>(queries.rows()));
+  tbb::parallel_for(tbb::blocked_range<Index>(0, static_cast<Index>(queries.rows()), 256),
+                    [&](const tbb::blocked_range<Index>& r) {
+                      for (Index i = r.begin(); i < r.end(); ++i) {
+                        out[static_cast<size_t>(i)] = one(queries.row(i).transpose());
+                      }
+                    });
+  return out;
 }
 
 }  // namespace lsmap::detail

@@ -84,31 +84,15 @@ Index PointIndex::size() const { return static_cast<Index>(impl_->points.rows())
 NearestPoint PointIndex::nearest(const Vec3& q, Scalar max_distance) const {
   QueryState state{&impl_->points, q, impl_->scale, {}};
   if (impl_->points.rows() == 0) return state.best;
-  RTCPointQuery query;
-  query.x = static_cast<float>(q.x());
-  query.y = static_cast<float>(q.y());
-  query.z = static_cast<float>(q.z());
-  query.time = 0;
-  query.radius = std::isfinite(max_distance) ? detail::widen(max_distance, impl_->scale)
-                                             : std::numeric_limits<float>::infinity();
-  RTCPointQueryContext context;
-  rtcInitPointQueryContext(&context);
-  rtcPointQuery(impl_->scene, &query, &context, nearest_callback, &state);
+  detail::run_point_query(impl_->scene, q, max_distance, impl_->scale, nearest_callback, &state);
   if (state.best.found() && state.best.distance > max_distance) state.best = NearestPoint{};
   return state.best;
 }
 
 std::vector<NearestPoint> PointIndex::nearest_all(const Points& queries,
                                                   Scalar max_distance) const {
-  std::vector<NearestPoint> out(static_cast<size_t>(queries.rows()));
-  tbb::parallel_for(tbb::blocked_range<Index>(0, static_cast<Index>(queries.rows()), 256),
-                    [&](const tbb::blocked_range<Index>& r) {
-                      for (Index i = r.begin(); i < r.end(); ++i) {
-                        out[static_cast<size_t>(i)] =
-                            nearest(queries.row(i).transpose(), max_distance);
-                      }
-                    });
-  return out;
+  return detail::for_each_query<NearestPoint>(
+      queries, [&](const Vec3& q) { return nearest(q, max_distance); });
 }
 
 }  // namespace lsmap

@@ -83,31 +83,16 @@ SurfaceIndex& SurfaceIndex::operator=(SurfaceIndex&&) noexcept = default;
 SurfacePoint SurfaceIndex::closest_point(const Vec3& q, Scalar max_distance) const {
   QueryState state{mesh_, q, impl_->scale, {}};
   if (mesh_->num_faces() == 0) return state.best;
-  RTCPointQuery query;
-  query.x = static_cast<float>(q.x());
-  query.y = static_cast<float>(q.y());
-  query.z = static_cast<float>(q.z());
-  query.time = 0;
-  query.radius = std::isfinite(max_distance) ? detail::widen(max_distance, impl_->scale)
-                                             : std::numeric_limits<float>::infinity();
-  RTCPointQueryContext context;
-  rtcInitPointQueryContext(&context);
-  rtcPointQuery(impl_->scene, &query, &context, closest_point_callback, &state);
+  detail::run_point_query(impl_->scene, q, max_distance, impl_->scale, closest_point_callback,
+                          &state);
   if (state.best.found() && state.best.distance > max_distance) state.best = SurfacePoint{};
   return state.best;
 }
 
 std::vector<SurfacePoint> SurfaceIndex::closest_points(const Points& queries,
                                                        Scalar max_distance) const {
-  std::vector<SurfacePoint> out(static_cast<size_t>(queries.rows()));
-  tbb::parallel_for(tbb::blocked_range<Index>(0, static_cast<Index>(queries.rows()), 256),
-                    [&](const tbb::blocked_range<Index>& r) {
-                      for (Index i = r.begin(); i < r.end(); ++i) {
-                        out[static_cast<size_t>(i)] =
-                            closest_point(queries.row(i).transpose(), max_distance);
-                      }
-                    });
-  return out;
+  return detail::for_each_query<SurfacePoint>(
+      queries, [&](const Vec3& q) { return closest_point(q, max_distance); });
 }
 
 RayHit SurfaceIndex::intersect(const Vec3& origin, const Vec3& direction, Scalar t_near,
