@@ -39,6 +39,15 @@ inline float widen(double r, double scale) {
   return static_cast<float>(r * (1 + 1e-5) + 1e-6 * scale);
 }
 
+/// Shrinks the query sphere to a newly found distance d (widened for float
+/// culling); returns whether it shrank, as Embree's callbacks must.
+inline bool shrink_query(RTCPointQueryFunctionArguments* args, double d, double scale) {
+  const float r = widen(d, scale);
+  if (r >= args->query->radius) return false;
+  args->query->radius = r;
+  return true;
+}
+
 /// Runs one single-precision point query around q (radius max_distance, or
 /// unbounded), calling `callback` with `state` for every candidate primitive.
 inline void run_point_query(RTCScene scene, const Vec3& q, double max_distance, double scale,

@@ -45,11 +45,7 @@ bool nearest_callback(RTCPointQueryFunctionArguments* args) {
   const double d = (s->points->row(i).transpose() - s->q).norm();
   if (d < s->best.distance || (d == s->best.distance && i < s->best.index)) {
     s->best = {i, d};
-    const float r = detail::widen(d, s->scale);
-    if (r < args->query->radius) {
-      args->query->radius = r;
-      return true;
-    }
+    return detail::shrink_query(args, d, s->scale);
   }
   return false;
 }

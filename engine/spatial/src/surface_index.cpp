@@ -35,11 +35,7 @@ bool closest_point_callback(RTCPointQueryFunctionArguments* args) {
   const double d = std::sqrt(tp.squared_distance);
   if (d < s->best.distance || (d == s->best.distance && f < s->best.face)) {
     s->best = {f, tp.weights, tp.point, d};
-    const float r = detail::widen(d, s->scale);
-    if (r < args->query->radius) {
-      args->query->radius = r;
-      return true;
-    }
+    return detail::shrink_query(args, d, s->scale);
   }
   return false;
 }
