@@ -15,7 +15,16 @@ packages=(
   # scripts/fuzz.sh: clang with libFuzzer and its sanitizer runtimes, and
   # assimp's test models (malformed and format-edge-case meshes) as seeds.
   clang libclang-rt-14-dev assimp-testmodels
+  # lsmap pick (docs/picker.md): cpp-httplib for the server; Debian's Chromium
+  # and curl for its tests (three.js and playwright-core come from npm below).
+  libcpp-httplib-dev chromium curl
 )
+# Node.js and npm: Debian's, unless a node with npm is already there (some
+# machines carry a newer Node.js whose package provides npm and conflicts with
+# Debian's npm package).
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -37,5 +46,20 @@ cgal_dir="$here/.cache/cgal-data"
 if [[ ! -f "$cgal_dir/data/meshes/cow.off" ]]; then
   mkdir -p "$cgal_dir"
   tar xzf "$cgal_archive" -C "$cgal_dir"
+fi
+# three.js (bundled into lsmap at build time) and playwright-core (the browser
+# test) from the npm registry, at the versions of tools/pick/web/package-lock.json.
+web="$here/tools/pick/web"
+if [[ ! -f "$web/node_modules/three/package.json" || ! -f "$web/node_modules/playwright-core/package.json" ]]; then
+  echo "setup: npm ci in tools/pick/web"
+  # Fatal, so that CI never passes with the browser test skipped. With
+  # LSMAP_SKIP_NPM=1 (no registry) lsmap still builds, its picker page says
+  # three.js is missing and ctest reports cli.pick_browser as skipped.
+  if [[ "${LSMAP_SKIP_NPM:-0}" == 1 ]]; then
+    echo "setup: LSMAP_SKIP_NPM=1: lsmap pick will not bundle three.js" >&2
+  else
+    (cd "$web" && npm ci --no-audit --no-fund) ||
+      { echo "setup: npm ci failed in tools/pick/web (set LSMAP_SKIP_NPM=1 to build without three.js)" >&2; exit 1; }
+  fi
 fi
 echo "setup: done (CGAL meshes in $cgal_dir/data/meshes)"

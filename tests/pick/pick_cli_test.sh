@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# cli.pick: `lsmap pick` from the outside: exit codes of bad calls, the URL line
+# and --open-url-file, the API over curl, and a clean stop on SIGTERM and SIGINT.
+# Usage: pick_cli_test.sh LSMAP REPO_DIR. Exit 77 (skip) without curl.
+set -euo pipefail
+lsmap="$1"
+repo="$2"
+m1="$repo/data/e2/m1.off"
+m2="$repo/data/e2/m2.off"
+command -v curl >/dev/null || { echo "cli.pick: SKIPPED: curl not found (run scripts/setup.sh)"; exit 77; }
+tmp="$(mktemp -d)"
+pid=""
+cleanup() { [[ -n "$pid" ]] && kill "$pid" 2>/dev/null; rm -rf "$tmp"; }
+trap cleanup EXIT
+fail() { echo "cli.pick: FAILED: $*" >&2; exit 1; }
+expect_exit() {  # expect_exit CODE ARGS...
+  local want="$1"; shift
+  set +e; "$lsmap" "$@" >"$tmp/out" 2>"$tmp/err"; local got=$?; set -e
+  [[ $got -eq $want ]] || fail "lsmap $* exited $got, expected $want: $(cat "$tmp/err")"
+  echo "ok: lsmap $* -> $got"
+}
+
+expect_exit 2 pick "$m1"
+expect_exit 2 pick "$m1" "$m2" --host 0.0.0.0
+expect_exit 2 pick "$m1" "$m2" --port 70000
+expect_exit 3 pick "$tmp/missing.off" "$m2"
+grep -q "missing.off" "$tmp/err" || fail "the error names the missing mesh"
+printf '0,0\n1,5000\n' >"$tmp/bad.csv"
+expect_exit 3 pick "$m1" "$m2" --landmarks "$tmp/bad.csv"
+grep -q "bad.csv" "$tmp/err" || fail "the error names the landmark file"
+
+# start: the first stdout line is the URL, the URL file holds it too.
+start() {
+  "$lsmap" pick "$m1" "$m2" --landmarks "$repo/data/e2/landmarks.csv" --open-url-file "$tmp/url" \
+    --threads 2 >"$tmp/stdout" 2>"$tmp/stderr" &
+  pid=$!
+  for _ in $(seq 100); do
+    [[ -s "$tmp/stdout" ]] && break
+    sleep 0.1
+  done
+  line="$(head -n1 "$tmp/stdout")"
+  [[ "$line" =~ ^lsmap\ pick:\ serving\ (http://127\.0\.0\.1:[0-9]+/)$ ]] || fail "first line: '$line'"
+  url="${BASH_REMATCH[1]}"
+  [[ "$(cat "$tmp/url")" == "$url" ]] || fail "--open-url-file holds $(cat "$tmp/url"), not $url"
+}
+stop_with() {  # stop_with SIGNAL
+  kill -s "$1" "$pid"
+  set +e; wait "$pid"; local rc=$?; set -e
+  pid=""
+  [[ $rc -eq 0 ]] || fail "exit code $rc after $1: $(cat "$tmp/stderr")"
+  echo "ok: stopped by $1 with exit 0"
+}
+
+start
+curl -sf "${url}api/info" >"$tmp/info.json" || fail "GET /api/info"
+grep -q '"vertices":1000' "$tmp/info.json" || fail "info: $(head -c 300 "$tmp/info.json")"
+grep -q '"vertex":' "$tmp/info.json" || fail "info holds the --landmarks pairs"
+curl -sf "${url}api/mesh/2" -o "$tmp/m2.bin" || fail "GET /api/mesh/2"
+[[ $(stat -c %s "$tmp/m2.bin") -eq $((16 + 12 * 1000 + 12 * 2000)) ]] || fail "mesh buffer size"
+code=$(curl -s -o "$tmp/bake.json" -w '%{http_code}' -H 'Content-Type: application/json' \
+  -d '{"pairs":[{"src":{"vertex":0},"dst":{"vertex":1}},{"src":{"vertex":0},"dst":{"vertex":2}}]}' "${url}api/bake")
+[[ $code -eq 400 ]] || fail "conflicting landmarks: HTTP $code"
+grep -q '"error"' "$tmp/bake.json" || fail "400 carries the message"
+echo "ok: API over curl; conflicting landmarks -> 400: $(head -c 200 "$tmp/bake.json")"
+code=$(curl -s -o /dev/null -w '%{http_code}' -d 'x=1' "${url}api/quit")
+[[ $code -eq 403 ]] || fail "form POST to /api/quit: HTTP $code, expected 403"
+port="${url##*:}"; port="${port%/}"
+expect_exit 2 pick "$m1" "$m2" --port "$port"
+grep -q "cannot bind" "$tmp/err" || fail "a busy port is named: $(cat "$tmp/err")"
+stop_with TERM
+
+start
+stop_with INT
+echo "cli.pick: passed"
