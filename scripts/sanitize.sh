@@ -9,7 +9,7 @@
 #   LSMAP_JOBS            parallel jobs (default: nproc)
 #   CC, CXX               compiler (default: the system's cc/c++, i.e. gcc on Debian)
 #   LSMAP_ASAN_EXCLUDE    ctest -E regex of tests to skip under ASan (default:
-#                         ^install\.consumer$, see below; set it empty to run all)
+#                         none; every test runs, install.consumer included)
 #
 # The tree is built -O1 -g (with NDEBUG, like Release, so the code paths are the
 # ones users run), without benchmarks.
@@ -40,13 +40,10 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_stri
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$here/scripts/lsan.supp}"
 
-# install.consumer builds a consumer of the installed package without
-# -fsanitize=address but links it against the sanitized libraries: Eigen then
-# allocates with its handmade aligned malloc in the libraries (__SANITIZE_ADDRESS__
-# defined) and frees with plain free() in the consumer, which ASan reports. That
-# mixed build is not a configuration anyone ships, so the test is skipped here;
-# the Release run (scripts/test.sh) covers it.
-exclude="${LSMAP_ASAN_EXCLUDE-^install\.consumer\$}"
+# install.consumer builds its consumer with the tree's compiler and sanitizer
+# flags (tests/install/CMakeLists.txt), so it runs here too: a consumer built
+# without them would allocate through Eigen differently from the libraries.
+exclude="${LSMAP_ASAN_EXCLUDE-}"
 ctest_args=(--test-dir "$build" --output-on-failure -j "$jobs" --timeout 1500)
 if [[ -n "$exclude" ]]; then
   ctest_args+=(-E "$exclude")

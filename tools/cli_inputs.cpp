@@ -1,6 +1,13 @@
 #include "cli_inputs.h"
 
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "lsmap/core/error.h"
@@ -62,6 +69,57 @@ LoadedLandmarks load_landmarks(const std::vector<std::string>& paths, const Mesh
 
 void write_text(const std::string& path, const std::string& text) {
   write_file_atomically(path, [&](std::ostream& os) { os << text; });
+}
+
+std::size_t parse_memory_size(const std::string& text, const std::string& what) {
+  const auto bad = [&]() -> std::size_t {
+    throw UsageError(what + ": '" + text +
+                     "' is not a memory size; expected a number of bytes or a number with K, M, G "
+                     "or T (powers of 1024, e.g. 512M, 20G, 1.5GiB), or 0/none for no cap");
+  };
+  if (text == "none") return 0;
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  if (text.empty() || !(std::isdigit(static_cast<unsigned char>(text[0])) || text[0] == '.')) {
+    return bad();
+  }
+  const double number = std::strtod(begin, &end);
+  std::string unit(end);
+  if (!std::isfinite(number) || number < 0) return bad();
+  double scale = 1;
+  if (!unit.empty()) {
+    static const std::string prefixes = "KMGT";
+    const size_t p =
+        prefixes.find(static_cast<char>(std::toupper(static_cast<unsigned char>(unit[0]))));
+    if (p != std::string::npos) {
+      scale = std::pow(1024.0, static_cast<double>(p + 1));
+      unit.erase(0, 1);
+      if (!unit.empty() && unit[0] == 'i') unit.erase(0, 1);
+    }
+    if (unit == "B" || unit == "b") unit.clear();
+    if (!unit.empty()) return bad();
+  }
+  const double bytes = number * scale;
+  if (bytes >= static_cast<double>(std::numeric_limits<std::size_t>::max())) return bad();
+  return static_cast<std::size_t>(bytes);
+}
+
+std::size_t resolve_memory_cap(const std::string& option) {
+  if (!option.empty()) return parse_memory_size(option, "--memory-cap");
+  if (const char* env = std::getenv("LSMAP_MEMORY_CAP")) {
+    return parse_memory_size(env, "LSMAP_MEMORY_CAP");
+  }
+  const long pages = ::sysconf(_SC_PHYS_PAGES);
+  const long page_size = ::sysconf(_SC_PAGESIZE);
+  if (pages <= 0 || page_size <= 0) return 0;  // unknown: no cap
+  return static_cast<std::size_t>(0.9 * static_cast<double>(pages) *
+                                  static_cast<double>(page_size));
+}
+
+void add_memory_cap_option(CLI::App& app, std::string& value) {
+  app.add_option("--memory-cap", value,
+                 "Refuse (exit 3) a Cholesky factor or dense basis estimated above SIZE bytes "
+                 "(512M, 20G, 1.5GiB; 0 = none; default $LSMAP_MEMORY_CAP or 90% of RAM)");
 }
 
 nlohmann::json metrics_json(const ApproximationError& e, const TriangleQuality& q, double flipped) {

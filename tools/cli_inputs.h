@@ -4,6 +4,7 @@
 /// text outputs atomically, metrics as JSON.
 
 #include <array>
+#include <cstddef>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -13,6 +14,10 @@
 #include "lsmap/mesh/mesh.h"
 #include "lsmap/metrics/approximation.h"
 #include "lsmap/metrics/quality.h"
+
+namespace CLI {
+class App;
+}
 
 namespace lsmap::cli {
 
@@ -37,5 +42,19 @@ nlohmann::json metrics_json(const ApproximationError& e, const TriangleQuality& 
 
 /// Parses "component policy" names: require, pin.
 ComponentPolicy parse_component_policy(const std::string& name);
+
+/// Parses a memory size: a number of bytes ("1048576"), or a number with a unit
+/// K, M, G or T, each a power of 1024, optionally followed by "i" and/or "B"
+/// ("512M", "20G", "1.5GiB", "64KB"); "0" or "none" means no cap. Throws
+/// UsageError naming `what` (the option or variable) and the expected form.
+std::size_t parse_memory_size(const std::string& text, const std::string& what);
+
+/// The memory cap of a run: `option` (the --memory-cap value) if not empty,
+/// else the environment variable LSMAP_MEMORY_CAP if set, else 90 % of the
+/// physical memory (sysconf). 0 means no cap. UsageError for an invalid value.
+std::size_t resolve_memory_cap(const std::string& option);
+
+/// Adds --memory-cap SIZE to a subcommand, storing the text in `value`.
+void add_memory_cap_option(CLI::App& app, std::string& value);
 
 }  // namespace lsmap::cli

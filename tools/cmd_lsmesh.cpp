@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cli_common.h"
+#include "cli_inputs.h"
 #include "lsmap/core/error.h"
 #include "lsmap/core/threads.h"
 #include "lsmap/core/timer.h"
@@ -16,13 +17,14 @@
 #include "lsmap/lsmesh/sampling.h"
 #include "lsmap/mesh/topology.h"
 #include "lsmap/spatial/surface_index.h"
+#include "output_stage.h"
 
 namespace lsmap::cli {
 namespace {
 
 struct LsmeshArgs {
   std::string mesh, constraints, out, laplacian = "combinatorial", sampling = "fps", report,
-                                      progress = "auto";
+                                      progress = "auto", memory_cap;
   double alpha = 1e6;
   std::uint64_t seed = 1;
   int threads = 0;
@@ -79,6 +81,7 @@ int run_lsmesh(const LsmeshArgs& a) {
   LsMeshOptions opt;
   opt.laplacian = parse_laplacian_type(a.laplacian);
   opt.alpha = a.alpha;
+  opt.solver.memory_limit_bytes = resolve_memory_cap(a.memory_cap);
   Timer total;
   Timer t;
   const Mesh mesh = read_mesh(a.mesh);
@@ -98,9 +101,11 @@ int run_lsmesh(const LsmeshArgs& a) {
   }
 
   const double diag = mesh.bbox_diagonal();
+  // Every output goes through one stage: all of them appear, or none (row 32).
+  OutputStage stage;
   for (const std::string& file : {a.out, a.report}) {
     const auto parent = std::filesystem::path(file).parent_path();
-    if (!file.empty() && !parent.empty()) std::filesystem::create_directories(parent);
+    if (!file.empty() && !parent.empty()) stage.create_folder(parent.string());
   }
   t.reset();
   LeastSquaresMesh system(mesh, opt);
@@ -132,7 +137,7 @@ int run_lsmesh(const LsmeshArgs& a) {
     for (Index v : sets[s]) constrained_max = std::max(constrained_max, vertex_err[v]);
 
     const std::string path = out_path(a.out, static_cast<Index>(sets[s].size()), sets.size() > 1);
-    write_mesh(path, mesh.with_vertices(x));
+    write_mesh(stage.path_for(path), mesh.with_vertices(x));
     const SolverInfo info = system.solver().info();
     runs.push_back({{"constraints", sets[s].size()},
                     {"pinned_isolated_vertices", isolated.size()},
@@ -175,8 +180,10 @@ int run_lsmesh(const LsmeshArgs& a) {
                              {"setup_laplacian", system.setup_seconds()},
                              {"total", total.seconds()}}}};
   if (!a.report.empty()) {
-    write_file_atomically(a.report, [&](std::ostream& os) { os << report.dump(2) << "\n"; });
+    write_file_atomically(stage.path_for(a.report),
+                          [&](std::ostream& os) { os << report.dump(2) << "\n"; });
   }
+  stage.commit();
   return 0;
 }
 
@@ -203,6 +210,7 @@ const Register reg{Command{
       app.add_option("--report", a->report, "Write a JSON report here");
       app.add_option("--threads", a->threads, "Threads (default: all cores)");
       add_progress_option(app, a->progress);
+      add_memory_cap_option(app, a->memory_cap);
       return [a] { return run_lsmesh(*a); };
     }}};
 

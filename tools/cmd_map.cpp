@@ -1,7 +1,7 @@
 // lsmap map: the inter-surface mapping of thesis §5.3 between two meshes.
 // Everything is computed in memory first; only then are the outputs written,
-// each atomically, so a failed run leaves no half-written result.
-#include <filesystem>
+// into a staging folder that is moved into place as a whole (OutputStage), so a
+// failed run leaves no half-written result.
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -15,13 +15,14 @@
 #include "lsmap/io/mesh_io.h"
 #include "lsmap/pipeline/surface_mapper.h"
 #include "lsmap/render/figures.h"
+#include "output_stage.h"
 
 namespace lsmap::cli {
 namespace {
 
 struct MapArgs {
   std::string m1, m2, out, mode = "fast", laplacian = "combinatorial", distance = "laplace",
-                           format = "obj", policy = "require", progress = "auto";
+                           format = "obj", policy = "require", progress = "auto", memory_cap;
   std::vector<std::string> landmarks;
   int threads = 0, iterations = 3, refine = -1;
   Index batch = 0, block = 0, index_base = 0;
@@ -48,6 +49,7 @@ int run_map(const MapArgs& a) {
   opt.separation = a.separation;
   opt.compute_metrics = !a.no_metrics;
   opt.progress = make_progress(a.progress);
+  opt.memory_limit_bytes = resolve_memory_cap(a.memory_cap);
   const ComponentPolicy policy = parse_component_policy(a.policy);
 
   Timer total, t;
@@ -140,25 +142,22 @@ int run_map(const MapArgs& a) {
     report["timings_s"]["pictures"] = tp.seconds();
   }
 
-  std::error_code ec;
-  std::filesystem::create_directories(a.out, ec);
-  if (ec || !std::filesystem::is_directory(a.out)) {
-    throw_input_error(a.out, "", "cannot create the output folder (" +
-                                     (ec ? ec.message() : std::string("not a folder")) + ")");
-  }
+  OutputStage stage;
+  stage.create_folder(a.out);
   const std::string dir = a.out + "/";
-  write_mesh(dir + "m1_as_m2." + a.format, m1.with_vertices(r.m1_as_m2));
-  write_mesh(dir + "m2_as_m1." + a.format, m2.with_vertices(r.m2_as_m1));
-  write_text(dir + "correspondences.csv", csv.str());
-  write_text(dir + "correspondences.json", corr_json.dump(1) + "\n");
+  write_mesh(stage.path_for(dir + "m1_as_m2." + a.format), m1.with_vertices(r.m1_as_m2));
+  write_mesh(stage.path_for(dir + "m2_as_m1." + a.format), m2.with_vertices(r.m2_as_m1));
+  write_text(stage.path_for(dir + "correspondences.csv"), csv.str());
+  write_text(stage.path_for(dir + "correspondences.json"), corr_json.dump(1) + "\n");
   if (a.pictures) {
-    write_file_atomically(dir + "figure_6_2.png", [&](std::ostream& os) {
+    write_file_atomically(stage.path_for(dir + "figure_6_2.png"), [&](std::ostream& os) {
       os.write(reinterpret_cast<const char*>(figure.data()),
                static_cast<std::streamsize>(figure.size()));
     });
   }
   report["timings_s"]["total"] = total.seconds();
-  write_text(dir + "report.json", report.dump(2) + "\n");
+  write_text(stage.path_for(dir + "report.json"), report.dump(2) + "\n");
+  stage.commit();
 
   std::cout << "lsmap map (" << to_string(opt.mode) << ", " << limit.threads()
             << " threads): " << r.initial_constraints << " -> " << r.correspondences.size()
@@ -216,6 +215,7 @@ const Register reg{Command{
       app.add_flag("--pictures", a->pictures,
                    "Also write figure_6_2.png: M1 | M2' | M1' | M2, error colour map (Fig. 6.2)");
       add_progress_option(app, a->progress);
+      add_memory_cap_option(app, a->memory_cap);
       return [a] { return run_map(*a); };
     }}};
 

@@ -1,12 +1,12 @@
 // lsmap morph: frames of the linear morph from M1 to M1' (thesis Fig. 6.4).
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 
 #include "cli_common.h"
 #include "lsmap/core/error.h"
 #include "lsmap/io/mesh_io.h"
 #include "lsmap/pipeline/surface_mapper.h"
+#include "output_stage.h"
 
 namespace lsmap::cli {
 namespace {
@@ -27,14 +27,17 @@ int run_morph(const MorphArgs& a) {
                           " (a mapped mesh such as m1_as_m2 from lsmap map)");
   }
   if (a.frames < 2) throw UsageError("--frames: expected at least 2 (the two ends)");
-  std::filesystem::create_directories(a.out);
+  // All frames appear together or not at all (OutputStage, row 32).
+  OutputStage stage;
+  stage.create_folder(a.out);
   for (int k = 0; k < a.frames; ++k) {
     const double t = static_cast<double>(k) / (a.frames - 1);
     char name[64];
     std::snprintf(name, sizeof name, "/frame_%03d.", k);
-    write_mesh(a.out + name + a.format,
+    write_mesh(stage.path_for(a.out + name + a.format),
                m.with_vertices(morph_frame(m.vertices(), target.vertices(), t)));
   }
+  stage.commit();
   std::cout << "lsmap morph: " << a.frames << " frames -> " << a.out << "\n";
   return 0;
 }

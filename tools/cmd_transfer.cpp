@@ -24,12 +24,14 @@
 #include "lsmap/render/png.h"
 #include "lsmap/transfer/basis_transfer.h"
 #include "lsmap/transfer/pointwise_transfer.h"
+#include "output_stage.h"
 
 namespace lsmap::cli {
 namespace {
 
 struct TransferArgs {
-  std::string map_dir, field, out, method = "pointwise", m1, m2, truth, picture, report, unmatched;
+  std::string map_dir, field, out, method = "pointwise", m1, m2, truth, picture, report, unmatched,
+                                   memory_cap;
   int from = 1, threads = 0;
   Index block = 64;
   double max_dist = std::numeric_limits<double>::infinity();
@@ -153,6 +155,7 @@ int run_transfer(const TransferArgs& a) {
     throw UsageError(
         "transfer: give either --field FILE or one or more of --colors, --uv, --normals");
   }
+  const std::size_t memory_cap = resolve_memory_cap(a.memory_cap);
   Timer total, t;
   // The map: its inputs, options and final correspondences.
   const std::string dir = a.map_dir;
@@ -214,6 +217,7 @@ int run_transfer(const TransferArgs& a) {
     LsMeshOptions lo;
     lo.laplacian = parse_laplacian_type(lap);
     lo.alpha = alpha;
+    lo.solver.memory_limit_bytes = memory_cap;
     std::vector<MeshPoint> c1, c2;
     for (const LandmarkPair& p : pairs) {
       c1.push_back(p.src);
@@ -225,6 +229,7 @@ int run_transfer(const TransferArgs& a) {
     sys2->set_constraints(c2);
     BasisTransferOptions bo;
     bo.block_columns = a.block;
+    bo.memory_limit_bytes = memory_cap;
     basis = std::make_unique<BasisTransfer>(*sys1, *sys2, bo);
     info["constraints"] = pairs.size();
     apply = [&](const Matrix& x) {
@@ -252,6 +257,7 @@ int run_transfer(const TransferArgs& a) {
   }
 
   std::vector<unsigned char> png;
+  OutputStage stage;  // every output appears, or none (docs/robustness.md row 32)
   if (!a.field.empty()) {
     const Matrix g = apply(f);
     info["transfer_s"] = t.seconds();
@@ -287,7 +293,7 @@ int run_transfer(const TransferArgs& a) {
       fo.panel_width = fo.panel_height = 360;
       png = encode_png(transfer_picture(panels, fo));
     }
-    write_text(a.out, field_csv(g));
+    write_text(stage.path_for(a.out), field_csv(g));
   } else {
     VertexAttributes attr = tgt.attributes();
     CornerUVs corner = tgt.corner_uvs();
@@ -320,22 +326,23 @@ int run_transfer(const TransferArgs& a) {
       }
     }
     info["transfer_s"] = t.seconds();
-    write_mesh(a.out, Mesh(tgt.vertices(), tgt.faces(), attr, corner, a.out));
+    write_mesh(stage.path_for(a.out), Mesh(tgt.vertices(), tgt.faces(), attr, corner, a.out));
   }
   for (const std::string& n : notes) std::cerr << "lsmap transfer: note: " << n << "\n";
   if (pointwise && !a.unmatched.empty()) {
     std::string s = "# target vertices without a source (0-based)\n";
     for (Index v : pointwise->match().unmatched) s += std::to_string(v) + "\n";
-    write_text(a.unmatched, s);
+    write_text(stage.path_for(a.unmatched), s);
   }
   if (!png.empty()) {
-    write_file_atomically(a.picture, [&](std::ostream& os) {
+    write_file_atomically(stage.path_for(a.picture), [&](std::ostream& os) {
       os.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
     });
   }
   info["load_s"] = load_s;
   info["total_s"] = total.seconds();
-  if (!a.report.empty()) write_text(a.report, info.dump(2) + "\n");
+  if (!a.report.empty()) write_text(stage.path_for(a.report), info.dump(2) + "\n");
+  stage.commit();
   std::cout << "lsmap transfer (" << a.method << ", M" << a.from << " -> M" << (forward ? 2 : 1)
             << "): " << tgt.num_vertices() << " rows in " << info["total_s"].get<double>()
             << " s -> " << a.out << "\n";
@@ -382,6 +389,7 @@ const Register reg{Command{
                      "method's output");
       app.add_option("--report", a->report, "JSON: method, timings, unmatched count, errors");
       app.add_option("--threads", a->threads, "Threads (default: all cores)");
+      add_memory_cap_option(app, a->memory_cap);
       return [a] { return run_transfer(*a); };
     }}};
 

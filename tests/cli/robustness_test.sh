@@ -285,25 +285,128 @@ good three_vertices "" v3.off v3.off l3.csv
 good triangle_to_torus "" v3.off a.off l1.csv
 
 # --- very different scales (1e-6 and 1e6 units): succeed, errors stay small
-# (they are fractions of the target's bounding-box diagonal).
+# (they are fractions of the target's bounding-box diagonal) and do not depend
+# on the units: each run's error mean and max (both directions) and constraint
+# count agree with the run at scale 1 within 1e-6 relative. Also for an
+# area-normalized operator (DEC), whose weights carry 1/length².
 torus 1 0.5 16 10 1e-6 >tiny.off
 torus 1 0.2 16 10 1e6 >huge.off
+torus 1 0.5 16 10 1e6 >a_huge.off
+torus 1 0.2 16 10 1e-6 >b_tiny.off
 good scale_1e-6 "" tiny.off b.off lm.csv
 good scale_1e6 "" a.off huge.off lm.csv
 good scale_1e-6_to_1e6 "" tiny.off huge.off lm.csv
-for row in scale_1e-6 scale_1e6 scale_1e-6_to_1e6; do
-  report="$tmp/out-$row/report.json"
-  [[ -f $report ]] || continue
-  python3 - "$report" "$row" <<'EOF' || fail "$row: error_mean not finite or above 0.05 of the diagonal"
-import json, math, sys
-m = json.load(open(sys.argv[1]))["metrics"]
-for side in ("m1_as_m2", "m2_as_m1"):
-    e = m[side]["error_mean"]
-    if not (math.isfinite(e) and e < 0.05):
-        print(sys.argv[2], side, "error_mean", e, file=sys.stderr)
-        sys.exit(1)
+good scale_both_1e-6 "" tiny.off b_tiny.off lm.csv
+good scale_both_1e6 "" a_huge.off huge.off lm.csv
+good dec_1 "" a.off b.off lm.csv --laplacian dec
+good dec_both_1e-6 "" tiny.off b_tiny.off lm.csv --laplacian dec
+good dec_both_1e6 "" a_huge.off huge.off lm.csv --laplacian dec
+check_scale() { # check_scale BASELINE_ROW ROW...
+  python3 - "$tmp" "$@" <<'EOF' || fail "scale rows against $1 (see above)"
+import json, math, os, sys
+tmp, base, rows = sys.argv[1], sys.argv[2], sys.argv[3:]
+def load(row):
+    path = os.path.join(tmp, "out-" + row, "report.json")
+    return json.load(open(path)) if os.path.exists(path) else None
+b = load(base)
+ok = b is not None
+for row in rows:
+    r = load(row)
+    if r is None or b is None:
+        ok = False
+        continue
+    if r["constraints"]["total"] != b["constraints"]["total"]:
+        print(row, "constraints", r["constraints"]["total"], "at scale 1:",
+              b["constraints"]["total"], file=sys.stderr)
+        ok = False
+    for side in ("m1_as_m2", "m2_as_m1"):
+        for key in ("error_mean", "error_max"):
+            e, e1 = r["metrics"][side][key], b["metrics"][side][key]
+            small = e < 0.05 if key == "error_mean" else e < 0.5
+            if not (math.isfinite(e) and small and abs(e - e1) <= 1e-6 * e1 + 1e-12):
+                print(row, side, key, e, "at scale 1:", e1, file=sys.stderr)
+                ok = False
+sys.exit(0 if ok else 1)
 EOF
-done
+}
+check_scale baseline scale_1e-6 scale_1e6 scale_1e-6_to_1e6 scale_both_1e-6 scale_both_1e6
+check_scale dec_1 dec_both_1e-6 dec_both_1e6
+
+# --- row 32: an output that cannot be written part-way. report.json is a folder,
+# m1_as_m2.obj an older result: exit 3 naming report.json, and the folder is as
+# it was (no new output, the old file untouched, no staging folder left).
+mkdir -p out-partial/report.json
+echo "an older result" >out-partial/m1_as_m2.obj
+rc=0
+timeout "$limit" "$lsmap" map a.off b.off -l lm.csv -o out-partial --threads 2 --progress none \
+  >partial.stdout 2>partial.stderr || rc=$?
+[[ $rc -eq 3 ]] || fail "partial_output_set: exit $rc, expected 3; stderr: $(tail -n 3 partial.stderr)"
+grep -qF "out-partial/report.json: is a directory; expected a file name for the output" partial.stderr ||
+  fail "partial_output_set: stderr lacks the message: $(tail -n 3 partial.stderr)"
+[[ $(cat out-partial/m1_as_m2.obj) == "an older result" ]] ||
+  fail "partial_output_set: the existing m1_as_m2.obj was replaced"
+left=$(ls -A out-partial | tr '\n' ' ')
+[[ $left == "m1_as_m2.obj report.json " ]] || fail "partial_output_set: the folder holds $left"
+# The same for lsmesh (mesh and report) and transfer (field and report).
+mkdir -p out-lsm/r.json
+rc=0
+timeout "$limit" "$lsmap" lsmesh a.off -c 8 -o out-lsm/x.obj --report out-lsm/r.json --progress none \
+  >lsm.stdout 2>lsm.stderr || rc=$?
+[[ $rc -eq 3 ]] || fail "partial_output_set_lsmesh: exit $rc, expected 3"
+grep -qF "out-lsm/r.json: is a directory" lsm.stderr || fail "partial_output_set_lsmesh: $(tail -n 2 lsm.stderr)"
+[[ $(ls -A out-lsm | tr '\n' ' ') == "r.json " ]] || fail "partial_output_set_lsmesh: left $(ls -A out-lsm)"
+# A successful run moves every output into place and leaves no staging folder.
+timeout "$limit" "$lsmap" lsmesh a.off -c 8,16 -o out-lsm2/x.obj --report out-lsm2/r.json --progress none \
+  >lsm2.stdout 2>lsm2.stderr || fail "lsmesh_outputs: exit $?: $(tail -n 2 lsm2.stderr)"
+[[ $(ls -A out-lsm2 | tr '\n' ' ') == "r.json x_k16.obj x_k8.obj " ]] ||
+  fail "lsmesh_outputs: the folder holds $(ls -A out-lsm2 | tr '\n' ' ')"
+if [[ -d out-baseline ]]; then
+  mkdir -p out-tr/r.json
+  awk 'BEGIN { for (i = 0; i < 160; i++) print i / 160 }' >field.csv
+  rc=0
+  timeout "$limit" "$lsmap" transfer --map out-baseline --field field.csv --out out-tr/g.csv \
+    --report out-tr/r.json >tr.stdout 2>tr.stderr || rc=$?
+  [[ $rc -eq 3 ]] || fail "partial_output_set_transfer: exit $rc, expected 3: $(tail -n 2 tr.stderr)"
+  [[ $(ls -A out-tr | tr '\n' ' ') == "r.json " ]] || fail "partial_output_set_transfer: left $(ls -A out-tr)"
+fi
+
+# --- memory cap (issue 6 item 3): a factor estimated above --memory-cap is
+# refused with exit 3 and the estimate, before factorizing; nothing written.
+cow=$repo/.cache/cgal-data/data/meshes/cow.off
+[[ -f $cow ]] || cow=$repo/data/e2/m1.off
+printf '0,0\n100,100\n500,500\n900,900\n' >lm_cow.csv
+bad memory_cap 3 "the Cholesky factor needs an estimated" "$cow" "$cow" lm_cow.csv --memory-cap 1M
+grep -qF "above the memory cap of 1 MiB" "$tmp/memory_cap.stderr" ||
+  fail "memory_cap: stderr lacks the cap: $(tail -n 2 "$tmp/memory_cap.stderr")"
+grep -qE "needs an estimated [0-9.]+ MiB \(factor nnz [0-9.e+]+\)" "$tmp/memory_cap.stderr" ||
+  fail "memory_cap: stderr lacks the estimate: $(tail -n 2 "$tmp/memory_cap.stderr")"
+LSMAP_MEMORY_CAP=1M bad memory_cap_env 3 "above the memory cap of 1 MiB" "$cow" "$cow" lm_cow.csv
+LSMAP_MEMORY_CAP=1M good memory_cap_option_beats_env "" a.off b.off lm.csv --memory-cap 1G
+bad memory_cap_invalid 2 "--memory-cap: '12X' is not a memory size" a.off b.off lm.csv --memory-cap 12X
+LSMAP_MEMORY_CAP=lots bad memory_cap_env_invalid 2 "LSMAP_MEMORY_CAP: 'lots' is not a memory size" \
+  a.off b.off lm.csv
+good memory_cap_none "" a.off b.off lm.csv --memory-cap 0
+rc=0
+timeout "$limit" "$lsmap" lsmesh "$cow" -c 20 -o out-lsm-cap/x.obj --report out-lsm-cap/r.json \
+  --memory-cap 1M --progress none >lsmcap.stdout 2>lsmcap.stderr || rc=$?
+[[ $rc -eq 3 ]] || fail "memory_cap_lsmesh: exit $rc, expected 3"
+grep -qF "the Cholesky factor needs an estimated" lsmcap.stderr || fail "memory_cap_lsmesh: $(tail -n 2 lsmcap.stderr)"
+[[ ! -e out-lsm-cap ]] || fail "memory_cap_lsmesh: left out-lsm-cap"
+# The basis transfer's dense blocks: the tori's factors (under 100 KiB) fit
+# under 200K, the 88 x 88 Gram matrix with 160 x 64 solve blocks (466 KiB) does not.
+if [[ -d out-baseline ]]; then
+  rc=0
+  timeout "$limit" "$lsmap" transfer --map out-baseline --field field.csv --method basis \
+    --out out-trcap/g.csv --memory-cap 200K >trcap.stdout 2>trcap.stderr || rc=$?
+  [[ $rc -eq 3 ]] || fail "memory_cap_basis_transfer: exit $rc, expected 3: $(tail -n 2 trcap.stderr)"
+  grep -qF "basis transfer: the dense Gram matrix" trcap.stderr ||
+    fail "memory_cap_basis_transfer: $(tail -n 2 trcap.stderr)"
+  grep -qF "above the memory cap of 200 KiB" trcap.stderr ||
+    fail "memory_cap_basis_transfer: $(tail -n 2 trcap.stderr)"
+  timeout "$limit" "$lsmap" transfer --map out-baseline --field field.csv --method basis \
+    --out g_basis.csv --memory-cap 10M >trok.stdout 2>trok.stderr ||
+    fail "basis_transfer_under_cap: exit $?: $(tail -n 2 trok.stderr)"
+fi
 
 if ((failures)); then
   echo "robustness_test: $failures failure(s)" >&2

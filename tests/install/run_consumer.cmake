@@ -1,4 +1,6 @@
 # Script mode (cmake -P): install, configure consumer, build, run.
+# CONSUMER_CXX: the compiler of the lsmap tree; CONSUMER_FLAGS: extra compile
+# and link flags (the sanitizer flags of a LSMAP_SANITIZE tree, else empty).
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
@@ -9,9 +11,16 @@ endfunction()
 if(NOT BUILD_TYPE)
   set(BUILD_TYPE Release)
 endif()
+set(consumer_args -DCMAKE_PREFIX_PATH=${PREFIX} -DCMAKE_BUILD_TYPE=${BUILD_TYPE})
+if(CONSUMER_CXX)
+  list(APPEND consumer_args -DCMAKE_CXX_COMPILER=${CONSUMER_CXX})
+endif()
+if(CONSUMER_FLAGS)
+  list(APPEND consumer_args "-DCMAKE_CXX_FLAGS=${CONSUMER_FLAGS}"
+       "-DCMAKE_EXE_LINKER_FLAGS=${CONSUMER_FLAGS}")
+endif()
 file(REMOVE_RECURSE ${PREFIX} ${CONSUMER_BUILD})
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${PREFIX})
-run(${CMAKE_COMMAND} -S ${CONSUMER_SRC} -B ${CONSUMER_BUILD}
-    -DCMAKE_PREFIX_PATH=${PREFIX} -DCMAKE_BUILD_TYPE=${BUILD_TYPE})
+run(${CMAKE_COMMAND} -S ${CONSUMER_SRC} -B ${CONSUMER_BUILD} ${consumer_args})
 run(${CMAKE_COMMAND} --build ${CONSUMER_BUILD} -j 2)
 run(${CONSUMER_BUILD}/consumer)

@@ -1,5 +1,7 @@
 #include "lsmap/core/error.h"
 
+#include <cstdio>
+
 namespace lsmap {
 
 std::string error_message(const std::string& source, const std::string& element,
@@ -13,6 +15,22 @@ std::string error_message(const std::string& source, const std::string& element,
   }
   out += message;
   return out;
+}
+
+std::string format_bytes(double bytes) {
+  static const char* const units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB"};
+  int u = 0;
+  while (bytes >= 1024.0 && u < 5) {
+    bytes /= 1024.0;
+    ++u;
+  }
+  char text[32];
+  if (u == 0) {
+    std::snprintf(text, sizeof text, "%.0f B", bytes);
+  } else {
+    std::snprintf(text, sizeof text, "%.3g %s", bytes, units[u]);
+  }
+  return text;
 }
 
 void throw_input_error(const std::string& source, const std::string& element,

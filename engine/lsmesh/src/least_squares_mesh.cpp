@@ -60,6 +60,14 @@ LeastSquaresMesh::LeastSquaresMesh(const Mesh& mesh, const LsMeshOptions& option
   }
   Timer t;
   L_ = lsmap::laplacian(mesh, options.laplacian);
+  // The area-normalized operators carry 1/length²: times the mean dual cell
+  // area they are unitless like the combinatorial and cotangent ones, so α
+  // weighs the constraints against LᵀL the same whatever the mesh units.
+  if (options.laplacian == LaplacianType::normalized_cotangent ||
+      options.laplacian == LaplacianType::symmetrized_cotangent ||
+      options.laplacian == LaplacianType::dec) {
+    L_ *= clamped_vertex_areas(mesh).mean();
+  }
   LtL_ = SparseMatrix(L_.transpose()) * L_;
   LtL_.makeCompressed();
   setup_seconds_ = t.seconds();
@@ -98,6 +106,8 @@ void LeastSquaresMesh::set_constraints(std::vector<MeshPoint> points) {
   constraints_ = std::move(points);
   try {
     solver_.compute(K);
+  } catch (const ResourceError& e) {
+    throw ResourceError(error_message(mesh_->source(), "", e.what()));
   } catch (const NumericalError& e) {
     throw NumericalError(error_message(mesh_->source(), "",
                                        std::string(e.what()) +
@@ -113,6 +123,8 @@ void LeastSquaresMesh::refactorize() {
   K.makeCompressed();
   try {
     solver_.factorize(K);  // same pattern: vertex and face rows only touch LᵀL's pattern
+  } catch (const ResourceError& e) {
+    throw ResourceError(error_message(mesh_->source(), "", e.what()));
   } catch (const UsageError&) {
     solver_.compute(K);  // a row coupling vertices LᵀL does not couple: analyze again
   }
@@ -121,7 +133,11 @@ void LeastSquaresMesh::refactorize() {
 void LeastSquaresMesh::add_constraints(const std::vector<MeshPoint>& points) {
   if (points.empty()) return;
   if (!solver_.factorized()) throw UsageError("LeastSquaresMesh: set_constraints() comes first");
-  solver_.update(constraint_columns(points));
+  try {
+    solver_.update(constraint_columns(points));
+  } catch (const ResourceError& e) {
+    throw ResourceError(error_message(mesh_->source(), "", e.what()));
+  }
   constraints_.insert(constraints_.end(), points.begin(), points.end());
 }
 

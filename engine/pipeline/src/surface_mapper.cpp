@@ -100,6 +100,7 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
   LsMeshOptions ls;
   ls.laplacian = s.options.laplacian;
   ls.alpha = s.options.alpha;
+  ls.solver.memory_limit_bytes = s.options.memory_limit_bytes;
 
   Timer t;
   report_progress(s.options.progress, "setup", 0, 2);

@@ -191,6 +191,40 @@ std::int64_t stored_entries(const cholmod_factor* L) {
   return total;
 }
 
+// Bytes of the simplicial LDL^T factor with column counts summing to `lnz`: a
+// value and a row index per entry, with the slack CHOLMOD leaves for growth
+// (grow0 = 1.2 of lnz in cholmod_change_factor), and 6 arrays of n entries.
+double simplicial_bytes(double lnz, double n) {
+  return 1.2 * lnz * static_cast<double>(sizeof(double) + sizeof(Index)) +
+         6.0 * n * static_cast<double>(sizeof(Index)) + n * sizeof(double);
+}
+
+// Estimated bytes of the numeric factor of the symbolic or numeric factor L
+// (see CholeskySolver::estimated_factor_bytes()).
+double factor_bytes(const cholmod_factor* L) {
+  if (L == nullptr) return 0;
+  const double n = static_cast<double>(L->n);
+  if (L->is_super) {
+    return std::ceil(static_cast<double>(L->xsize) * sizeof(double) +
+                     static_cast<double>(L->ssize) * sizeof(Index) +
+                     static_cast<double>(L->maxcsize) * sizeof(double) +
+                     static_cast<double>(3 * L->nsuper + 3) * sizeof(Index) +
+                     4.0 * n * sizeof(Index));
+  }
+  return std::ceil(simplicial_bytes(static_cast<double>(stored_entries(L)), n));
+}
+
+// Throws ResourceError when `bytes` is above the cap (cap 0: no cap).
+void check_memory(const char* where, const std::string& what, double bytes, double nnz,
+                  std::size_t cap) {
+  if (cap == 0 || bytes <= static_cast<double>(cap)) return;
+  throw ResourceError(where_prefix(where) + ": " + what + " needs an estimated " +
+                      format_bytes(bytes) + " (factor nnz " + format_double(nnz) +
+                      "), above the memory cap of " + format_bytes(static_cast<double>(cap)) +
+                      "; raise the cap (lsmap --memory-cap or LSMAP_MEMORY_CAP) or use a smaller "
+                      "mesh");
+}
+
 // A dense workspace for cholmod_solve2 with its own cholmod_common.
 struct Workspace {
   cholmod_common common{};
@@ -378,7 +412,12 @@ struct CholeskySolver::Impl {
 
     Timer timer;
     if (L->is_super || L->is_ll) {
-      // cholmod_updown works on a simplicial LDL^T factor: convert once.
+      // cholmod_updown works on a simplicial LDL^T factor: convert once. The
+      // conversion holds both factors for a moment.
+      const double entries = static_cast<double>(stored_entries(L));
+      check_memory(where, "converting the Cholesky factor for updates",
+                   factor_bytes(L) + simplicial_bytes(entries, static_cast<double>(n)), entries,
+                   options.memory_limit_bytes);
       Timer convert;
       if (!cholmod_change_factor(CHOLMOD_REAL, 0, 0, 0, 1, L, &common) ||
           common.status < CHOLMOD_OK) {
@@ -623,6 +662,8 @@ void CholeskySolver::factorize(const SparseMatrix& A) {
     }
   }
 
+  check_memory("factorize", "the Cholesky factor", factor_bytes(s.symbolic),
+               static_cast<double>(stored_entries(s.symbolic)), s.options.memory_limit_bytes);
   s.factorized = false;
   s.update_rank = 0;
   s.update_seconds = 0;
@@ -728,6 +769,10 @@ bool CholeskySolver::analyzed() const { return impl("analyzed").analyzed; }
 bool CholeskySolver::factorized() const { return impl("factorized").factorized; }
 
 std::int64_t CholeskySolver::factor_nnz() const { return stored_entries(impl("factor_nnz").L); }
+
+std::size_t CholeskySolver::estimated_factor_bytes() const {
+  return static_cast<std::size_t>(factor_bytes(impl("estimated_factor_bytes").symbolic));
+}
 
 bool CholeskySolver::is_supernodal() const {
   const Impl& s = impl("is_supernodal");

@@ -52,6 +52,16 @@ void check_field(const LeastSquaresMesh& sys, const Matrix& f, const char* what)
   }
 }
 
+/// Estimated bytes of the dense blocks side() allocates: the Gram matrix, its
+/// LLT factor and a ridge copy (k x k each), plus the basis (n x k) when
+/// materialized or two n x block solve blocks and a k x block sample otherwise
+/// (and CHOLMOD's n x block solve workspace).
+double dense_bytes(double n, double k, double block, bool materialize) {
+  const double gram = 3.0 * k * k;
+  const double blocks = materialize ? n * k + n * block : 3.0 * n * block + k * block;
+  return 8.0 * (gram + blocks);
+}
+
 }  // namespace
 
 BasisTransfer::BasisTransfer(const LeastSquaresMesh& m1, const LeastSquaresMesh& m2,
@@ -67,9 +77,13 @@ BasisTransfer::BasisTransfer(const LeastSquaresMesh& m1, const LeastSquaresMesh&
   for (int s = 0; s < 2; ++s) {
     sides_[s] = std::make_unique<Side>();
     sides_[s]->system = systems[s];
-    const double bytes = 8.0 * static_cast<double>(systems[s]->mesh().num_vertices()) *
-                         static_cast<double>(systems[s]->num_constraints());
-    sides_[s]->materialize = bytes <= static_cast<double>(options_.materialize_bytes);
+    const double n = static_cast<double>(systems[s]->mesh().num_vertices());
+    const double k = static_cast<double>(systems[s]->num_constraints());
+    const double block = static_cast<double>(options_.block_columns);
+    sides_[s]->materialize =
+        8.0 * n * k <= static_cast<double>(options_.materialize_bytes) &&
+        (options_.memory_limit_bytes == 0 ||
+         dense_bytes(n, k, block, true) <= static_cast<double>(options_.memory_limit_bytes));
   }
 }
 
@@ -89,6 +103,20 @@ BasisTransfer::Side& BasisTransfer::side(int s) {
   const Index k = sys.num_constraints();
   const Index n = sys.mesh().num_vertices();
   const Index block = options_.block_columns;
+  const double bytes = dense_bytes(static_cast<double>(n), static_cast<double>(k),
+                                   static_cast<double>(std::min(block, k)), sd.materialize);
+  if (options_.memory_limit_bytes != 0 &&
+      bytes > static_cast<double>(options_.memory_limit_bytes)) {
+    throw ResourceError(error_message(
+        sys.mesh().source(), "",
+        "basis transfer: the dense Gram matrix (" + std::to_string(k) + " x " + std::to_string(k) +
+            ") and solve blocks (" + std::to_string(n) + " x " +
+            std::to_string(std::min(block, k)) + ") need an estimated " + format_bytes(bytes) +
+            ", above the memory cap of " +
+            format_bytes(static_cast<double>(options_.memory_limit_bytes)) +
+            "; raise the cap (lsmap --memory-cap or LSMAP_MEMORY_CAP), use --method pointwise or "
+            "fewer constraints"));
+  }
   if (sd.materialize) {
     sd.basis.resize(n, k);
     for (Index first = 0; first < k; first += block) {

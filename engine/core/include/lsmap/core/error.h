@@ -3,6 +3,7 @@
 /// Typed errors. Each class maps to one exit code of the command line
 /// (DESIGN §5): usage 2, bad input 3, numerical failure 4.
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -34,6 +35,14 @@ class InputError : public Error {
   ExitCode exit_code() const noexcept override { return ExitCode::bad_input; }
 };
 
+/// A computation that would need more memory than the configured cap (a
+/// Cholesky factor, a dense basis). Bad input for this machine, so exit code 3
+/// like InputError; the message gives the estimate and the cap.
+class ResourceError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 /// A numerical failure: matrix not positive definite, non-finite result, failed update.
 class NumericalError : public Error {
  public:
@@ -45,6 +54,9 @@ class NumericalError : public Error {
 /// one format every error message of the project uses.
 std::string error_message(const std::string& source, const std::string& element,
                           const std::string& message);
+
+/// A byte count for messages: "512 B", "3.2 KiB", "31.2 GiB" (binary units, 3 significant digits).
+std::string format_bytes(double bytes);
 
 /// Throws InputError with error_message(source, element, message).
 [[noreturn]] void throw_input_error(const std::string& source, const std::string& element,

@@ -15,7 +15,9 @@
 /// Scale: with the combinatorial and cotangent operators L is unitless, so α
 /// weighs constraints against smoothness the same way whatever the mesh units
 /// (positions scale, the solution scales with them). The area-normalized
-/// operators carry 1/length² and so weigh constraints unit-dependently.
+/// operators (normalized and symmetrized cotangent, DEC) carry 1/length²; the
+/// system multiplies them by the mean dual cell area (clamped_vertex_areas()),
+/// which makes them unitless too, so laplacian() returns that scaled operator.
 
 #include <vector>
 

@@ -3,6 +3,7 @@
 /// Options and results of the inter-surface mapping (thesis §5.3).
 
 #include <array>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,9 @@ struct MapOptions {
   Scalar separation =
       1.0;  ///< batches: min gap between pairs, in constraint spacings (SortingOptions)
   bool compute_metrics = true;  ///< fill MapResult::metrics
+  /// Memory cap in bytes for each mesh's Cholesky factor (0: none); past it
+  /// the factorization throws ResourceError (SolverOptions::memory_limit_bytes).
+  std::size_t memory_limit_bytes = 0;
   ProgressCallback progress;
 
   /// These options with every mode default filled in.

@@ -32,6 +32,7 @@
 ///
 /// This header does not include cholmod.h; only solve/src does.
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -76,6 +77,14 @@ struct SolverOptions {
   /// Check matrices, right-hand sides and solutions for NaN/Inf (O(nnz) and
   /// O(n * columns), cheap next to the factorization and the solve).
   bool check_finite = true;
+  /// Memory cap in bytes for the numeric factor (0: no cap). factorize()
+  /// compares estimated_factor_bytes() with it before CHOLMOD allocates the
+  /// factor, and the first update() compares the extra simplicial factor of
+  /// the conversion (see update()) with what is left; past the cap they throw
+  /// ResourceError (exit code 3) with the estimate, and the solver keeps its
+  /// analysis (a later factorize() with a larger cap is not possible: the cap
+  /// is fixed at construction, build a new solver).
+  std::size_t memory_limit_bytes = 0;
 };
 
 /// State and statistics of a CholeskySolver (see CholeskySolver::info()).
@@ -208,6 +217,14 @@ class CholeskySolver {
   /// supernodes (including the zeros of relaxed amalgamation), for a simplicial
   /// one the column counts; the symbolic estimate before factorize().
   std::int64_t factor_nnz() const;
+  /// Estimated bytes of the numeric factor that factorize() builds, from the
+  /// symbolic analysis (valid after analyze(); 0 before): for a supernodal
+  /// factor its values (CHOLMOD's xsize doubles), row indices (ssize) and the
+  /// largest update block of the factorization (maxcsize doubles); for a
+  /// simplicial one the column counts' entries (value + row index each) with
+  /// CHOLMOD's growth slack; plus the O(n) bookkeeping arrays in both cases.
+  /// The memory_limit_bytes check uses this figure.
+  std::size_t estimated_factor_bytes() const;
   /// True if the current factor is supernodal (false after the first update()).
   bool is_supernodal() const;
   /// Wall time of the last analyze(), in seconds.

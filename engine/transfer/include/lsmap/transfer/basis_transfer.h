@@ -45,6 +45,13 @@ struct BasisTransferOptions {
   std::size_t materialize_bytes = std::size_t{256} << 20;
   /// Iterative refinement steps of each solve (see LeastSquaresMesh::solve).
   int refine_steps = 0;
+  /// Memory cap in bytes for the dense blocks of one side (0: no cap). A basis
+  /// that would not fit under the cap is not materialized; if the blocked path
+  /// does not fit either (3 k² doubles for the Gram matrix, its factor and a
+  /// ridge copy, plus 3 n x block doubles of solves), the first transfer from
+  /// that side throws ResourceError (exit code 3) with the estimate, before
+  /// allocating.
+  std::size_t memory_limit_bytes = 0;
 };
 
 /// Stateful basis-change transfer between two meshes whose least-squares
@@ -64,6 +71,7 @@ class BasisTransfer {
   /// g = B2 (B1ᵀB1)⁻¹ B1ᵀ f for f with one row per vertex of M1 (any number of
   /// columns): returns n2 x f.cols().
   /// @throws UsageError if f.rows() != n1; InputError if f holds a non-finite value;
+  ///         ResourceError if the dense blocks exceed options.memory_limit_bytes;
   ///         NumericalError if the Gram matrix cannot be factorized even with a ridge.
   Matrix transfer_1_to_2(const Matrix& f);
   /// The reverse direction: f on M2 (n2 rows) to M1 (n1 rows).

@@ -1,0 +1,156 @@
+#include "output_stage.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <system_error>
+
+#include "lsmap/core/error.h"
+
+namespace lsmap::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string errno_text(int err) { return std::strerror(err); }
+
+/// The folder a destination file lies in ("." for a bare file name).
+std::string folder_of(const std::string& destination) {
+  const fs::path parent = fs::path(destination).parent_path();
+  return parent.empty() ? std::string(".") : parent.string();
+}
+
+/// A key that is the same for two spellings of one path.
+std::string path_key(const std::string& path) {
+  std::error_code ec;
+  const fs::path abs = fs::absolute(path, ec);
+  return (ec ? fs::path(path) : abs).lexically_normal().string();
+}
+
+}  // namespace
+
+OutputStage::~OutputStage() { clean_up(); }
+
+void OutputStage::clean_up() noexcept {
+  std::error_code ec;
+  for (const auto& [folder, staging] : staging_) fs::remove_all(staging, ec);
+  staging_.clear();
+  if (!committed_) {
+    // Innermost first; remove() leaves a folder that is not empty alone.
+    for (auto it = created_folders_.rbegin(); it != created_folders_.rend(); ++it) {
+      fs::remove(*it, ec);
+    }
+  }
+  created_folders_.clear();
+  entries_.clear();
+}
+
+void OutputStage::create_folder(const std::string& folder) {
+  // Remember which of the folder and its parents do not exist yet.
+  std::vector<std::string> missing;
+  std::error_code ec;
+  for (fs::path p = fs::path(folder); !p.empty(); p = p.parent_path()) {
+    if (fs::exists(fs::symlink_status(p, ec))) break;
+    missing.push_back(p.string());
+    if (p == p.parent_path()) break;
+  }
+  fs::create_directories(folder, ec);
+  for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+    if (fs::is_directory(*it)) created_folders_.push_back(*it);
+  }
+  if (ec || !fs::is_directory(folder)) {
+    throw_input_error(folder, "",
+                      "cannot create the output folder (" +
+                          (ec ? ec.message() : std::string("not a folder")) + ")");
+  }
+}
+
+std::string OutputStage::path_for(const std::string& destination) {
+  if (committed_) throw UsageError("OutputStage::path_for: the stage was committed already");
+  const std::string key = path_key(destination);
+  for (const Entry& e : entries_) {
+    if (path_key(e.destination) == key) {
+      throw UsageError(destination + ": two outputs of this run would be written to this path");
+    }
+  }
+  const std::string folder = folder_of(destination);
+  auto it = staging_.find(folder);
+  if (it == staging_.end()) {
+    std::string name = folder + "/.lsmap-staging-XXXXXX";
+    std::vector<char> buffer(name.begin(), name.end());
+    buffer.push_back('\0');
+    if (::mkdtemp(buffer.data()) == nullptr) {
+      const int err = errno;
+      throw_input_error(folder, "",
+                        "cannot create a staging folder for the outputs (" + errno_text(err) +
+                            "); expected a writable folder");
+    }
+    it = staging_.emplace(folder, std::string(buffer.data())).first;
+  }
+  Entry e;
+  e.destination = destination;
+  e.staged = it->second + "/" + fs::path(destination).filename().string();
+  entries_.push_back(e);
+  destinations_.push_back(destination);
+  return e.staged;
+}
+
+void OutputStage::commit() {
+  if (committed_) return;
+  // 1. Check every destination before anything is moved.
+  for (const Entry& e : entries_) {
+    struct stat st {};
+    if (::lstat(e.staged.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) {
+      throw_input_error(e.destination, "",
+                        "the output was not written (internal error); no output was written");
+    }
+    if (::stat(e.destination.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+      throw_input_error(e.destination, "",
+                        "is a directory; expected a file name for the output (no output was "
+                        "written)");
+    }
+    const std::string folder = folder_of(e.destination);
+    if (::access(folder.c_str(), W_OK | X_OK) != 0) {
+      const int err = errno;
+      throw_input_error(
+          e.destination, "",
+          "cannot write into its folder (" + errno_text(err) + "); no output was written");
+    }
+  }
+  // 2. Keep a hard link to every file about to be replaced, so that a failed
+  // rename can put the earlier ones back.
+  for (size_t i = 0; i < entries_.size(); ++i) {
+    Entry& e = entries_[i];
+    struct stat st {};
+    if (::lstat(e.destination.c_str(), &st) != 0) continue;
+    e.existed = true;
+    const std::string backup = staging_[folder_of(e.destination)] + "/.backup-" + std::to_string(i);
+    if (::link(e.destination.c_str(), backup.c_str()) == 0) e.backup = backup;
+  }
+  // 3. Move everything into place.
+  for (Entry& e : entries_) {
+    if (std::rename(e.staged.c_str(), e.destination.c_str()) != 0) {
+      const int err = errno;
+      for (Entry& m : entries_) {
+        if (!m.moved) continue;
+        if (!m.backup.empty()) {
+          std::rename(m.backup.c_str(), m.destination.c_str());
+        } else if (!m.existed) {
+          std::remove(m.destination.c_str());
+        }  // else: the earlier file could not be linked; the new one stays
+      }
+      throw_input_error(e.destination, "",
+                        "cannot move the output into place (" + errno_text(err) +
+                            "); the outputs of this run were taken back");
+    }
+    e.moved = true;
+  }
+  committed_ = true;
+  clean_up();
+}
+
+}  // namespace lsmap::cli
