@@ -25,7 +25,7 @@ struct MapArgs {
   std::vector<std::string> landmarks;
   int threads = 0, iterations = 3, refine = -1;
   Index batch = 0, block = 0, index_base = 0;
-  double alpha = 1e6, separation = 1.0;
+  double alpha = 1e6, separation = 1.0, group_separation = -1;
   bool no_metrics = false, pictures = false;
 };
 
@@ -46,6 +46,7 @@ int run_map(const MapArgs& a) {
   opt.alpha = a.alpha;
   opt.refine_steps = a.refine;
   opt.separation = a.separation;
+  opt.group_separation = a.group_separation;
   opt.compute_metrics = !a.no_metrics;
   opt.progress = make_progress(a.progress);
   const ComponentPolicy policy = parse_component_policy(a.policy);
@@ -99,6 +100,7 @@ int run_map(const MapArgs& a) {
         {"block_columns", used.block_columns},
         {"refine_steps", used.refine_steps},
         {"separation", used.separation},
+        {"group_separation", used.group_separation},
         {"component_policy", a.policy}}},
       {"constraints",
        {{"initial", r.initial_constraints},
@@ -143,8 +145,9 @@ int run_map(const MapArgs& a) {
   std::error_code ec;
   std::filesystem::create_directories(a.out, ec);
   if (ec || !std::filesystem::is_directory(a.out)) {
-    throw_input_error(a.out, "", "cannot create the output folder (" +
-                                     (ec ? ec.message() : std::string("not a folder")) + ")");
+    throw_input_error(a.out, "",
+                      "cannot create the output folder (" +
+                          (ec ? ec.message() : std::string("not a folder")) + ")");
   }
   const std::string dir = a.out + "/";
   write_mesh(dir + "m1_as_m2." + a.format, m1.with_vertices(r.m1_as_m2));
@@ -202,6 +205,9 @@ const Register reg{Command{
       app.add_option("--separation", a->separation,
                      "Batches: minimum gap between the pairs of one batch, in constraint "
                      "spacings sqrt(area/constraints) (default 1; 0 = none)");
+      app.add_option("--group-separation", a->group_separation,
+                     "Laplace Voronoi: sites this many constraint spacings apart share one "
+                     "solve (paper 0 = one solve per site, fast 4)");
       app.add_option("--alpha", a->alpha, "Constraint weight (default 1e6)");
       app.add_option("--threads", a->threads, "Threads (default: all cores)");
       app.add_option("--format", a->format, "Mesh output format: obj (default), off, ply")

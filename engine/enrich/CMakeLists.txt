@@ -1,4 +1,4 @@
 lsmap_add_module(enrich
-  SOURCES src/voronoi.cpp src/dijkstra.cpp
+  SOURCES src/voronoi.cpp src/dijkstra.cpp src/grouped_voronoi.cpp
   PUBLIC_DEPS lsmap::lsmesh lsmap::mesh
-  PRIVATE_DEPS TBB::tbb)
+  PRIVATE_DEPS lsmap::spatial TBB::tbb)

@@ -8,8 +8,10 @@
 
 #include "generated_meshes.h"
 #include "lsmap/core/error.h"
+#include "lsmap/io/mesh_io.h"
 #include "lsmap/lsmesh/sampling.h"
 #include "lsmap/mesh/topology.h"
+#include "test_data.h"
 
 namespace lsmap {
 namespace {
@@ -62,6 +64,44 @@ TEST(Voronoi, LaplaceBlocksAgreeWithSingleColumnSolves) {
   EXPECT_EQ(a.nodes, b.nodes);
   std::set<Index> cells(a.face_cell.begin(), a.face_cell.end());
   EXPECT_EQ(cells.size(), 37u);
+}
+
+// Grouped solves (fast mode) against one solve per site on a real mesh: the
+// cells agree up to faces on cell borders, and so do the nodes.
+TEST(Voronoi, GroupedLaplaceAgreesWithOneSolvePerSite) {
+  const Mesh m = read_mesh(test::cgal_mesh("cow.off"));
+  const Index k = 300;
+  LeastSquaresMesh sys(m);
+  sys.set_constraints(sites_at(farthest_point_sampling(m, k)));
+  VoronoiOptions exact;
+  VoronoiOptions grouped;
+  grouped.group_separation = 4;
+  const VoronoiDiagram a = laplace_voronoi(sys, exact), b = laplace_voronoi(sys, grouped);
+  size_t same = 0;
+  for (size_t f = 0; f < a.face_cell.size(); ++f) same += a.face_cell[f] == b.face_cell[f];
+  const double share = static_cast<double>(same) / static_cast<double>(a.face_cell.size());
+  std::vector<Index> common;
+  std::set_intersection(a.nodes.begin(), a.nodes.end(), b.nodes.begin(), b.nodes.end(),
+                        std::back_inserter(common));
+  const double node_share =
+      static_cast<double>(common.size()) / static_cast<double>(a.nodes.size());
+  RecordProperty("face_agreement", std::to_string(share));
+  RecordProperty("node_agreement", std::to_string(node_share));
+  EXPECT_GT(share, 0.99);
+  EXPECT_GT(node_share, 0.95);
+  EXPECT_NEAR(static_cast<double>(b.nodes.size()), static_cast<double>(a.nodes.size()),
+              0.05 * static_cast<double>(a.nodes.size()));
+  const std::set<Index> cells_a(a.face_cell.begin(), a.face_cell.end()),
+      cells_b(b.face_cell.begin(), b.face_cell.end());
+  EXPECT_EQ(cells_a, cells_b) << share << " " << node_share;
+  // Too small a separation groups neighbours: the diagram degrades visibly, so
+  // the test above can fail.
+  VoronoiOptions crowded;
+  crowded.group_separation = 0.5;
+  const VoronoiDiagram c = laplace_voronoi(sys, crowded);
+  size_t same_c = 0;
+  for (size_t f = 0; f < a.face_cell.size(); ++f) same_c += a.face_cell[f] == c.face_cell[f];
+  EXPECT_LT(same_c, same);
 }
 
 TEST(Voronoi, LaplaceAndDijkstraMostlyAgree) {

@@ -135,6 +135,25 @@ TEST(PointIndex, MatchesExhaustiveSearch) {
   }
 }
 
+TEST(PointIndex, WithinMatchesExhaustiveSearch) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g(0, 1);
+  Points pts(3000, 3);
+  for (Index i = 0; i < pts.rows(); ++i) pts.row(i) << g(rng), g(rng), g(rng);
+  const PointIndex index(pts);
+  for (int k = 0; k < 50; ++k) {
+    const Vec3 q(g(rng), g(rng), g(rng));
+    const double radius = 0.1 + 0.02 * k;
+    std::vector<Index> expected;
+    for (Index i = 0; i < pts.rows(); ++i) {
+      if ((pts.row(i).transpose() - q).norm() <= radius) expected.push_back(i);
+    }
+    EXPECT_EQ(index.within(q, radius), expected) << "query " << k;
+  }
+  EXPECT_TRUE(index.within(Vec3(100, 0, 0), 1.0).empty());
+  EXPECT_EQ(index.within(Vec3(pts.row(7).transpose()), 0.0), std::vector<Index>{7});
+}
+
 TEST(PointIndex, ExactHitAndEmptySet) {
   Points pts(3, 3);
   pts << 0, 0, 0, 1e-9, 0, 0, 5, 5, 5;

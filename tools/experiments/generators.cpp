@@ -91,6 +91,14 @@ void write_landmarks(const std::string& path, const std::string& header,
   });
 }
 
+// A dense ground-truth map (lsmap eval --gt-format dense): line v holds the
+// vertex of m2 that m1's vertex v corresponds to, zero-based, no comments.
+void write_dense_map(const std::string& path, const std::vector<Index>& map) {
+  write_file_atomically(path, [&](std::ostream& os) {
+    for (Index j : map) os << j << "\n";
+  });
+}
+
 void write_json(const std::string& path, const Json& j) {
   write_file_atomically(path, [&](std::ostream& os) { os << j.dump(2) << "\n"; });
 }
@@ -245,6 +253,9 @@ void generate_e3(const GeneratorOptions& o) {
 
   write_mesh(join(o.out_dir, "m1.ply"), m1, WriteOptions{true});
   write_mesh(join(o.out_dir, "m2.ply"), m2, WriteOptions{true});
+  // Ground truth: m1's vertex v corresponds to the vertex of m2 nearest to warp(v).
+  write_dense_map(join(o.out_dir, "ground_truth.txt"),
+                  nearest_vertices(m2, warped(m1, warp).vertices()));
   const std::string recipe =
       "m1: armadillo-43k (43243 v) Loop-subdivided once; m2: armadillo-15k remesh (14587 v), "
       "sqrt(3)-subdivided once then Loop-subdivided once (different connectivity), then warped: "
@@ -328,6 +339,8 @@ void generate_e4(const GeneratorOptions& o) {
 
   write_mesh(join(o.out_dir, "m1.ply"), m1, WriteOptions{true});
   write_mesh(join(o.out_dir, "m2.ply"), m2, WriteOptions{true});
+  // Ground truth: same frame, so m1's vertex v corresponds to m2's nearest vertex.
+  write_dense_map(join(o.out_dir, "ground_truth.txt"), nearest_vertices(m2, m1.vertices()));
   std::ostringstream recipe;
   recipe << "m1: falconstatue.obj (25839 v, closed) refined by matched bisection (faces paired "
             "across edges, longest shared edges first; each matched pair split in 2+2 through "

@@ -9,6 +9,7 @@
 // OpenBLAS exports this at run time; declared weak so that a build against
 // another BLAS still links (then only the environment variables apply).
 extern "C" void openblas_set_num_threads(int) __attribute__((weak));
+extern "C" int openblas_get_num_threads(void) __attribute__((weak));
 
 namespace lsmap {
 
@@ -32,5 +33,15 @@ ThreadLimit::ThreadLimit(int threads) : threads_(threads <= 0 ? hardware_threads
 }
 
 ThreadLimit::~ThreadLimit() = default;
+
+int blas_threads() { return openblas_get_num_threads ? openblas_get_num_threads() : 1; }
+
+ScopedBlasThreads::ScopedBlasThreads(int threads) : previous_(blas_threads()) {
+  if (openblas_set_num_threads) openblas_set_num_threads(threads < 1 ? 1 : threads);
+}
+
+ScopedBlasThreads::~ScopedBlasThreads() {
+  if (openblas_set_num_threads) openblas_set_num_threads(previous_);
+}
 
 }  // namespace lsmap

@@ -60,6 +60,7 @@ std::vector<Index> enrichment_candidates(const VoronoiDiagram& diagram,
 }
 
 VoronoiDiagram laplace_voronoi(const LeastSquaresMesh& system, const VoronoiOptions& options) {
+  if (options.group_separation > 0) return grouped_laplace_voronoi(system, options);
   const Mesh& mesh = system.mesh();
   const Index k = system.num_constraints();
   const Index m = mesh.num_faces();

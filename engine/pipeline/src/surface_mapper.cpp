@@ -1,10 +1,12 @@
 #include "lsmap/pipeline/surface_mapper.h"
 
 #include <tbb/parallel_invoke.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 
 #include "lsmap/core/error.h"
+#include "lsmap/core/threads.h"
 #include "lsmap/core/timer.h"
 #include "lsmap/mesh/topology.h"
 
@@ -24,6 +26,7 @@ MapOptions MapOptions::resolved() const {
   if (o.batch <= 0) o.batch = paper ? 1 : 64;
   if (o.block_columns <= 0) o.block_columns = paper ? 1 : 32;
   if (o.refine_steps < 0) o.refine_steps = paper ? 0 : 1;
+  if (o.group_separation < 0) o.group_separation = paper ? 0 : 4;
   if (o.iterations < 0) throw UsageError("iterations must be >= 0");
   return o;
 }
@@ -39,6 +42,14 @@ void both(bool parallel, A&& a, B&& b) {
     a();
     b();
   }
+}
+
+// Fast mode runs both meshes' CHOLMOD calls side by side: each gets half the
+// cores for its BLAS, so the two never oversubscribe the machine (on 2 cores,
+// 1 BLAS thread each). Paper mode runs in sequence with all of them.
+int blas_share(bool parallel) {
+  const int cores = tbb::this_task_arena::max_concurrency();
+  return parallel ? std::max(1, cores / 2) : cores;
 }
 
 }  // namespace
@@ -97,6 +108,7 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
                         "all vertices coincide (zero bounding box); expected a surface");
     }
   }
+  const ScopedBlasThreads blas(blas_share(s.parallel()));
   LsMeshOptions ls;
   ls.laplacian = s.options.laplacian;
   ls.alpha = s.options.alpha;
@@ -167,6 +179,8 @@ void SurfaceMapper::iterate() {
   vo.distance = s.options.distance;
   vo.block_columns = s.options.block_columns;
   vo.parallel = s.parallel();
+  vo.group_separation = s.options.group_separation;
+  const ScopedBlasThreads blas(blas_share(s.parallel()));
 
   Timer t;
   if (s.parallel() && s.iterations > 0) {

@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "embree_device.h"
@@ -50,6 +51,20 @@ bool nearest_callback(RTCPointQueryFunctionArguments* args) {
   return false;
 }
 
+struct WithinState {
+  const Points* points;
+  Vec3 q;
+  double radius;
+  std::vector<Index> found;
+};
+
+bool within_callback(RTCPointQueryFunctionArguments* args) {
+  auto* s = static_cast<WithinState*>(args->userPtr);
+  const Index i = static_cast<Index>(args->primID);
+  if ((s->points->row(i).transpose() - s->q).norm() <= s->radius) s->found.push_back(i);
+  return false;  // the sphere never shrinks: we want all of them
+}
+
 }  // namespace
 
 PointIndex::PointIndex(const Points& points) : impl_(std::make_unique<Impl>()) {
@@ -83,6 +98,14 @@ NearestPoint PointIndex::nearest(const Vec3& q, Scalar max_distance) const {
   detail::run_point_query(impl_->scene, q, max_distance, impl_->scale, nearest_callback, &state);
   if (state.best.found() && state.best.distance > max_distance) state.best = NearestPoint{};
   return state.best;
+}
+
+std::vector<Index> PointIndex::within(const Vec3& q, Scalar radius) const {
+  WithinState state{&impl_->points, q, radius, {}};
+  if (impl_->points.rows() == 0 || !(radius >= 0)) return state.found;
+  detail::run_point_query(impl_->scene, q, radius, impl_->scale, within_callback, &state);
+  std::sort(state.found.begin(), state.found.end());
+  return state.found;
 }
 
 std::vector<NearestPoint> PointIndex::nearest_all(const Points& queries,

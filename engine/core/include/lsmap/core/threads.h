@@ -28,4 +28,22 @@ class ThreadLimit {
   int threads_;
 };
 
+/// Sets the BLAS (OpenBLAS) thread count for its lifetime and restores the
+/// previous one after. For code that runs several CHOLMOD calls side by side
+/// (fast mode's two meshes): each BLAS call then gets its share of the cores
+/// instead of every call spawning a thread per core. No-op without OpenBLAS.
+class ScopedBlasThreads {
+ public:
+  explicit ScopedBlasThreads(int threads);
+  ~ScopedBlasThreads();
+  ScopedBlasThreads(const ScopedBlasThreads&) = delete;
+  ScopedBlasThreads& operator=(const ScopedBlasThreads&) = delete;
+
+ private:
+  int previous_;
+};
+
+/// Threads the BLAS may use now (1 without OpenBLAS).
+int blas_threads();
+
 }  // namespace lsmap

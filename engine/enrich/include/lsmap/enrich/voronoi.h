@@ -38,6 +38,14 @@ struct VoronoiOptions {
   Index block_columns = 32;
   /// Run blocks (laplace) or sites (dijkstra) in parallel with TBB.
   bool parallel = true;
+  /// Laplace fields only. 0: one hat function per site (the thesis). > 0: sites
+  /// at least this many constraint spacings (sqrt(area / sites)) apart share one
+  /// solve, the sum of their hat functions; a face goes to the group whose summed
+  /// field is largest there, then to that group's nearest site. A hat function is
+  /// 0 at every other site and tiny a few sites away, so near its own site the
+  /// sum is the site's own field: the diagram is the same up to faces on cell
+  /// borders, for ~πs² solves instead of one per site (see grouped_voronoi.cpp).
+  Scalar group_separation = 0;
 };
 
 /// An approximate Voronoi diagram on one mesh.
@@ -51,6 +59,11 @@ struct VoronoiDiagram {
 /// Voronoi diagram with Laplace fields: the sites are all constraints of
 /// `system` (already factorized), in their order.
 VoronoiDiagram laplace_voronoi(const LeastSquaresMesh& system, const VoronoiOptions& options = {});
+
+/// laplace_voronoi() with options.group_separation > 0: sites in separated
+/// groups, one multi-site solve per group.
+VoronoiDiagram grouped_laplace_voronoi(const LeastSquaresMesh& system,
+                                       const VoronoiOptions& options);
 
 /// Voronoi diagram with Dijkstra fields from the given sites.
 VoronoiDiagram dijkstra_voronoi(const Mesh& mesh, const std::vector<MeshPoint>& sites,

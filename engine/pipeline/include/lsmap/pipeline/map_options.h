@@ -38,6 +38,9 @@ struct MapOptions {
   int refine_steps = -1;    ///< refinement per re-solve: paper 0, fast 1 for the final solve
   Scalar separation =
       1.0;  ///< batches: min gap between pairs, in constraint spacings (SortingOptions)
+  /// Laplace Voronoi: sites this many constraint spacings apart share one solve
+  /// (VoronoiOptions::group_separation): paper 0 (one solve per site), fast 4.
+  Scalar group_separation = -1;
   bool compute_metrics = true;  ///< fill MapResult::metrics
   ProgressCallback progress;
 

@@ -34,6 +34,9 @@ class PointIndex {
   std::vector<NearestPoint> nearest_all(
       const Points& queries, Scalar max_distance = std::numeric_limits<Scalar>::infinity()) const;
 
+  /// Every indexed point within `radius` of q (distance <= radius), ascending.
+  std::vector<Index> within(const Vec3& q, Scalar radius) const;
+
   Index size() const;
 
  private:

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Reproduces the thesis' Table 6.3 on E1-E4: for each experiment, `lsmap map`
+# in paper mode and then in fast mode, back to back in the same run (so the
+# ratios compare like with like on a shared, noisy machine), and writes
+# perf-reports/table-6.3.{md,json}: per-phase times, paper/fast ratios,
+# total / (factorization of M1 + M2), quality metrics side by side (and the
+# ground-truth error where the experiment has one), peak memory, threads, commit.
+#
+# Usage: bench/table_6_3.sh [BUILD_DIR] [EXPERIMENTS...]   (default: build, e1 e2 e3 e4)
+# Env: LSMAP_THREADS (default 2, as in CI), LSMAP_SHARED_DATA (default ../shared/data),
+#      LSMAP_TABLE_OUT (report folder, default perf-reports), LSMAP_GT_MAX_VERTICES
+#      (vertices of M1' scored against the ground truth, default 5000; 0 = all).
+# Paper mode is the slow baseline: about 45 minutes for all four on 2 cores.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${1:-$here/build}"
+shift $(($# < 1 ? $# : 1))
+experiments=("${@:-e1 e2 e3 e4}")
+experiments=(${experiments[@]})
+threads="${LSMAP_THREADS:-2}"
+shared="${LSMAP_SHARED_DATA:-$here/../shared/data}"
+report_dir="${LSMAP_TABLE_OUT:-$here/perf-reports}"
+cache="$here/.cache/experiments"
+out="$here/.cache/runs/table-6.3"
+lsmap="$build/tools/lsmap"
+
+[[ -f "$cache/e3/m1.ply" && -f "$cache/e4/m1.ply" && -f "$cache/e3/ground_truth.txt" ]] ||
+  "$build/tools/experiments/lsmap-experiments" all --out "$cache" --data "$shared" --quiet
+
+declare -A m1 m2 lm gt
+m1[e1]="$shared/paper/cow.obj";  m2[e1]="$shared/paper/horse.ply"; lm[e1]="$here/data/e1/cow_horse_landmarks.csv"
+m1[e2]="$here/data/e2/m1.off";   m2[e2]="$here/data/e2/m2.off";    lm[e2]="$here/data/e2/landmarks.csv"
+m1[e3]="$cache/e3/m1.ply";       m2[e3]="$cache/e3/m2.ply";        lm[e3]="$cache/e3/landmarks.csv"
+m1[e4]="$cache/e4/m1.ply";       m2[e4]="$cache/e4/m2.ply";        lm[e4]="$cache/e4/landmarks.csv"
+gt[e3]="$cache/e3/ground_truth.txt"; gt[e4]="$cache/e4/ground_truth.txt"
+
+rm -rf "$out"
+mkdir -p "$out" "$report_dir"
+for e in "${experiments[@]}"; do
+  for mode in paper fast; do
+    dir="$out/$e/$mode"
+    echo "== $e $mode ($threads threads)"
+    mkdir -p "$out/$e"
+    /usr/bin/time -f "%M" -o "$out/$e/$mode.rss" "$lsmap" map "${m1[$e]}" "${m2[$e]}" \
+      -l "${lm[$e]}" -o "$dir" --mode "$mode" --threads "$threads" --progress none ||
+      { echo "table_6_3.sh: lsmap map failed for $e ($mode)" >&2; exit 1; }
+    mv "$out/$e/$mode.rss" "$dir/peak_rss_kib.txt"
+    if [[ -n "${gt[$e]:-}" && -f "${gt[$e]}" ]]; then
+      "$lsmap" eval "$dir/m1_as_m2.obj" "${m2[$e]}" --gt "${gt[$e]}" --gt-format dense \
+        --max-vertices "${LSMAP_GT_MAX_VERTICES:-5000}" --threads "$threads" \
+        --out "$dir/ground_truth.json" > /dev/null
+    fi
+  done
+done
+
+python3 "$here/bench/table_6_3_report.py" "$here" "$out" "$report_dir" "$threads" "${experiments[@]}"
