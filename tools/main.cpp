@@ -5,8 +5,10 @@
 
 #include "cli_common.h"
 #include "lsmap/core/error.h"
+#include "openmp_env.h"
 
 int main(int argc, char** argv) {
+  lsmap::cli::limit_openmp_threads(argv);
   CLI::App app{"lsmap: maps one triangle mesh onto another with constrained Laplacians"};
   app.require_subcommand(1);
   std::function<int()> run;

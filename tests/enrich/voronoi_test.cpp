@@ -87,6 +87,9 @@ TEST(Voronoi, GroupedLaplaceAgreesWithOneSolvePerSite) {
       static_cast<double>(common.size()) / static_cast<double>(a.nodes.size());
   RecordProperty("face_agreement", std::to_string(share));
   RecordProperty("node_agreement", std::to_string(node_share));
+  RecordProperty("field_columns", std::to_string(b.field_columns));
+  EXPECT_EQ(a.field_columns, k);
+  EXPECT_LT(b.field_columns, k / 3);  // the point of grouping
   EXPECT_GT(share, 0.99);
   EXPECT_GT(node_share, 0.95);
   EXPECT_NEAR(static_cast<double>(b.nodes.size()), static_cast<double>(a.nodes.size()),

@@ -381,4 +381,36 @@ void generate_e4(const GeneratorOptions& o) {
   write_json(join(o.out_dir, "info.json"), info);
 }
 
+void generate_million(const GeneratorOptions& o) {
+  const Mesh a = read_shared(o, "gt-correspondence/tosca/david0.off");
+  const Mesh b = read_shared(o, "gt-correspondence/tosca/david1.off");
+  make_dir(o.out_dir);
+  const Mesh m1 = geometry_only(loop_subdivide(loop_subdivide(a)), "million/m1");
+  const Mesh m2 = geometry_only(loop_subdivide(loop_subdivide(b)), "million/m2");
+  // Loop subdivision keeps the old vertices first, in order: base vertex i is vertex i.
+  std::vector<Pair> pairs;
+  for (Index v : farthest_point_sample(a, 30)) pairs.push_back({v, v});
+  write_mesh(join(o.out_dir, "m1.ply"), m1, WriteOptions{true});
+  write_mesh(join(o.out_dir, "m2.ply"), m2, WriteOptions{true});
+  const std::string recipe =
+      "TOSCA david0 and david1 (52565 v each, identity correspondence) Loop-subdivided twice; "
+      "landmarks: 30 farthest-point samples (edge-graph distance) on david0, paired with the same "
+      "vertex of david1; ground truth: identity";
+  write_landmarks(join(o.out_dir, "landmarks.csv"),
+                  "lsmap-experiments million: the ~1M-vertex pair of issue 5\n" + recipe +
+                      "\ni,j = vertex of m1.ply <-> vertex of m2.ply, zero-based",
+                  pairs);
+  Json info;
+  info["experiment"] = "million";
+  info["recipe"] = recipe;
+  info["m1"] = topology_json(m1);
+  info["m2"] = topology_json(m2);
+  info["landmarks"] = pairs.size();
+  if (o.verbose) {
+    print_mesh("m1 (david0, Loop x2)", info["m1"]);
+    print_mesh("m2 (david1, Loop x2)", info["m2"]);
+  }
+  write_json(join(o.out_dir, "info.json"), info);
+}
+
 }  // namespace lsmap::experiments

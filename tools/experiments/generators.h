@@ -29,4 +29,10 @@ void generate_e3(const GeneratorOptions& options);
 /// landmarks). Writes m1.ply, m2.ply (binary), landmarks.csv, info.json.
 void generate_e4(const GeneratorOptions& options);
 
+/// The million-vertex pair of issue 5: TOSCA david0 and david1 (52565 v each, in
+/// identity correspondence) Loop-subdivided twice (841k v each; Loop keeps the
+/// correspondence: both get the same connectivity and vertex order), and 30
+/// farthest-point landmarks (i, i). Writes m1.ply, m2.ply, landmarks.csv, info.json.
+void generate_million(const GeneratorOptions& options);
+
 }  // namespace lsmap::experiments

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   add("e3", "E3: Armadillo (~173k v) and deformed, remeshed Armadillo (~175k v), 41 landmarks");
   add("e4", "E4: closed (~53k v) and holed (~103k v) falcon statue, 53 landmarks");
   add("all", "All three into OUT/e2, OUT/e3, OUT/e4");
+  add("million", "TOSCA david0/david1 Loop-subdivided twice (841k v each), 30 landmarks");
   GtLandmarkOptions gt;
   CLI::App* gt_sub = app.add_subcommand(
       "gt-landmarks",
@@ -62,6 +63,7 @@ int main(int argc, char** argv) {
     if (which == "tori") generate_tori(options);
     if (which == "e3") generate_e3(options);
     if (which == "e4") generate_e4(options);
+    if (which == "million") generate_million(options);
     if (which == "gt-landmarks") {
       gt.verbose = !quiet;
       generate_gt_landmarks(gt);

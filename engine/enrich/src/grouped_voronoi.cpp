@@ -134,6 +134,7 @@ VoronoiDiagram grouped_laplace_voronoi(const LeastSquaresMesh& system,
     }
   }
   out.nodes = voronoi_nodes(mesh, out.face_cell);
+  out.field_columns = num_groups;
   return out;
 }
 

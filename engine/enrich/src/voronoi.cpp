@@ -113,6 +113,7 @@ VoronoiDiagram laplace_voronoi(const LeastSquaresMesh& system, const VoronoiOpti
   VoronoiDiagram out;
   out.face_cell = std::move(cell);
   out.nodes = voronoi_nodes(mesh, out.face_cell);
+  out.field_columns = k;
   return out;
 }
 

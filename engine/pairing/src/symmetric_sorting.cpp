@@ -23,7 +23,10 @@ bool closer(const Proposal& a, const Proposal& b) {
 }
 
 // Candidates of one side that are still free, with their nearest partners.
-void propose(const MappingSide& self, const MappingSide& other, int side,
+// Distances are divided by `unit`, sqrt(area) of the other mesh, so
+// that proposals of the two sides compare whatever the meshes' units (see the
+// rounding below for ties).
+void propose(const MappingSide& self, const MappingSide& other, int side, Scalar unit,
              std::vector<Index>& remaining, std::vector<Proposal>& out, Index& dropped) {
   auto& constrained = *self.constrained;
   const auto end = std::remove_if(remaining.begin(), remaining.end(), [&](Index v) {
@@ -37,7 +40,11 @@ void propose(const MappingSide& self, const MappingSide& other, int side,
   }
   const auto nearest = other.vertices->nearest_all(queries);
   for (size_t i = 0; i < remaining.size(); ++i) {
-    out.push_back({nearest[i].distance, side, remaining[i], nearest[i].index});
+    // Rounded to 1e-7 units: pairs that are equally close in exact arithmetic
+    // (symmetric meshes) then tie exactly and are ordered by side and vertex,
+    // instead of by the round-off of the solve, which changes with the units.
+    const Scalar d = std::round(nearest[i].distance / unit * 1e7) * 1e-7;
+    out.push_back({d, side, remaining[i], nearest[i].index});
   }
 }
 
@@ -54,14 +61,19 @@ SortingStats symmetric_sorting(MappingSide side1, MappingSide side2,
   const double total = static_cast<double>(candidates1.size() + candidates2.size());
   std::vector<Proposal> proposals;
   const Scalar area2 = batch > 1 && options.separation > 0 ? side2.mesh->area() : 0;
+  const auto unit_of = [](const Mesh& m) {
+    const Scalar area = m.area();
+    return area > 0 ? std::sqrt(area) : 1;
+  };
+  const Scalar unit1 = unit_of(*side1.mesh), unit2 = unit_of(*side2.mesh);
   while (true) {
     const Scalar spacing =
         area2 > 0 ? std::sqrt(area2 / std::max<Index>(1, side2.system->num_constraints())) : 0;
     const Scalar min_gap2 = std::pow(options.separation * spacing, 2);
     Timer tq;
     proposals.clear();
-    propose(side1, side2, 1, remaining1, proposals, stats.dropped);
-    propose(side2, side1, 2, remaining2, proposals, stats.dropped);
+    propose(side1, side2, 1, unit2, remaining1, proposals, stats.dropped);
+    propose(side2, side1, 2, unit1, remaining2, proposals, stats.dropped);
     if (proposals.empty()) {
       stats.query_seconds += tq.seconds();
       break;
@@ -70,9 +82,14 @@ SortingStats symmetric_sorting(MappingSide side1, MappingSide side2,
 
     // Take up to `batch` closest proposals that touch distinct, free vertices.
     // A partner that was already constrained drops its candidate; a partner or
-    // candidate claimed earlier in this batch defers it to the next round.
-    std::vector<char> claimed1, claimed2;
+    // candidate claimed earlier in this batch defers it to the next round. With
+    // a separation, a proposal is also deferred when it lies within the gap of
+    // any closer proposal of this round, taken or deferred: paper mode would
+    // have added that closer one first and re-solved, which moves this one.
+    // So a batch holds only proposals that one-at-a-time sorting would take
+    // in the same state, and larger gaps stay closer to paper mode.
     std::vector<VertexPair> chosen;
+    std::vector<Index> examined;              // M2 vertices of this round's proposals so far
     std::vector<std::pair<int, Index>> done;  // (side, candidate) consumed this round
     for (const Proposal& p : proposals) {
       if (static_cast<Index>(chosen.size()) >= batch) break;
@@ -85,11 +102,14 @@ SortingStats symmetric_sorting(MappingSide side1, MappingSide side2,
         ++stats.dropped;
         continue;
       }
-      const auto p2 = side2.mesh->vertices().row(v2);
-      const bool clash = std::any_of(chosen.begin(), chosen.end(), [&](const VertexPair& c) {
-        return c.v1 == v1 || c.v2 == v2 ||
-               (min_gap2 > 0 && (side2.mesh->vertices().row(c.v2) - p2).squaredNorm() < min_gap2);
-      });
+      const auto& V2 = side2.mesh->vertices();
+      const bool clash =
+          std::any_of(chosen.begin(), chosen.end(),
+                      [&](const VertexPair& c) { return c.v1 == v1 || c.v2 == v2; }) ||
+          (min_gap2 > 0 && std::any_of(examined.begin(), examined.end(), [&](Index u) {
+             return (V2.row(u) - V2.row(v2)).squaredNorm() < min_gap2;
+           }));
+      examined.push_back(v2);
       if (clash) continue;
       chosen.push_back({v1, v2});
       done.emplace_back(p.side, p.vertex);

@@ -54,6 +54,9 @@ struct VoronoiDiagram {
   std::vector<Index> face_cell;
   /// Vertices whose incident faces belong to 3 or more distinct cells, ascending.
   std::vector<Index> nodes;
+  /// Right-hand sides solved for the fields (laplace): one per site, or one
+  /// per group with group_separation > 0; 0 for dijkstra.
+  Index field_columns = 0;
 };
 
 /// Voronoi diagram with Laplace fields: the sites are all constraints of

@@ -7,6 +7,14 @@
 /// both least-squares systems, M1' and M2' are re-solved, the remaining pairs
 /// are recomputed, and so on until both candidate sets are empty.
 ///
+/// Units: a pair's closeness is its distance divided by sqrt(area) of the
+/// mesh it is measured on (M2 for candidates of M1, M1 for candidates of M2;
+/// the area, unlike the bounding box, does not change with the pose), so the
+/// order does not depend on the meshes' units, even when M1 and M2 are given
+/// at different scales. It is rounded to 1e-7 of that unit: pairs equally
+/// close in exact arithmetic (symmetric meshes) tie exactly and go by side,
+/// then vertex, not by the solve's round-off.
+///
 /// `batch` pairs are taken per round (the `batch` closest, non-conflicting):
 /// batch = 1 is the thesis exactly (one pair, then a re-solve); larger batches
 /// add their pairs as one low-rank update of each factor and re-solve once.

@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# The ~1M-vertex pair of issue 5: generates TOSCA david0/david1 Loop-subdivided
+# twice (841k vertices each, identity ground truth) with lsmap-experiments,
+# maps it in fast mode under /usr/bin/time -v (peak memory), scores M1' against
+# the identity ground truth, and writes perf-reports/million.{md,json}.
+# Usage: bench/million.sh [BUILD_DIR]   Env: LSMAP_THREADS (2), LSMAP_SHARED_DATA.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${1:-$here/build}"
+threads="${LSMAP_THREADS:-2}"
+shared="${LSMAP_SHARED_DATA:-$here/../shared/data}"
+data="$here/.cache/experiments/million"
+out="$here/.cache/runs/million"
+lsmap="$build/tools/lsmap"
+
+[[ -f "$data/m2.ply" ]] ||
+  "$build/tools/experiments/lsmap-experiments" million --out "$data" --data "$shared" --quiet
+rm -rf "$out"
+mkdir -p "$out"
+/usr/bin/time -v -o "$out/time.txt" "$lsmap" map "$data/m1.ply" "$data/m2.ply" \
+  -l "$data/landmarks.csv" -o "$out/map" --mode fast --threads "$threads" --format ply \
+  --progress none
+"$lsmap" eval "$out/map/m1_as_m2.ply" "$data/m2.ply" --gt identity --max-vertices 5000 \
+  --threads "$threads" --out "$out/gt.json" > /dev/null
+
+python3 - "$here" "$out" "$threads" <<'PY'
+import json, os, re, subprocess, sys
+here, out, threads = sys.argv[1:4]
+commit = subprocess.run(["git", "-C", here, "rev-parse", "--short", "HEAD"],
+                        capture_output=True, text=True).stdout.strip()
+r = json.load(open(os.path.join(out, "map", "report.json")))
+gt = json.load(open(os.path.join(out, "gt.json")))
+time_txt = open(os.path.join(out, "time.txt")).read()
+rss_kib = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", time_txt).group(1))
+t, m = r["timings_s"], r["metrics"]
+data = {"commit": commit, "threads": int(threads), "vertices": [r["inputs"]["m1"]["vertices"],
+        r["inputs"]["m2"]["vertices"]], "faces": [r["inputs"]["m1"]["faces"],
+        r["inputs"]["m2"]["faces"]], "constraints": r["constraints"], "timings_s": t,
+        "peak_rss_gib": rss_kib / 2**20, "metrics": m,
+        "ground_truth": {k: gt[k] for k in ("mean", "median", "evaluated")}}
+json.dump(data, open(os.path.join(here, "perf-reports", "million.json"), "w"), indent=1)
+md = f"""# The ~1M-vertex pair (issue 5), fast mode
+
+Commit `{commit}`, {threads} threads, `bench/million.sh`: TOSCA david0 ↔ david1 Loop-subdivided twice
+({data['vertices'][0]} / {data['vertices'][1]} vertices, {data['faces'][0]} / {data['faces'][1]} faces),
+30 landmarks → {r['constraints']['total']} constraints.
+
+| peak RSS | total | factorize M1 / M2 | refactorize | enrich | pair | solve | metrics |
+|---|---|---|---|---|---|---|---|
+| **{data['peak_rss_gib']:.2f} GiB** (limit 24 GiB) | {t['total']:.1f} s | {t['factorize'][0]:.1f} / {t['factorize'][1]:.1f} s | {t['refactorize']:.1f} s | {t['enrich']:.1f} s | {t['pair']:.1f} s | {t['solve']:.1f} s | {t['metrics']:.1f} s |
+
+Error M1'→M2 mean / max {m['m1_as_m2']['error_mean']:.5f} / {m['m1_as_m2']['error_max']:.4f},
+M2'→M1 {m['m2_as_m1']['error_mean']:.5f} / {m['m2_as_m1']['error_max']:.4f} (fractions of the diagonal);
+ground-truth error of M1' (identity, {gt['evaluated']} vertices): mean {gt['mean']:.4f}, median {gt['median']:.4f}
+(geodesic on M2 / sqrt(area)). Times are wall seconds on a shared 2-core machine.
+"""
+open(os.path.join(here, "perf-reports", "million.md"), "w").write(md)
+print(md)
+PY
