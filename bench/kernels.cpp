@@ -1,5 +1,6 @@
 // Kernel benchmarks on real meshes: Laplacian assembly, analyze, factorize,
-// multi-RHS solves, low-rank updates, field blocks, nearest-vertex queries.
+// multi-RHS solves, low-rank updates, field blocks, nearest-vertex queries,
+// Laplace Voronoi diagrams (one solve per site, blocked, grouped).
 // Mesh argument: 0 = CGAL armadillo (26k vertices), 1 = the thesis' horse (48k).
 #include <benchmark/benchmark.h>
 
@@ -122,8 +123,16 @@ void BM_LaplaceVoronoi(benchmark::State& state) {
   lsmap::VoronoiOptions opt;
   opt.block_columns = state.range(1);
   opt.parallel = state.range(1) > 1;
-  for (auto _ : state) benchmark::DoNotOptimize(lsmap::laplace_voronoi(sys, opt));
+  opt.group_separation = static_cast<double>(state.range(2));  // 0: one solve per site (paper)
+  lsmap::Index columns = 0;
+  for (auto _ : state) {
+    const auto d = lsmap::laplace_voronoi(sys, opt);
+    columns = d.field_columns;
+    benchmark::DoNotOptimize(d.nodes.data());
+  }
   state.counters["block"] = static_cast<double>(state.range(1));
+  state.counters["group_separation"] = static_cast<double>(state.range(2));
+  state.counters["field_columns"] = static_cast<double>(columns);
   label(state, sys.mesh());
 }
 
@@ -142,7 +151,7 @@ BENCHMARK(BM_UpdateRank)
     ->Iterations(3);
 BENCHMARK(BM_NearestVertex)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LaplaceVoronoi)
-    ->ArgsProduct({{0}, {1, 32}})
+    ->ArgsProduct({{0}, {1, 32}, {0, 4}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2);
 
