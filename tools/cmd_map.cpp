@@ -26,7 +26,7 @@ struct MapArgs {
   std::vector<std::string> landmarks;
   int threads = 0, iterations = 3, refine = -1;
   Index batch = 0, block = 0, index_base = 0;
-  double alpha = 1e6, separation = 1.0;
+  double alpha = 1e6, separation = 1.0, group_separation = -1;
   bool no_metrics = false, pictures = false;
 };
 
@@ -47,6 +47,7 @@ int run_map(const MapArgs& a) {
   opt.alpha = a.alpha;
   opt.refine_steps = a.refine;
   opt.separation = a.separation;
+  opt.group_separation = a.group_separation;
   opt.compute_metrics = !a.no_metrics;
   opt.progress = make_progress(a.progress);
   opt.memory_limit_bytes = resolve_memory_cap(a.memory_cap);
@@ -101,6 +102,7 @@ int run_map(const MapArgs& a) {
         {"block_columns", used.block_columns},
         {"refine_steps", used.refine_steps},
         {"separation", used.separation},
+        {"group_separation", used.group_separation},
         {"component_policy", a.policy}}},
       {"constraints",
        {{"initial", r.initial_constraints},
@@ -195,12 +197,15 @@ const Register reg{Command{
                      "symmetrized-cotangent, dec");
       app.add_option("--distance", a->distance, "Voronoi distance: laplace (default) or dijkstra")
           ->check(CLI::IsMember({"laplace", "dijkstra"}));
-      app.add_option("--batch", a->batch, "Pairs per re-solve (paper 1, fast 64)");
+      app.add_option("--batch", a->batch, "Pairs per re-solve (paper 1, fast 32)");
       app.add_option("--block", a->block, "Field right-hand sides per solve (paper 1, fast 32)");
       app.add_option("--refine", a->refine, "Refinement steps per final solve (paper 0, fast 1)");
       app.add_option("--separation", a->separation,
                      "Batches: minimum gap between the pairs of one batch, in constraint "
                      "spacings sqrt(area/constraints) (default 1; 0 = none)");
+      app.add_option("--group-separation", a->group_separation,
+                     "Laplace Voronoi: sites this many constraint spacings apart share one "
+                     "solve (paper 0 = one solve per site, fast 4)");
       app.add_option("--alpha", a->alpha, "Constraint weight (default 1e6)");
       app.add_option("--threads", a->threads, "Threads (default: all cores)");
       app.add_option("--format", a->format, "Mesh output format: obj (default), off, ply")

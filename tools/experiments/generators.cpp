@@ -91,6 +91,14 @@ void write_landmarks(const std::string& path, const std::string& header,
   });
 }
 
+// A dense ground-truth map (lsmap eval --gt-format dense): line v holds the
+// vertex of m2 that m1's vertex v corresponds to, zero-based, no comments.
+void write_dense_map(const std::string& path, const std::vector<Index>& map) {
+  write_file_atomically(path, [&](std::ostream& os) {
+    for (Index j : map) os << j << "\n";
+  });
+}
+
 void write_json(const std::string& path, const Json& j) {
   write_file_atomically(path, [&](std::ostream& os) { os << j.dump(2) << "\n"; });
 }
@@ -245,6 +253,9 @@ void generate_e3(const GeneratorOptions& o) {
 
   write_mesh(join(o.out_dir, "m1.ply"), m1, WriteOptions{true});
   write_mesh(join(o.out_dir, "m2.ply"), m2, WriteOptions{true});
+  // Ground truth: m1's vertex v corresponds to the vertex of m2 nearest to warp(v).
+  write_dense_map(join(o.out_dir, "ground_truth.txt"),
+                  nearest_vertices(m2, warped(m1, warp).vertices()));
   const std::string recipe =
       "m1: armadillo-43k (43243 v) Loop-subdivided once; m2: armadillo-15k remesh (14587 v), "
       "sqrt(3)-subdivided once then Loop-subdivided once (different connectivity), then warped: "
@@ -328,6 +339,8 @@ void generate_e4(const GeneratorOptions& o) {
 
   write_mesh(join(o.out_dir, "m1.ply"), m1, WriteOptions{true});
   write_mesh(join(o.out_dir, "m2.ply"), m2, WriteOptions{true});
+  // Ground truth: same frame, so m1's vertex v corresponds to m2's nearest vertex.
+  write_dense_map(join(o.out_dir, "ground_truth.txt"), nearest_vertices(m2, m1.vertices()));
   std::ostringstream recipe;
   recipe << "m1: falconstatue.obj (25839 v, closed) refined by matched bisection (faces paired "
             "across edges, longest shared edges first; each matched pair split in 2+2 through "
@@ -365,6 +378,38 @@ void generate_e4(const GeneratorOptions& o) {
   for (Scalar x : hole_distance) nearest_hole = std::min(nearest_hole, x);
   check["min_distance_to_hole"] = nearest_hole;
   info["landmark_check"] = check;
+  write_json(join(o.out_dir, "info.json"), info);
+}
+
+void generate_million(const GeneratorOptions& o) {
+  const Mesh a = read_shared(o, "gt-correspondence/tosca/david0.off");
+  const Mesh b = read_shared(o, "gt-correspondence/tosca/david1.off");
+  make_dir(o.out_dir);
+  const Mesh m1 = geometry_only(loop_subdivide(loop_subdivide(a)), "million/m1");
+  const Mesh m2 = geometry_only(loop_subdivide(loop_subdivide(b)), "million/m2");
+  // Loop subdivision keeps the old vertices first, in order: base vertex i is vertex i.
+  std::vector<Pair> pairs;
+  for (Index v : farthest_point_sample(a, 30)) pairs.push_back({v, v});
+  write_mesh(join(o.out_dir, "m1.ply"), m1, WriteOptions{true});
+  write_mesh(join(o.out_dir, "m2.ply"), m2, WriteOptions{true});
+  const std::string recipe =
+      "TOSCA david0 and david1 (52565 v each, identity correspondence) Loop-subdivided twice; "
+      "landmarks: 30 farthest-point samples (edge-graph distance) on david0, paired with the same "
+      "vertex of david1; ground truth: identity";
+  write_landmarks(join(o.out_dir, "landmarks.csv"),
+                  "lsmap-experiments million: the ~1M-vertex pair of issue 5\n" + recipe +
+                      "\ni,j = vertex of m1.ply <-> vertex of m2.ply, zero-based",
+                  pairs);
+  Json info;
+  info["experiment"] = "million";
+  info["recipe"] = recipe;
+  info["m1"] = topology_json(m1);
+  info["m2"] = topology_json(m2);
+  info["landmarks"] = pairs.size();
+  if (o.verbose) {
+    print_mesh("m1 (david0, Loop x2)", info["m1"]);
+    print_mesh("m2 (david1, Loop x2)", info["m2"]);
+  }
   write_json(join(o.out_dir, "info.json"), info);
 }
 

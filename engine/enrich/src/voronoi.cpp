@@ -60,6 +60,7 @@ std::vector<Index> enrichment_candidates(const VoronoiDiagram& diagram,
 }
 
 VoronoiDiagram laplace_voronoi(const LeastSquaresMesh& system, const VoronoiOptions& options) {
+  if (options.group_separation > 0) return grouped_laplace_voronoi(system, options);
   const Mesh& mesh = system.mesh();
   const Index k = system.num_constraints();
   const Index m = mesh.num_faces();
@@ -112,6 +113,7 @@ VoronoiDiagram laplace_voronoi(const LeastSquaresMesh& system, const VoronoiOpti
   VoronoiDiagram out;
   out.face_cell = std::move(cell);
   out.nodes = voronoi_nodes(mesh, out.face_cell);
+  out.field_columns = k;
   return out;
 }
 

@@ -79,9 +79,14 @@ SortingStats symmetric_sorting(MappingSide side1, MappingSide side2,
 
     // Take up to `batch` closest proposals that touch distinct, free vertices.
     // A partner that was already constrained drops its candidate; a partner or
-    // candidate claimed earlier in this batch defers it to the next round.
-    std::vector<char> claimed1, claimed2;
+    // candidate claimed earlier in this batch defers it to the next round. With
+    // a separation, a proposal is also deferred when it lies within the gap of
+    // any closer proposal of this round, taken or deferred: paper mode would
+    // have added that closer one first and re-solved, which moves this one.
+    // So a batch holds only proposals that one-at-a-time sorting would take
+    // in the same state, and larger gaps stay closer to paper mode.
     std::vector<VertexPair> chosen;
+    std::vector<Index> examined;              // M2 vertices of this round's proposals so far
     std::vector<std::pair<int, Index>> done;  // (side, candidate) consumed this round
     for (const Proposal& p : proposals) {
       if (static_cast<Index>(chosen.size()) >= batch) break;
@@ -94,11 +99,14 @@ SortingStats symmetric_sorting(MappingSide side1, MappingSide side2,
         ++stats.dropped;
         continue;
       }
-      const auto p2 = side2.mesh->vertices().row(v2);
-      const bool clash = std::any_of(chosen.begin(), chosen.end(), [&](const VertexPair& c) {
-        return c.v1 == v1 || c.v2 == v2 ||
-               (min_gap2 > 0 && (side2.mesh->vertices().row(c.v2) - p2).squaredNorm() < min_gap2);
-      });
+      const auto& V2 = side2.mesh->vertices();
+      const bool clash =
+          std::any_of(chosen.begin(), chosen.end(),
+                      [&](const VertexPair& c) { return c.v1 == v1 || c.v2 == v2; }) ||
+          (min_gap2 > 0 && std::any_of(examined.begin(), examined.end(), [&](Index u) {
+             return (V2.row(u) - V2.row(v2)).squaredNorm() < min_gap2;
+           }));
+      examined.push_back(v2);
       if (clash) continue;
       chosen.push_back({v1, v2});
       done.emplace_back(p.side, p.vertex);

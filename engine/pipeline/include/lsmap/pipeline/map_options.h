@@ -34,11 +34,14 @@ struct MapOptions {
   LaplacianType laplacian = LaplacianType::combinatorial;  ///< §6.2: the paper's choice
   DistanceKind distance = DistanceKind::laplace;           ///< §6.2: the paper's choice
   Scalar alpha = 1e6;                                      ///< constraint weight
-  Index batch = 0;                                         ///< pairs per re-solve: paper 1, fast 64
+  Index batch = 0;                                         ///< pairs per re-solve: paper 1, fast 32
   Index block_columns = 0;  ///< field RHS per solve: paper 1, fast 32
   int refine_steps = -1;    ///< refinement per re-solve: paper 0, fast 1 for the final solve
   Scalar separation =
       1.0;  ///< batches: min gap between pairs, in constraint spacings (SortingOptions)
+  /// Laplace Voronoi: sites this many constraint spacings apart share one solve
+  /// (VoronoiOptions::group_separation): paper 0 (one solve per site), fast 4.
+  Scalar group_separation = -1;
   bool compute_metrics = true;  ///< fill MapResult::metrics
   /// Memory cap in bytes for each mesh's Cholesky factor (0: none); past it
   /// the factorization throws ResourceError (SolverOptions::memory_limit_bytes).
