@@ -26,7 +26,7 @@ bad() {
   shift 6
   local out="$tmp/out-$row"
   local rc=0
-  timeout "$limit" "$lsmap" map "$m1" "$m2" -l "$lm" -o "$out" --threads 2 --progress none \
+  timeout "$limit" "$lsmap" map "$m1" "$m2" -l "$lm" -o "$out" --threads "${map_threads:-2}" --progress none \
     "$@" >"$tmp/$row.stdout" 2>"$tmp/$row.stderr" || rc=$?
   [[ $rc -eq $code ]] || fail "$row: exit $rc, expected $code; stderr: $(tail -n 3 "$tmp/$row.stderr")"
   grep -qF -- "$pattern" "$tmp/$row.stderr" ||
@@ -41,7 +41,7 @@ good() {
   shift 5
   local out="$tmp/out-$row"
   local rc=0
-  timeout "$limit" "$lsmap" map "$m1" "$m2" -l "$lm" -o "$out" --threads 2 --progress none \
+  timeout "$limit" "$lsmap" map "$m1" "$m2" -l "$lm" -o "$out" --threads "${map_threads:-2}" --progress none \
     "$@" >"$tmp/$row.stdout" 2>"$tmp/$row.stderr" || rc=$?
   [[ $rc -eq 0 ]] || { fail "$row: exit $rc, expected 0; stderr: $(tail -n 3 "$tmp/$row.stderr")"; return; }
   local f
@@ -68,12 +68,14 @@ check_json() {
   done
 }
 
-# torus R r NU NV [SCALE]: a closed torus grid as OFF (vertex j*NU+i).
+# torus R r NU NV [SCALE]: a closed torus grid as OFF (vertex j*NU+i); TORUS_BUMP=b
+# modulates the tube radius by up to ±2b (irregular, deterministic).
 torus() {
-  awk -v R="$1" -v r="$2" -v nu="$3" -v nv="$4" -v s="${5:-1}" 'BEGIN {
+  awk -v R="$1" -v r0="$2" -v nu="$3" -v nv="$4" -v s="${5:-1}" -v bump="${TORUS_BUMP:-0}" 'BEGIN {
     pi = atan2(0, -1); print "OFF"; print nu * nv, 2 * nu * nv, 0
     for (j = 0; j < nv; j++) for (i = 0; i < nu; i++) {
       u = 2 * pi * i / nu; v = 2 * pi * j / nv
+      r = r0 * (1 + bump * (sin(3 * u + 1) * cos(2 * v + 0.5) + sin(5 * u + 2 * v)))
       printf "%.17g %.17g %.17g\n", s * (R + r * cos(v)) * cos(u), s * (R + r * cos(v)) * sin(u), s * r * sin(v)
     }
     for (j = 0; j < nv; j++) for (i = 0; i < nu; i++) {
@@ -289,18 +291,28 @@ good triangle_to_torus "" v3.off a.off l1.csv
 # on the units: each run's error mean and max (both directions) and constraint
 # count agree with the run at scale 1 within 1e-6 relative. Also for an
 # area-normalized operator (DEC), whose weights carry 1/length².
-torus 1 0.5 16 10 1e-6 >tiny.off
-torus 1 0.2 16 10 1e6 >huge.off
-torus 1 0.5 16 10 1e6 >a_huge.off
-torus 1 0.2 16 10 1e-6 >b_tiny.off
-good scale_1e-6 "" tiny.off b.off lm.csv
-good scale_1e6 "" a.off huge.off lm.csv
+# Bumpy tori: on a perfectly symmetric grid many candidate pairs tie exactly,
+# and the last-bit round-off of a scaled run then decides between them.
+TORUS_BUMP=0.03 torus 1 0.5 16 10 >a_bump.off
+TORUS_BUMP=0.03 torus 1 0.2 16 10 >b_bump.off
+TORUS_BUMP=0.03 torus 1 0.5 16 10 1e-6 >tiny.off
+TORUS_BUMP=0.03 torus 1 0.2 16 10 1e6 >huge.off
+TORUS_BUMP=0.03 torus 1 0.5 16 10 1e6 >a_huge.off
+TORUS_BUMP=0.03 torus 1 0.2 16 10 1e-6 >b_tiny.off
+# One thread: with two, parallel sums differ in the last bits from run to run
+# and enrichment can turn that into a different pair (docs/architecture.md),
+# which would hide or fake a unit dependence.
+map_threads=1
+good scale_1 "" a_bump.off b_bump.off lm.csv
+good scale_1e-6 "" tiny.off b_bump.off lm.csv
+good scale_1e6 "" a_bump.off huge.off lm.csv
 good scale_1e-6_to_1e6 "" tiny.off huge.off lm.csv
 good scale_both_1e-6 "" tiny.off b_tiny.off lm.csv
 good scale_both_1e6 "" a_huge.off huge.off lm.csv
-good dec_1 "" a.off b.off lm.csv --laplacian dec
+good dec_1 "" a_bump.off b_bump.off lm.csv --laplacian dec
 good dec_both_1e-6 "" tiny.off b_tiny.off lm.csv --laplacian dec
 good dec_both_1e6 "" a_huge.off huge.off lm.csv --laplacian dec
+map_threads=2
 check_scale() { # check_scale BASELINE_ROW ROW...
   python3 - "$tmp" "$@" <<'EOF' || fail "scale rows against $1 (see above)"
 import json, math, os, sys
@@ -329,7 +341,7 @@ for row in rows:
 sys.exit(0 if ok else 1)
 EOF
 }
-check_scale baseline scale_1e-6 scale_1e6 scale_1e-6_to_1e6 scale_both_1e-6 scale_both_1e6
+check_scale scale_1 scale_1e-6 scale_1e6 scale_1e-6_to_1e6 scale_both_1e-6 scale_both_1e6
 check_scale dec_1 dec_both_1e-6 dec_both_1e6
 
 # --- row 32: an output that cannot be written part-way. report.json is a folder,
