@@ -19,6 +19,7 @@
 #include <cmath>
 #include <limits>
 
+#include "for_each_block.h"
 #include "lsmap/enrich/voronoi.h"
 #include "lsmap/spatial/point_index.h"
 
@@ -82,14 +83,7 @@ VoronoiDiagram grouped_laplace_voronoi(const LeastSquaresMesh& system,
     }
     fields[static_cast<size_t>(b)] = system.solve(indicator);
   };
-  if (options.parallel) {
-    tbb::parallel_for(tbb::blocked_range<Index>(0, blocks, 1),
-                      [&](const tbb::blocked_range<Index>& r) {
-                        for (Index b = r.begin(); b < r.end(); ++b) run_block(b);
-                      });
-  } else {
-    for (Index b = 0; b < blocks; ++b) run_block(b);
-  }
+  detail::for_each_block(blocks, options.parallel, run_block);
   auto classify = [&](Index f) {
     const size_t i = static_cast<size_t>(f);
     for (Index b = 0; b < blocks; ++b) {

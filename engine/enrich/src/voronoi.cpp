@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "for_each_block.h"
 #include "lsmap/core/error.h"
 #include "lsmap/mesh/topology.h"
 
@@ -102,14 +103,7 @@ VoronoiDiagram laplace_voronoi(const LeastSquaresMesh& system, const VoronoiOpti
       }
     }
   };
-  if (options.parallel) {
-    tbb::parallel_for(tbb::blocked_range<Index>(0, blocks, 1),
-                      [&](const tbb::blocked_range<Index>& r) {
-                        for (Index b = r.begin(); b < r.end(); ++b) run_block(b);
-                      });
-  } else {
-    for (Index b = 0; b < blocks; ++b) run_block(b);
-  }
+  detail::for_each_block(blocks, options.parallel, run_block);
   VoronoiDiagram out;
   out.face_cell = std::move(cell);
   out.nodes = voronoi_nodes(mesh, out.face_cell);
