@@ -23,7 +23,7 @@ std::string to_string(MapMode mode) { return mode == MapMode::paper ? "paper" : 
 MapOptions MapOptions::resolved() const {
   MapOptions o = *this;
   const bool paper = mode == MapMode::paper;
-  if (o.batch <= 0) o.batch = paper ? 1 : 32;
+  if (o.batch <= 0) o.batch = paper ? 1 : 16;
   if (o.block_columns <= 0) o.block_columns = paper ? 1 : 32;
   if (o.refine_steps < 0) o.refine_steps = paper ? 0 : 1;
   if (o.group_separation < 0) o.group_separation = paper ? 0 : 4;

@@ -34,7 +34,7 @@ struct MapOptions {
   LaplacianType laplacian = LaplacianType::combinatorial;  ///< §6.2: the paper's choice
   DistanceKind distance = DistanceKind::laplace;           ///< §6.2: the paper's choice
   Scalar alpha = 1e6;                                      ///< constraint weight
-  Index batch = 0;                                         ///< pairs per re-solve: paper 1, fast 32
+  Index batch = 0;                                         ///< pairs per re-solve: paper 1, fast 16
   Index block_columns = 0;  ///< field RHS per solve: paper 1, fast 32
   int refine_steps = -1;    ///< refinement per re-solve: paper 0, fast 1 for the final solve
   Scalar separation =
