@@ -123,7 +123,7 @@ const Register reg{Command{
                      "symmetrized-cotangent, dec");
       app.add_option("--distance", a->distance, "Voronoi distance: laplace (default) or dijkstra")
           ->check(CLI::IsMember({"laplace", "dijkstra"}));
-      app.add_option("--batch", a->batch, "Pairs per re-solve (paper 1, fast 64)");
+      app.add_option("--batch", a->batch, "Pairs per re-solve (paper 1, fast 16)");
       app.add_option("--block", a->block, "Field right-hand sides per solve (paper 1, fast 32)");
       app.add_option("--refine", a->refine, "Refinement steps per final solve (paper 0, fast 1)");
       app.add_option("--separation", a->separation,
