@@ -34,6 +34,9 @@ m1[e3]="$cache/e3/m1.ply";       m2[e3]="$cache/e3/m2.ply";        lm[e3]="$cach
 m1[e4]="$cache/e4/m1.ply";       m2[e4]="$cache/e4/m2.ply";        lm[e4]="$cache/e4/landmarks.csv"
 gt[e3]="$cache/e3/ground_truth.txt"; gt[e4]="$cache/e4/ground_truth.txt"
 
+# The commit the runs are made at (with +dirty for uncommitted changes).
+commit="$(git -C "$here" rev-parse --short HEAD)"
+[[ -z "$(git -C "$here" status --porcelain --untracked-files=no)" ]] || commit="$commit+dirty"
 rm -rf "$out"
 mkdir -p "$out" "$report_dir"
 for e in "${experiments[@]}"; do
@@ -53,4 +56,4 @@ for e in "${experiments[@]}"; do
   done
 done
 
-python3 "$here/bench/table_6_3_report.py" "$here" "$out" "$report_dir" "$threads" "${experiments[@]}"
+TABLE_COMMIT="$commit" python3 "$here/bench/table_6_3_report.py" "$here" "$out" "$report_dir" "$threads" "${experiments[@]}"

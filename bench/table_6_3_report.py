@@ -18,6 +18,7 @@ THESIS = {  # Table 6.3: initial, total constraints, Cholesky M1 / M2 (s), total
     "e4": (53, 1297, 5.67, 4.37, 1769.34),
 }
 TARGET_FAST_S = {"e1": 2.0, "e2": 0.05, "e3": 15.0, "e4": 10.0}
+LABEL = {"m1_as_m2": "M1'→M2", "m2_as_m1": "M2'→M1"}
 PHASES = ["setup", "refactorize", "enrich", "pair", "solve", "metrics"]
 
 
@@ -36,10 +37,13 @@ def ratio(a, b):
 def main():
     repo, runs, report_dir, threads = sys.argv[1:5]
     exps = sys.argv[5:]
-    commit = subprocess.run(["git", "-C", repo, "rev-parse", "--short", "HEAD"],
-                            capture_output=True, text=True).stdout.strip()
-    dirty = subprocess.run(["git", "-C", repo, "status", "--porcelain", "--untracked-files=no"],
-                           capture_output=True, text=True).stdout.strip()
+    # The commit the runs were made at (table_6_3.sh passes it from its start).
+    commit = os.environ.get("TABLE_COMMIT") or subprocess.run(
+        ["git", "-C", repo, "rev-parse", "--short", "HEAD"], capture_output=True,
+        text=True).stdout.strip()
+    dirty = "" if os.environ.get("TABLE_COMMIT") else subprocess.run(
+        ["git", "-C", repo, "status", "--porcelain", "--untracked-files=no"],
+        capture_output=True, text=True).stdout.strip()
     cpu = ""
     try:
         for line in open("/proc/cpuinfo"):
@@ -96,7 +100,7 @@ def main():
         for side in ("m1_as_m2", "m2_as_m1"):
             pm, fm = p["metrics"][side], f["metrics"][side]
             quality_rows.append(
-                f"| {e.upper()} | {side.replace('_as_', '→')}' | "
+                f"| {e.upper()} | {LABEL[side]} | "
                 f"{pm['error_mean']:.5f} / {fm['error_mean']:.5f} "
                 f"({100 * (ratio(fm['error_mean'], pm['error_mean']) - 1):+.0f} %) | "
                 f"{pm['error_max']:.4f} / {fm['error_max']:.4f} | "
