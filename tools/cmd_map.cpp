@@ -15,18 +15,19 @@
 #include "lsmap/io/mesh_io.h"
 #include "lsmap/pipeline/surface_mapper.h"
 #include "lsmap/render/figures.h"
+#include "mapping_args.h"
 #include "output_stage.h"
 
 namespace lsmap::cli {
 namespace {
 
 struct MapArgs {
-  std::string m1, m2, out, mode = "fast", laplacian = "combinatorial", distance = "laplace",
-                           format = "obj", policy = "require", progress = "auto", memory_cap;
+  std::string m1, m2, out, format = "obj", progress = "auto", memory_cap;
   std::vector<std::string> landmarks;
-  int threads = 0, iterations = 3, refine = -1;
-  Index batch = 0, block = 0, index_base = 0;
-  double alpha = 1e6, separation = 1.0, group_separation = -1;
+  MappingArgs mapping;
+  int threads = 0, iterations = 3;
+  Index index_base = 0;
+  double group_separation = -1;
   bool no_metrics = false, pictures = false;
 };
 
@@ -37,21 +38,13 @@ nlohmann::json point_json(const MeshPoint& p) {
 
 int run_map(const MapArgs& a) {
   const ThreadLimit limit(a.threads);
-  MapOptions opt;
-  opt.mode = parse_map_mode(a.mode);
-  opt.laplacian = parse_laplacian_type(a.laplacian);
-  opt.distance = parse_distance_kind(a.distance);
+  MapOptions opt = a.mapping.map_options();
   opt.iterations = a.iterations;
-  opt.batch = a.batch;
-  opt.block_columns = a.block;
-  opt.alpha = a.alpha;
-  opt.refine_steps = a.refine;
-  opt.separation = a.separation;
   opt.group_separation = a.group_separation;
   opt.compute_metrics = !a.no_metrics;
   opt.progress = make_progress(a.progress);
   opt.memory_limit_bytes = resolve_memory_cap(a.memory_cap);
-  const ComponentPolicy policy = parse_component_policy(a.policy);
+  const ComponentPolicy policy = parse_component_policy(a.mapping.policy);
 
   Timer total, t;
   const Mesh m1 = read_mesh(a.m1);
@@ -103,7 +96,7 @@ int run_map(const MapArgs& a) {
         {"refine_steps", used.refine_steps},
         {"separation", used.separation},
         {"group_separation", used.group_separation},
-        {"component_policy", a.policy}}},
+        {"component_policy", a.mapping.policy}}},
       {"constraints",
        {{"initial", r.initial_constraints},
         {"total", r.correspondences.size()},
@@ -188,32 +181,15 @@ const Register reg{Command{
                      "Output folder: m1_as_m2.*, m2_as_m1.*, correspondences.csv/.json, "
                      "report.json")
           ->required();
-      app.add_option("--mode", a->mode, "fast (default) or paper (the thesis as written)")
-          ->check(CLI::IsMember({"paper", "fast"}));
+      add_mapping_options(app, a->mapping);
       app.add_option("--iterations", a->iterations, "Enrichment iterations (default 3)")
           ->check(CLI::NonNegativeNumber);
-      app.add_option("--laplacian", a->laplacian,
-                     "combinatorial (default), cotangent, normalized-cotangent, "
-                     "symmetrized-cotangent, dec");
-      app.add_option("--distance", a->distance, "Voronoi distance: laplace (default) or dijkstra")
-          ->check(CLI::IsMember({"laplace", "dijkstra"}));
-      app.add_option("--batch", a->batch, "Pairs per re-solve (paper 1, fast 16)");
-      app.add_option("--block", a->block, "Field right-hand sides per solve (paper 1, fast 32)");
-      app.add_option("--refine", a->refine, "Refinement steps per final solve (paper 0, fast 1)");
-      app.add_option("--separation", a->separation,
-                     "Batches: minimum gap between the pairs of one batch, in constraint "
-                     "spacings sqrt(area/constraints) (default 1; 0 = none)");
       app.add_option("--group-separation", a->group_separation,
                      "Laplace Voronoi: sites this many constraint spacings apart share one "
                      "solve (paper 0 = one solve per site, fast 4)");
-      app.add_option("--alpha", a->alpha, "Constraint weight (default 1e6)");
       app.add_option("--threads", a->threads, "Threads (default: all cores)");
       app.add_option("--format", a->format, "Mesh output format: obj (default), off, ply")
           ->check(CLI::IsMember({"obj", "off", "ply"}));
-      app.add_option("--component-policy", a->policy,
-                     "A component without landmarks: require (error, default) or pin (kept in "
-                     "place)")
-          ->check(CLI::IsMember({"require", "pin"}));
       app.add_option("--index-base", a->index_base, "Index base of CSV landmarks (0 or 1)")
           ->check(CLI::IsMember({0, 1}));
       app.add_flag("--no-metrics", a->no_metrics, "Skip the quality metrics");

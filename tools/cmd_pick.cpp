@@ -14,6 +14,7 @@
 #include "lsmap/core/error.h"
 #include "lsmap/core/threads.h"
 #include "lsmap/io/mesh_io.h"
+#include "mapping_args.h"
 #include "pick/pick_assets.h"
 #include "pick/pick_server.h"
 #include "pick/pick_session.h"
@@ -22,12 +23,10 @@ namespace lsmap::cli {
 namespace {
 
 struct PickArgs {
-  std::string m1, m2, host = "127.0.0.1", url_file, save = "landmarks", mode = "fast",
-                      laplacian = "combinatorial", distance = "laplace", policy = "require";
+  std::string m1, m2, host = "127.0.0.1", url_file, save = "landmarks";
   std::vector<std::string> landmarks;
-  int port = 0, threads = 0, refine = -1;
-  Index batch = 0, block = 0;
-  double alpha = 1e6, separation = 1.0;
+  MappingArgs mapping;  // for Bake
+  int port = 0, threads = 0;
 };
 
 /// Waits for SIGINT/SIGTERM (blocked in every thread, taken here with
@@ -58,16 +57,9 @@ int run_pick(const PickArgs& a) {
 
   const ThreadLimit limit(a.threads);
   pick::PickOptions opt;
-  opt.map.mode = parse_map_mode(a.mode);
-  opt.map.laplacian = parse_laplacian_type(a.laplacian);
-  opt.map.distance = parse_distance_kind(a.distance);
-  opt.map.batch = a.batch;
-  opt.map.block_columns = a.block;
-  opt.map.alpha = a.alpha;
-  opt.map.refine_steps = a.refine;
-  opt.map.separation = a.separation;
+  opt.map = a.mapping.map_options();
   opt.map.compute_metrics = false;
-  opt.policy = parse_component_policy(a.policy);
+  opt.policy = parse_component_policy(a.mapping.policy);
   opt.save_stem = a.save;
 
   pick::PickMesh m1{read_mesh(a.m1), a.m1};
@@ -116,23 +108,8 @@ const Register reg{Command{
       app.add_option("--save", a->save,
                      "Where Save writes when the page gives no path: a file stem (default "
                      "'landmarks': landmarks.csv, landmarks.json, landmarks_m1.pp + _m2.pp)");
-      app.add_option("--mode", a->mode, "Bake: fast (default) or paper")
-          ->check(CLI::IsMember({"paper", "fast"}));
-      app.add_option("--laplacian", a->laplacian,
-                     "combinatorial (default), cotangent, normalized-cotangent, "
-                     "symmetrized-cotangent, dec");
-      app.add_option("--distance", a->distance, "Voronoi distance: laplace (default) or dijkstra")
-          ->check(CLI::IsMember({"laplace", "dijkstra"}));
-      app.add_option("--batch", a->batch, "Pairs per re-solve (paper 1, fast 16)");
-      app.add_option("--block", a->block, "Field right-hand sides per solve (paper 1, fast 32)");
-      app.add_option("--refine", a->refine, "Refinement steps per final solve (paper 0, fast 1)");
-      app.add_option("--separation", a->separation,
-                     "Batches: minimum gap between the pairs of one batch (default 1)");
-      app.add_option("--alpha", a->alpha, "Constraint weight (default 1e6)");
+      add_mapping_options(app, a->mapping);  // Bake's options, as lsmap map's
       app.add_option("--threads", a->threads, "Threads (default: all cores)");
-      app.add_option("--component-policy", a->policy,
-                     "A component without landmarks: require (error, default) or pin")
-          ->check(CLI::IsMember({"require", "pin"}));
       return [a] { return run_pick(*a); };
     }}};
 

@@ -1,0 +1,41 @@
+#include "mapping_args.h"
+
+#include <CLI/CLI.hpp>
+
+namespace lsmap::cli {
+
+MapOptions MappingArgs::map_options() const {
+  MapOptions opt;
+  opt.mode = parse_map_mode(mode);
+  opt.laplacian = parse_laplacian_type(laplacian);
+  opt.distance = parse_distance_kind(distance);
+  opt.batch = batch;
+  opt.block_columns = block;
+  opt.alpha = alpha;
+  opt.refine_steps = refine;
+  opt.separation = separation;
+  return opt;
+}
+
+void add_mapping_options(CLI::App& app, MappingArgs& a) {
+  app.add_option("--mode", a.mode, "fast (default) or paper (the thesis as written)")
+      ->check(CLI::IsMember({"paper", "fast"}));
+  app.add_option("--laplacian", a.laplacian,
+                 "combinatorial (default), cotangent, normalized-cotangent, "
+                 "symmetrized-cotangent, dec");
+  app.add_option("--distance", a.distance, "Voronoi distance: laplace (default) or dijkstra")
+      ->check(CLI::IsMember({"laplace", "dijkstra"}));
+  app.add_option("--batch", a.batch, "Pairs per re-solve (paper 1, fast 16)");
+  app.add_option("--block", a.block, "Field right-hand sides per solve (paper 1, fast 32)");
+  app.add_option("--refine", a.refine, "Refinement steps per final solve (paper 0, fast 1)");
+  app.add_option("--separation", a.separation,
+                 "Batches: minimum gap between the pairs of one batch, in constraint "
+                 "spacings sqrt(area/constraints) (default 1; 0 = none)");
+  app.add_option("--alpha", a.alpha, "Constraint weight (default 1e6)");
+  app.add_option("--component-policy", a.policy,
+                 "A component without landmarks: require (error, default) or pin (kept in "
+                 "place)")
+      ->check(CLI::IsMember({"require", "pin"}));
+}
+
+}  // namespace lsmap::cli

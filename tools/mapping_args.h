@@ -1,0 +1,34 @@
+#pragma once
+/// @file mapping_args.h
+/// The mapping options that `lsmap map` and `lsmap pick` (its Bake button)
+/// share: one definition of the flags, their help and their conversion to
+/// lsmap::MapOptions.
+
+#include <string>
+
+#include "lsmap/core/types.h"
+#include "lsmap/pipeline/map_options.h"
+
+namespace CLI {
+class App;
+}
+
+namespace lsmap::cli {
+
+/// The shared mapping options as given on the command line.
+struct MappingArgs {
+  std::string mode = "fast", laplacian = "combinatorial", distance = "laplace", policy = "require";
+  int refine = -1;
+  Index batch = 0, block = 0;
+  double alpha = 1e6, separation = 1.0;
+
+  /// MapOptions with these fields set (names parsed; UsageError for a bad one).
+  /// The fields a command owns (iterations, metrics, progress...) keep their defaults.
+  MapOptions map_options() const;
+};
+
+/// Adds --mode, --laplacian, --distance, --batch, --block, --refine,
+/// --separation, --alpha and --component-policy to a subcommand.
+void add_mapping_options(CLI::App& app, MappingArgs& args);
+
+}  // namespace lsmap::cli
