@@ -20,19 +20,9 @@ experiments=(${experiments[@]})
 threads="${LSMAP_THREADS:-2}"
 shared="${LSMAP_SHARED_DATA:-$here/../shared/data}"
 report_dir="${LSMAP_TABLE_OUT:-$here/perf-reports}"
-cache="$here/.cache/experiments"
 out="$here/.cache/runs/table-6.3"
 lsmap="$build/tools/lsmap"
-
-[[ -f "$cache/e3/m1.ply" && -f "$cache/e4/m1.ply" && -f "$cache/e3/ground_truth.txt" ]] ||
-  "$build/tools/experiments/lsmap-experiments" all --out "$cache" --data "$shared" --quiet
-
-declare -A m1 m2 lm gt
-m1[e1]="$shared/paper/cow.obj";  m2[e1]="$shared/paper/horse.ply"; lm[e1]="$here/data/e1/cow_horse_landmarks.csv"
-m1[e2]="$here/data/e2/m1.off";   m2[e2]="$here/data/e2/m2.off";    lm[e2]="$here/data/e2/landmarks.csv"
-m1[e3]="$cache/e3/m1.ply";       m2[e3]="$cache/e3/m2.ply";        lm[e3]="$cache/e3/landmarks.csv"
-m1[e4]="$cache/e4/m1.ply";       m2[e4]="$cache/e4/m2.ply";        lm[e4]="$cache/e4/landmarks.csv"
-gt[e3]="$cache/e3/ground_truth.txt"; gt[e4]="$cache/e4/ground_truth.txt"
+source "$here/bench/experiments.sh"
 
 # The commit the runs are made at (with +dirty for uncommitted changes).
 commit="$(git -C "$here" rev-parse --short HEAD)"
