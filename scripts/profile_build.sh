@@ -21,11 +21,11 @@ targets=("$@")
 bench=OFF
 for t in "${targets[@]}"; do [[ "$t" == bench_kernels ]] && bench=ON; done
 
+# shellcheck source=SCRIPTDIR/lib/configure.sh
+source "$here/scripts/lib/configure.sh"
+
 "$here/scripts/setup.sh"
-cmake -S "$here" -B "$build" \
-  -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O3 -g -DNDEBUG" \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O3 -g -DNDEBUG" \
+lsmap_configure_relwithdebinfo "$build" -O3 \
   -DLSMAP_FRAME_POINTERS=ON \
   -DLSMAP_BUILD_TESTS=OFF \
   -DLSMAP_BUILD_BENCH="$bench"

@@ -18,13 +18,13 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${LSMAP_ASAN_BUILD_DIR:-$here/build-asan}"
 jobs="${LSMAP_JOBS:-$(nproc)}"
 
+# shellcheck source=SCRIPTDIR/lib/configure.sh
+source "$here/scripts/lib/configure.sh"
+
 "$here/scripts/setup.sh"
 
 start=$(date +%s)
-cmake -S "$here" -B "$build" \
-  -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
+lsmap_configure_relwithdebinfo "$build" -O1 \
   -DLSMAP_SANITIZE=ON \
   -DLSMAP_BUILD_BENCH=OFF \
   -DLSMAP_BUILD_TESTS=ON \
