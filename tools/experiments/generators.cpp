@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -15,6 +16,7 @@
 #include "lsmap/io/mesh_io.h"
 #include "lsmap/mesh/subdivide.h"
 #include "lsmap/mesh/topology.h"
+#include "lsmap/metrics/geodesic.h"
 #include "mesh_ops.h"
 
 namespace lsmap::experiments {
@@ -151,6 +153,26 @@ void print_mesh(const std::string& label, const Json& t) {
             << t["quality_min"].get<double>() << "\n";
 }
 
+/// Writes OUT/info.json of a generated pair: `info` (the keys "experiment" and
+/// "recipe", then the generator's own parameters, in order), both meshes'
+/// topology_json(), the landmark count and, unless `landmark_check` is empty,
+/// the "landmark_check" it returns. When verbose, prints a heading and the
+/// meshes' summaries first (landmark_check may print the landmark table).
+void write_info(const GeneratorOptions& o, Json info, const Mesh& m1, const std::string& m1_label,
+                const Mesh& m2, const std::string& m2_label, std::size_t landmarks,
+                const std::function<Json()>& landmark_check) {
+  info["m1"] = topology_json(m1);
+  info["m2"] = topology_json(m2);
+  info["landmarks"] = landmarks;
+  if (o.verbose) {
+    std::cout << info["experiment"].get<std::string>() << " -> " << o.out_dir << "\n";
+    print_mesh(m1_label, info["m1"]);
+    print_mesh(m2_label, info["m2"]);
+  }
+  if (landmark_check) info["landmark_check"] = landmark_check();
+  write_json(join(o.out_dir, "info.json"), info);
+}
+
 Mesh torus(Scalar R, Scalar r, int nu, int nv) {
   Points p(nu * nv, 3);
   for (int j = 0; j < nv; ++j) {
@@ -195,23 +217,15 @@ void generate_tori(const GeneratorOptions& o) {
                   "pairs: i in {0,10,20,30} x j in {0,6,13,19}, the same parameters on both\n"
                   "i,j = vertex of m1 <-> vertex of m2, zero-based",
                   pairs);
-  Json info;
-  info["experiment"] = "E2";
-  info["recipe"] =
-      "m1: torus R=1, r=0.5; m2: torus R=1, r=0.2; 40 (around the ring) x 25 (around the tube) "
-      "parametric grid, vertex j*40+i at u=2*pi*i/40, v=2*pi*j/25, quads split along "
-      "(i,j)-(i+1,j+1); "
-      "16 landmarks at i in {0,10,20,30} x j in {0,6,13,19} on both";
-  info["m1"] = topology_json(m1);
-  info["m2"] = topology_json(m2);
-  info["landmarks"] = pairs.size();
-  if (o.verbose) {
-    std::cout << "E2 -> " << o.out_dir << "\n";
-    print_mesh("m1 (large torus)", info["m1"]);
-    print_mesh("m2 (small torus)", info["m2"]);
-  }
-  info["landmark_check"] = landmark_report("E2", m1, m2, pairs, {}, "", o.verbose);
-  write_json(join(o.out_dir, "info.json"), info);
+  const Json info{
+      {"experiment", "E2"},
+      {"recipe",
+       "m1: torus R=1, r=0.5; m2: torus R=1, r=0.2; 40 (around the ring) x 25 (around the tube) "
+       "parametric grid, vertex j*40+i at u=2*pi*i/40, v=2*pi*j/25, quads split along "
+       "(i,j)-(i+1,j+1); "
+       "16 landmarks at i in {0,10,20,30} x j in {0,6,13,19} on both"}};
+  write_info(o, info, m1, "m1 (large torus)", m2, "m2 (small torus)", pairs.size(),
+             [&] { return landmark_report("E2", m1, m2, pairs, {}, "", o.verbose); });
 }
 
 void generate_e3(const GeneratorOptions& o) {
@@ -269,20 +283,10 @@ void generate_e3(const GeneratorOptions& o) {
                   "Armadillo 165954 v, 41 landmarks)\n" +
                       recipe + "\ni,j = vertex of m1.ply <-> vertex of m2.ply, zero-based",
                   pairs);
-  Json info;
-  info["experiment"] = "E3";
-  info["recipe"] = recipe;
-  info["m1"] = topology_json(m1);
-  info["m2"] = topology_json(m2);
-  info["landmarks"] = pairs.size();
-  if (o.verbose) {
-    std::cout << "E3 -> " << o.out_dir << "\n";
-    print_mesh("m1 (armadillo)", info["m1"]);
-    print_mesh("m2 (deformed armadillo)", info["m2"]);
-  }
-  info["landmark_check"] =
-      landmark_report("E3", m1, m2, pairs, residual, "warp_residual", o.verbose);
-  write_json(join(o.out_dir, "info.json"), info);
+  write_info(o, Json{{"experiment", "E3"}, {"recipe", recipe}}, m1, "m1 (armadillo)", m2,
+             "m2 (deformed armadillo)", pairs.size(), [&] {
+               return landmark_report("E3", m1, m2, pairs, residual, "warp_residual", o.verbose);
+             });
 }
 
 void generate_e4(const GeneratorOptions& o) {
@@ -299,12 +303,11 @@ void generate_e4(const GeneratorOptions& o) {
 
   const Mesh m1 = geometry_only(matched_bisect(base), "e4/m1");
   const Mesh loop = loop_subdivide(base);  // base vertex i is vertex i of `loop`
-  const std::vector<Scalar> dl = edge_graph_distances(loop, {tip});
+  const Vector dl = EdgeGraphGeodesics(loop).distances_from(tip);
   std::vector<bool> keep(static_cast<std::size_t>(loop.num_faces()), true);
   for (Index f = 0; f < loop.num_faces(); ++f) {
     bool inside = true;
-    for (int k = 0; k < 3; ++k)
-      inside = inside && dl[static_cast<std::size_t>(loop.faces()(f, k))] < radius;
+    for (int k = 0; k < 3; ++k) inside = inside && dl[loop.faces()(f, k)] < radius;
     keep[static_cast<std::size_t>(f)] = !inside;
   }
   const Mesh m2 = geometry_only(keep_faces(loop, keep), "e4/m2");
@@ -317,10 +320,10 @@ void generate_e4(const GeneratorOptions& o) {
   }
 
   // Landmarks: farthest-point samples on the base away from the hole (3 radii).
-  const std::vector<Scalar> db = edge_graph_distances(base, {tip});
+  const Vector db = EdgeGraphGeodesics(base).distances_from(tip);
   std::vector<bool> allowed(static_cast<std::size_t>(base.num_vertices()));
   for (Index v = 0; v < base.num_vertices(); ++v) {
-    allowed[static_cast<std::size_t>(v)] = db[static_cast<std::size_t>(v)] >= 3 * radius;
+    allowed[static_cast<std::size_t>(v)] = db[v] >= 3 * radius;
   }
   const std::vector<Index> sites = farthest_point_sample(base, 53, allowed);
   Points q(static_cast<Index>(sites.size()), 3);
@@ -357,28 +360,24 @@ void generate_e4(const GeneratorOptions& o) {
                   "112729 v with a small hole at a finger tip, 53 landmarks)\n" +
                       recipe.str() + "\ni,j = vertex of m1.ply <-> vertex of m2.ply, zero-based",
                   pairs);
-  Json info;
-  info["experiment"] = "E4";
-  info["recipe"] = recipe.str();
-  info["hole_centre_base_vertex"] = tip;
-  info["hole_radius"] = radius;
-  info["removed_faces"] = loop.num_faces() - m2.num_faces();
-  info["m1"] = topology_json(m1);
-  info["m2"] = topology_json(m2);
-  info["landmarks"] = pairs.size();
-  if (o.verbose) {
-    std::cout << "E4 -> " << o.out_dir << "\n";
-    print_mesh("m1 (closed, matched bisection)", info["m1"]);
-    print_mesh("m2 (Loop, with hole)", info["m2"]);
-    std::cout << "  hole: " << info["removed_faces"] << " faces removed around base vertex " << tip
-              << "\n";
-  }
-  Json check = landmark_report("E4", m1, m2, pairs, space, "same_frame_distance", o.verbose);
-  Scalar nearest_hole = 1e300;
-  for (Scalar x : hole_distance) nearest_hole = std::min(nearest_hole, x);
-  check["min_distance_to_hole"] = nearest_hole;
-  info["landmark_check"] = check;
-  write_json(join(o.out_dir, "info.json"), info);
+  const Index removed_faces = loop.num_faces() - m2.num_faces();
+  const Json info{{"experiment", "E4"},
+                  {"recipe", recipe.str()},
+                  {"hole_centre_base_vertex", tip},
+                  {"hole_radius", radius},
+                  {"removed_faces", removed_faces}};
+  write_info(
+      o, info, m1, "m1 (closed, matched bisection)", m2, "m2 (Loop, with hole)", pairs.size(), [&] {
+        if (o.verbose) {  // the last line of the mesh summary
+          std::cout << "  hole: " << removed_faces << " faces removed around base vertex " << tip
+                    << "\n";
+        }
+        Json check = landmark_report("E4", m1, m2, pairs, space, "same_frame_distance", o.verbose);
+        Scalar nearest_hole = 1e300;
+        for (Scalar x : hole_distance) nearest_hole = std::min(nearest_hole, x);
+        check["min_distance_to_hole"] = nearest_hole;
+        return check;
+      });
 }
 
 void generate_million(const GeneratorOptions& o) {
@@ -400,17 +399,8 @@ void generate_million(const GeneratorOptions& o) {
                   "lsmap-experiments million: the ~1M-vertex pair of issue 5\n" + recipe +
                       "\ni,j = vertex of m1.ply <-> vertex of m2.ply, zero-based",
                   pairs);
-  Json info;
-  info["experiment"] = "million";
-  info["recipe"] = recipe;
-  info["m1"] = topology_json(m1);
-  info["m2"] = topology_json(m2);
-  info["landmarks"] = pairs.size();
-  if (o.verbose) {
-    print_mesh("m1 (david0, Loop x2)", info["m1"]);
-    print_mesh("m2 (david1, Loop x2)", info["m2"]);
-  }
-  write_json(join(o.out_dir, "info.json"), info);
+  write_info(o, Json{{"experiment", "million"}, {"recipe", recipe}}, m1, "m1 (david0, Loop x2)", m2,
+             "m2 (david1, Loop x2)", pairs.size(), {});
 }
 
 }  // namespace lsmap::experiments

@@ -10,6 +10,7 @@
 #include "lsmap/core/error.h"
 #include "lsmap/io/atomic_file.h"
 #include "lsmap/io/mesh_io.h"
+#include "lsmap/mesh/topology.h"
 #include "lsmap/metrics/ground_truth.h"
 #include "mesh_ops.h"
 
@@ -18,10 +19,8 @@ namespace {
 
 /// referenced[v] is true iff some face of `mesh` uses vertex v.
 std::vector<bool> referenced_vertices(const Mesh& mesh) {
-  std::vector<bool> used(static_cast<std::size_t>(mesh.num_vertices()), false);
-  for (Index f = 0; f < mesh.num_faces(); ++f) {
-    for (int c = 0; c < 3; ++c) used[static_cast<std::size_t>(mesh.faces()(f, c))] = true;
-  }
+  std::vector<bool> used(static_cast<std::size_t>(mesh.num_vertices()), true);
+  for (Index v : unreferenced_vertices(mesh)) used[static_cast<std::size_t>(v)] = false;
   return used;
 }
 

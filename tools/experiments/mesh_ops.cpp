@@ -3,13 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <queue>
 #include <string>
 #include <utility>
 
 #include "lsmap/core/error.h"
 #include "lsmap/mesh/topology.h"
+#include "lsmap/metrics/geodesic.h"
 #include "lsmap/spatial/point_index.h"
 
 namespace lsmap::experiments {
@@ -255,31 +255,6 @@ Mesh keep_faces(const Mesh& mesh, const std::vector<bool>& keep, std::vector<Ind
   return Mesh(std::move(p), std::move(t), {}, {}, mesh.source());
 }
 
-std::vector<Scalar> edge_graph_distances(const Mesh& mesh, const std::vector<Index>& sources) {
-  const Adjacency vv = vertex_vertices(mesh);
-  std::vector<Scalar> d(static_cast<std::size_t>(mesh.num_vertices()),
-                        std::numeric_limits<Scalar>::infinity());
-  using Item = std::pair<Scalar, Index>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
-  for (Index s : sources) {
-    d[static_cast<std::size_t>(s)] = 0;
-    q.emplace(0.0, s);
-  }
-  while (!q.empty()) {
-    const auto [dv, v] = q.top();
-    q.pop();
-    if (dv > d[static_cast<std::size_t>(v)]) continue;
-    for (Index w : vv.row(v)) {
-      const Scalar nd = dv + (mesh.vertex(v) - mesh.vertex(w)).norm();
-      if (nd < d[static_cast<std::size_t>(w)]) {
-        d[static_cast<std::size_t>(w)] = nd;
-        q.emplace(nd, w);
-      }
-    }
-  }
-  return d;
-}
-
 std::vector<Index> farthest_point_sample(const Mesh& mesh, Index k,
                                          const std::vector<bool>& allowed) {
   const Index n = mesh.num_vertices();
@@ -297,37 +272,21 @@ std::vector<Index> farthest_point_sample(const Mesh& mesh, Index k,
   std::vector<Index> chosen;
   if (first < 0 || k <= 0) return chosen;
   chosen.push_back(first);
-  std::vector<Scalar> d = edge_graph_distances(mesh, {first});
-  const Adjacency vv = vertex_vertices(mesh);
+  const EdgeGraphGeodesics graph(mesh);
+  // d[v]: edge-graph distance from v to the nearest chosen vertex.
+  Vector d = graph.distances_from(first);
   while (static_cast<Index>(chosen.size()) < k) {
     Index far = -1;
     Scalar fd = -1;
     for (Index v = 0; v < n; ++v) {
-      const Scalar dv = d[static_cast<std::size_t>(v)];
-      if (ok(v) && std::isfinite(dv) && dv > fd) {
-        fd = dv;
+      if (ok(v) && std::isfinite(d[v]) && d[v] > fd) {
+        fd = d[v];
         far = v;
       }
     }
     if (far < 0 || fd <= 0) break;
     chosen.push_back(far);
-    // Pruned Dijkstra: only where the new site is closer.
-    using Item = std::pair<Scalar, Index>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
-    d[static_cast<std::size_t>(far)] = 0;
-    q.emplace(0.0, far);
-    while (!q.empty()) {
-      const auto [dv, v] = q.top();
-      q.pop();
-      if (dv > d[static_cast<std::size_t>(v)]) continue;
-      for (Index w : vv.row(v)) {
-        const Scalar nd = dv + (mesh.vertex(v) - mesh.vertex(w)).norm();
-        if (nd < d[static_cast<std::size_t>(w)]) {
-          d[static_cast<std::size_t>(w)] = nd;
-          q.emplace(nd, w);
-        }
-      }
-    }
+    d = d.cwiseMin(graph.distances_from(far));
   }
   return chosen;
 }

@@ -3,7 +3,9 @@
 /// Mesh operations the experiment generator needs beyond lsmap::mesh: √3
 /// subdivision, a 1-to-2 bisection that roughly doubles the vertex count, face
 /// removal with vertex compaction, geodesic (edge-graph) farthest-point
-/// sampling and a smooth space warp. All deterministic.
+/// sampling and a smooth space warp. All deterministic. Edge-graph distances
+/// are lsmap::EdgeGraphGeodesics' (lsmap/metrics/geodesic.h), nearest vertices
+/// lsmap::PointIndex's (lsmap/spatial/point_index.h).
 
 #include <functional>
 #include <string>
@@ -38,18 +40,20 @@ Mesh matched_bisect(const Mesh& mesh);
 Mesh keep_faces(const Mesh& mesh, const std::vector<bool>& keep,
                 std::vector<Index>* old_index = nullptr);
 
-/// Shortest edge-path distances from `sources` (Dijkstra over the edges, lengths
-/// in space). Unreachable vertices get +inf.
-std::vector<Scalar> edge_graph_distances(const Mesh& mesh, const std::vector<Index>& sources);
-
 /// k vertices by farthest-point sampling in edge-graph (approximately geodesic)
-/// distance: the first is the vertex farthest in space from the bounding-box
-/// centre, each next one the vertex farthest from all chosen so far (lowest id
-/// on ties). Vertices with allowed[v] false are never chosen (empty = all allowed).
+/// distance, EdgeGraphGeodesics::distances_from(): the first is the vertex
+/// farthest in space from the bounding-box centre, each next one the vertex
+/// farthest from all chosen so far (lowest id on ties). Vertices with
+/// allowed[v] false are never chosen (empty = all allowed). Fewer than k when
+/// no reachable allowed vertex is left at a positive distance. (Not
+/// lsmap::farthest_point_sampling() of lsmap/lsmesh/sampling.h, which samples
+/// in Euclidean distance from the lowest referenced vertex, without a mask,
+/// and would give other landmarks.)
 std::vector<Index> farthest_point_sample(const Mesh& mesh, Index k,
                                          const std::vector<bool>& allowed = {});
 
-/// For every query point, the index of the nearest vertex of `mesh`.
+/// For every query point, the index of the nearest vertex of `mesh`
+/// (PointIndex::nearest_all()).
 std::vector<Index> nearest_vertices(const Mesh& mesh, const Points& queries);
 
 /// The mesh with every vertex moved by `warp`.
