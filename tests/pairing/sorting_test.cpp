@@ -110,4 +110,27 @@ TEST(SymmetricSorting, BatchedAndSingleAgreeOnSmallSets) {
   EXPECT_GE(s2.size(), 6u);
 }
 
+TEST(SymmetricSorting, FastModeRulesBatchAndStillPairEveryCandidate) {
+  // Fast mode's rules (gap of one spacing on each mesh, distance ratio 2):
+  // fewer rounds than pairs, every candidate paired or dropped, constraints held.
+  const Mesh a = test::torus(40, 16), b = test::torus(40, 16, 1.1, 0.3);
+  Fixture fx(a, b, farthest_point_sampling(a, 16));
+  std::vector<Index> c1, c2;
+  for (Index v = 3; v < a.num_vertices(); v += 23) c1.push_back(v);
+  for (Index v = 11; v < b.num_vertices(); v += 29) c2.push_back(v);
+  std::vector<VertexPair> pairs;
+  SortingOptions opt;
+  opt.batch = 256;
+  opt.distance_ratio = 2;
+  const SortingStats st =
+      symmetric_sorting(fx.side1(), fx.side2(), c1, c2, fx.t1, fx.t2, pairs, opt);
+  EXPECT_EQ(st.added + st.dropped, static_cast<Index>(c1.size() + c2.size()));
+  EXPECT_GE(st.added, 20);
+  EXPECT_LT(st.rounds, st.added / 2);
+  const double diag = fx.m2.bbox_diagonal();
+  for (const auto& p : pairs) {
+    EXPECT_LT((fx.x1.row(p.v1) - fx.m2.vertices().row(p.v2)).norm(), 1e-6 * diag);
+  }
+}
+
 }  // namespace lsmap

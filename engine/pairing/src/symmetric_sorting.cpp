@@ -4,23 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <tuple>
 
 #include "lsmap/core/timer.h"
 
 namespace lsmap {
 namespace {
-
-struct Proposal {
-  Scalar distance;
-  int side;       // 1: candidate on M1, partner on M2; 2: the reverse
-  Index vertex;   // the candidate
-  Index partner;  // nearest vertex on the other mesh
-};
-
-bool closer(const Proposal& a, const Proposal& b) {
-  return std::tie(a.distance, a.side, a.vertex) < std::tie(b.distance, b.side, b.vertex);
-}
 
 // Candidates of one side that are still free, with their nearest partners.
 // Distances are divided by `unit`, the other mesh's bounding-box diagonal, so
@@ -48,6 +36,20 @@ void propose(const MappingSide& self, const MappingSide& other, int side, Scalar
   }
 }
 
+// Half the mean edge length of `m` over `unit`: the typical distance from a
+// point on the surface to its nearest vertex, in the units of the closeness.
+Scalar vertex_spacing_floor(const Mesh& m, Scalar unit) {
+  Scalar sum = 0;
+  const auto& V = m.vertices();
+  const auto& F = m.faces();
+  for (Index f = 0; f < F.rows(); ++f) {
+    for (int c = 0; c < 3; ++c) sum += (V.row(F(f, c)) - V.row(F(f, (c + 1) % 3))).norm();
+  }
+  if (F.rows() == 0) return 0;
+  // Rounded like the closeness, so the limits do not depend on the units' round-off.
+  return std::round(0.5 * sum / (3.0 * static_cast<Scalar>(F.rows())) / unit * 1e7) * 1e-7;
+}
+
 }  // namespace
 
 SortingStats symmetric_sorting(MappingSide side1, MappingSide side2,
@@ -60,13 +62,25 @@ SortingStats symmetric_sorting(MappingSide side1, MappingSide side2,
   const Index batch = std::max<Index>(1, options.batch);
   const double total = static_cast<double>(candidates1.size() + candidates2.size());
   std::vector<Proposal> proposals;
-  const Scalar area2 = batch > 1 && options.separation > 0 ? side2.mesh->area() : 0;
   const auto unit_of = [](const Mesh& m) { return m.bbox_diagonal() > 0 ? m.bbox_diagonal() : 1; };
   const Scalar unit1 = unit_of(*side1.mesh), unit2 = unit_of(*side2.mesh);
+  const bool batched = batch > 1;
+  BatchRules rules;
+  rules.batch = batch;
+  rules.distance_ratio = batched ? options.distance_ratio : 0;
+  if (rules.distance_ratio > 0) {
+    rules.floor1 = vertex_spacing_floor(*side2.mesh, unit2);  // side 1 is measured on M2
+    rules.floor2 = vertex_spacing_floor(*side1.mesh, unit1);
+  }
+  // Gaps on each mesh in its own constraint spacing h² = area / constraints.
+  const Scalar s2 = batched ? options.separation * options.separation : 0;
+  const Scalar area1 = s2 > 0 ? side1.mesh->area() : 0, area2 = s2 > 0 ? side2.mesh->area() : 0;
+  auto spacing_sq = [](Scalar area, const LeastSquaresMesh& system) {
+    return area / static_cast<Scalar>(std::max<Index>(1, system.num_constraints()));
+  };
   while (true) {
-    const Scalar spacing =
-        area2 > 0 ? std::sqrt(area2 / std::max<Index>(1, side2.system->num_constraints())) : 0;
-    const Scalar min_gap2 = std::pow(options.separation * spacing, 2);
+    rules.min_gap1_sq = s2 * spacing_sq(area1, *side1.system);
+    rules.min_gap2_sq = s2 * spacing_sq(area2, *side2.system);
     Timer tq;
     proposals.clear();
     propose(side1, side2, 1, unit2, remaining1, proposals, stats.dropped);
@@ -76,46 +90,16 @@ SortingStats symmetric_sorting(MappingSide side1, MappingSide side2,
       break;
     }
     std::sort(proposals.begin(), proposals.end(), closer);
-
-    // Take up to `batch` closest proposals that touch distinct, free vertices.
-    // A partner that was already constrained drops its candidate; a partner or
-    // candidate claimed earlier in this batch defers it to the next round. With
-    // a separation, a proposal is also deferred when it lies within the gap of
-    // any closer proposal of this round, taken or deferred: paper mode would
-    // have added that closer one first and re-solved, which moves this one.
-    // So a batch holds only proposals that one-at-a-time sorting would take
-    // in the same state, and larger gaps stay closer to paper mode.
-    std::vector<VertexPair> chosen;
-    std::vector<Index> examined;              // M2 vertices of this round's proposals so far
-    std::vector<std::pair<int, Index>> done;  // (side, candidate) consumed this round
-    for (const Proposal& p : proposals) {
-      if (static_cast<Index>(chosen.size()) >= batch) break;
-      const Index v1 = p.side == 1 ? p.vertex : p.partner;
-      const Index v2 = p.side == 1 ? p.partner : p.vertex;
-      const bool partner_taken = p.side == 1 ? (*side2.constrained)[static_cast<size_t>(v2)] != 0
-                                             : (*side1.constrained)[static_cast<size_t>(v1)] != 0;
-      if (v1 < 0 || v2 < 0 || partner_taken) {
-        done.emplace_back(p.side, p.vertex);
-        ++stats.dropped;
-        continue;
-      }
-      const auto& V2 = side2.mesh->vertices();
-      const bool clash =
-          std::any_of(chosen.begin(), chosen.end(),
-                      [&](const VertexPair& c) { return c.v1 == v1 || c.v2 == v2; }) ||
-          (min_gap2 > 0 && std::any_of(examined.begin(), examined.end(), [&](Index u) {
-             return (V2.row(u) - V2.row(v2)).squaredNorm() < min_gap2;
-           }));
-      examined.push_back(v2);
-      if (clash) continue;
-      chosen.push_back({v1, v2});
-      done.emplace_back(p.side, p.vertex);
-    }
-    for (const auto& [side, v] : done) {
+    const BatchSelection selection =
+        select_batch(proposals, side1.mesh->vertices(), side2.mesh->vertices(), *side1.constrained,
+                     *side2.constrained, rules);
+    stats.dropped += selection.dropped;
+    for (const auto& [side, v] : selection.consumed) {
       auto& rem = side == 1 ? remaining1 : remaining2;
       rem.erase(std::remove(rem.begin(), rem.end(), v), rem.end());
     }
     stats.query_seconds += tq.seconds();
+    const std::vector<VertexPair>& chosen = selection.chosen;
     if (chosen.empty()) continue;
 
     Timer ts;

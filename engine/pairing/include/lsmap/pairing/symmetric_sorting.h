@@ -19,7 +19,8 @@
 /// add their pairs as one low-rank update of each factor and re-solve once.
 ///
 /// With batches, pairs of one batch are kept `separation` constraint spacings
-/// apart on M2 (see SortingOptions).
+/// apart on each mesh and within `distance_ratio` of the round's closest pair (see
+/// SortingOptions).
 ///
 /// A candidate whose partner vertex is already constrained on the other mesh
 /// (or claimed by a closer pair of the same batch) is re-paired in the next
@@ -30,6 +31,7 @@
 
 #include "lsmap/core/progress.h"
 #include "lsmap/lsmesh/least_squares_mesh.h"
+#include "lsmap/pairing/batch_selection.h"
 #include "lsmap/spatial/point_index.h"
 
 namespace lsmap {
@@ -49,12 +51,20 @@ struct SortingOptions {
   Index batch = 1;       ///< pairs per round; 1 = the thesis
   int refine_steps = 0;  ///< iterative refinement steps of every re-solve
   bool parallel = true;  ///< update and re-solve the two meshes in parallel
-  /// Batches only: a pair closer than `separation` x h to a pair already in
-  /// the batch waits for the next round, h = sqrt(area(M2) / constraints of
-  /// M2) being the current constraint spacing. Far-apart pairs barely
-  /// influence each other, so a batch of them behaves like the same pairs
-  /// added one at a time. 0 disables the rule.
+  /// Batches only: a pair closer than `separation` x h to a closer proposal
+  /// of the round (taken or deferred) waits for the next round, on M1 and on
+  /// M2, h = sqrt(area / constraints) being that mesh's current constraint
+  /// spacing. Far-apart pairs barely influence each other, so a batch of them
+  /// behaves like the same pairs added one at a time. 0 disables the rule.
   Scalar separation = 1.0;
+  /// Batches only: a pair joins the batch only if its closeness is at most
+  /// `distance_ratio` x max(closeness of the round's first pair, f), f being
+  /// half the mean edge length of the mesh the pair is measured on (over its
+  /// diagonal: where a well-mapped point lies from its nearest vertex). A
+  /// pair much farther than the round's best is a point of M' still off the
+  /// other surface: one-at-a-time sorting would re-solve first, which usually
+  /// brings it closer and changes its partner, so it waits. 0 disables it.
+  Scalar distance_ratio = 0;
   ProgressCallback progress;
 };
 
@@ -65,12 +75,6 @@ struct SortingStats {
   Index rounds = 0;          ///< update + re-solve rounds
   double solve_seconds = 0;  ///< time in updates and re-solves
   double query_seconds = 0;  ///< time in nearest-vertex queries and selection
-};
-
-/// A vertex pair (vertex of M1, vertex of M2) added as a correspondence.
-struct VertexPair {
-  Index v1;
-  Index v2;
 };
 
 /// Targets of a side's constraints must be kept by the caller; this function
