@@ -95,6 +95,7 @@ int run_map(const MapArgs& a) {
         {"block_columns", used.block_columns},
         {"refine_steps", used.refine_steps},
         {"separation", used.separation},
+        {"distance_ratio", used.distance_ratio},
         {"group_separation", used.group_separation},
         {"component_policy", a.mapping.policy}}},
       {"constraints",

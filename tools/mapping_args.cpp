@@ -14,6 +14,7 @@ MapOptions MappingArgs::map_options() const {
   opt.alpha = alpha;
   opt.refine_steps = refine;
   opt.separation = separation;
+  opt.distance_ratio = distance_ratio;
   return opt;
 }
 
@@ -25,12 +26,15 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
                  "symmetrized-cotangent, dec");
   app.add_option("--distance", a.distance, "Voronoi distance: laplace (default) or dijkstra")
       ->check(CLI::IsMember({"laplace", "dijkstra"}));
-  app.add_option("--batch", a.batch, "Pairs per re-solve (paper 1, fast 16)");
+  app.add_option("--batch", a.batch, "Pairs per re-solve, at most (paper 1, fast 256)");
   app.add_option("--block", a.block, "Field right-hand sides per solve (paper 1, fast 32)");
   app.add_option("--refine", a.refine, "Refinement steps per final solve (paper 0, fast 1)");
   app.add_option("--separation", a.separation,
                  "Batches: minimum gap between the pairs of one batch, in constraint "
                  "spacings sqrt(area/constraints) (default 1; 0 = none)");
+  app.add_option("--distance-ratio", a.distance_ratio,
+                 "Batches: a pair waits if it is this many times farther than the round's "
+                 "closest pair (or than half an edge) (paper: unused, fast 2; 0 = off)");
   app.add_option("--alpha", a.alpha, "Constraint weight (default 1e6)");
   app.add_option("--component-policy", a.policy,
                  "A component without landmarks: require (error, default) or pin (kept in "

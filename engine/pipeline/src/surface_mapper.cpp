@@ -23,10 +23,11 @@ std::string to_string(MapMode mode) { return mode == MapMode::paper ? "paper" : 
 MapOptions MapOptions::resolved() const {
   MapOptions o = *this;
   const bool paper = mode == MapMode::paper;
-  if (o.batch <= 0) o.batch = paper ? 1 : 16;
+  if (o.batch <= 0) o.batch = paper ? 1 : 256;
   if (o.block_columns <= 0) o.block_columns = paper ? 1 : 32;
   if (o.refine_steps < 0) o.refine_steps = paper ? 0 : 1;
   if (o.group_separation < 0) o.group_separation = paper ? 0 : 4;
+  if (o.distance_ratio < 0) o.distance_ratio = paper ? 0 : 2;
   if (o.iterations < 0) throw UsageError("iterations must be >= 0");
   return o;
 }
@@ -210,6 +211,7 @@ void SurfaceMapper::iterate() {
   so.batch = s.options.batch;
   so.parallel = s.parallel();
   so.separation = s.options.separation;
+  so.distance_ratio = s.options.distance_ratio;
   so.progress = s.options.progress;
   s.sorting.push_back(symmetric_sorting(s.view(0), s.view(1), candidates[0], candidates[1],
                                         s.side[0].targets, s.side[1].targets, s.added, so));

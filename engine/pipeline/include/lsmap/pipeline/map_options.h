@@ -34,11 +34,14 @@ struct MapOptions {
   LaplacianType laplacian = LaplacianType::combinatorial;  ///< §6.2: the paper's choice
   DistanceKind distance = DistanceKind::laplace;           ///< §6.2: the paper's choice
   Scalar alpha = 1e6;                                      ///< constraint weight
-  Index batch = 0;                                         ///< pairs per re-solve: paper 1, fast 16
+  Index batch = 0;          ///< pairs per re-solve (at most): paper 1, fast 256
   Index block_columns = 0;  ///< field RHS per solve: paper 1, fast 32
   int refine_steps = -1;    ///< refinement per re-solve: paper 0, fast 1 for the final solve
   Scalar separation =
       1.0;  ///< batches: min gap between pairs, in constraint spacings (SortingOptions)
+  /// Batches: max closeness of a pair over the round's first (SortingOptions::
+  /// distance_ratio): paper 0 (unused: one pair per round), fast 2.
+  Scalar distance_ratio = -1;
   /// Laplace Voronoi: sites this many constraint spacings apart share one solve
   /// (VoronoiOptions::group_separation): paper 0 (one solve per site), fast 4.
   Scalar group_separation = -1;
