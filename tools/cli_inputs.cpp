@@ -6,24 +6,13 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
+#include "landmark_files.h"
 #include "lsmap/core/error.h"
 #include "lsmap/io/atomic_file.h"
 
 namespace lsmap::cli {
-namespace {
-
-std::ifstream open_input(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error(path, "", "cannot open the landmark file");
-  return in;
-}
-
-}  // namespace
-
 ComponentPolicy parse_component_policy(const std::string& name) {
   if (name == "require") return ComponentPolicy::require;
   if (name == "pin") return ComponentPolicy::pin;
@@ -32,24 +21,8 @@ ComponentPolicy parse_component_policy(const std::string& name) {
 
 LoadedLandmarks load_landmarks(const std::vector<std::string>& paths, const Mesh& m1,
                                const Mesh& m2, ComponentPolicy policy, Index index_base) {
-  if (paths.empty() || paths.size() > 2) {
-    throw UsageError("--landmarks: expected one file (CSV or JSON) or two .pp files");
-  }
-  RawLandmarks raw;
-  std::string source = paths[0];
-  const LandmarkFormat format = landmark_format_from_path(paths[0]);
-  if (format == LandmarkFormat::picked_points) {
-    if (paths.size() != 2) throw UsageError("--landmarks: .pp files come in pairs (M1's and M2's)");
-    auto a = open_input(paths[0]);
-    auto b = open_input(paths[1]);
-    raw = pair_picked_points(read_picked_points(a, paths[0]), read_picked_points(b, paths[1]));
-    source = paths[0] + " + " + paths[1];
-  } else {
-    if (paths.size() != 1) throw UsageError("--landmarks: two files only for .pp pairs");
-    auto in = open_input(paths[0]);
-    raw = format == LandmarkFormat::json ? read_landmarks_json(in, paths[0])
-                                         : read_landmarks_csv(in, paths[0], index_base);
-  }
+  std::string source;
+  const RawLandmarks raw = read_landmark_files(paths, index_base, source);
   ResolveReport resolve_report;
   const Landmarks resolved = resolve_landmarks(raw, m1, m2, source, {}, &resolve_report);
   const LandmarkReport report =

@@ -2,9 +2,9 @@
 
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 
+#include "landmark_files.h"
 #include "lsmap/core/error.h"
 #include "lsmap/core/timer.h"
 #include "lsmap/io/atomic_file.h"
@@ -64,14 +64,6 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 /// format's extension added when it is missing.
 std::string with_extension(const std::string& path, const std::string& ext) {
   return ends_with(path, ext) ? path : path + ext;
-}
-
-std::string read_whole_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error(path, "", "cannot open the landmark file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 std::string side_label(const MeshPoint& p) {
@@ -184,24 +176,8 @@ nlohmann::json PickSession::parse_landmarks(const nlohmann::json& request) const
 }
 
 nlohmann::json PickSession::load_landmark_files(const std::vector<std::string>& paths) const {
-  if (paths.empty() || paths.size() > 2) {
-    throw UsageError("--landmarks: expected one file (CSV or JSON) or two .pp files");
-  }
-  const LandmarkFormat format = landmark_format_from_path(paths[0]);
-  if ((format == LandmarkFormat::picked_points) != (paths.size() == 2)) {
-    throw UsageError("--landmarks: two files only for a pair of .pp files (M1's, then M2's)");
-  }
-  RawLandmarks raw;
-  std::string source = paths[0];
-  if (format == LandmarkFormat::picked_points) {
-    std::istringstream a(read_whole_file(paths[0])), b(read_whole_file(paths[1]));
-    raw = pair_picked_points(read_picked_points(a, paths[0]), read_picked_points(b, paths[1]));
-    source += " + " + paths[1];
-  } else {
-    std::istringstream in(read_whole_file(paths[0]));
-    raw = format == LandmarkFormat::json ? read_landmarks_json(in, paths[0])
-                                         : read_landmarks_csv(in, paths[0]);
-  }
+  std::string source;
+  const RawLandmarks raw = cli::read_landmark_files(paths, 0, source);
   const Landmarks resolved = resolve_landmarks(raw, m1_.mesh, m2_.mesh, source);
   return pairs_to_json(resolved);
 }
