@@ -9,4 +9,9 @@ jobs="${LSMAP_JOBS:-$(nproc)}"
 "$here/scripts/setup.sh"
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build" -j "$jobs"
+corpus="${LSMAP_TEST_DATA:-$here/../shared/data}"
+if [ ! -d "$corpus" ]; then
+  echo "test.sh: no corpus at $corpus: the tests labelled 'corpus' will be skipped" \
+    "(set LSMAP_TEST_DATA; data/MANIFEST.md, scripts/fetch_corpus.sh)"
+fi
 ctest --test-dir "$build" --output-on-failure -j "$jobs" "$@"

@@ -1,10 +1,18 @@
 #!/usr/bin/env bash
 # Tests of `lsmap check`: known answers on real meshes, JSON keys, exit codes.
-# Usage: check_test.sh LSMAP_BINARY SHARED_DATA_DIR CGAL_MESHES_DIR
+# Usage: check_test.sh LSMAP_BINARY CORPUS_DIR CGAL_MESHES_DIR [basic|corpus]
+# `basic` (default) needs only CGAL's meshes and generated files; `corpus` the
+# external corpus ($LSMAP_TEST_DATA, else CORPUS_DIR) and exits 77 (CTest's
+# SKIP_RETURN_CODE) when it is absent.
 set -u
 lsmap=$1
-data=$2
+data=${LSMAP_TEST_DATA:-$2}
 cgal=$3
+mode=${4:-basic}
+if [ "$mode" = corpus ] && [ ! -d "$data" ]; then
+  echo "SKIP: corpus not found at $data: set LSMAP_TEST_DATA to the corpus folder (data/MANIFEST.md, scripts/fetch_corpus.sh)"
+  exit 77
+fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 failures=0
@@ -28,27 +36,39 @@ expect_json() {
   done
 }
 
+if [ "$mode" = corpus ]; then
+  expect_json "$data/paper/cow.obj" 'non_manifold_vertices": 1' 'genus": -1'
+  expect_json "$data/topology/genus/rocker-arm.obj" 'genus": 1'
+  expect_json "$data/topology/genus/3holes.off" 'genus": 3'
+  expect_json "$data/topology/genus/fertility.off" 'genus": 4'
+  expect_json "$data/paper/stanford-bunny.obj" 'boundary_loops": 5' \
+    'unreferenced_vertices": 1113'
+  out=$("$lsmap" check --json "$data/gt-correspondence/shrec19/shapes/19.off")
+  [ "$(grep -c '"genus": 0' <<<"$out")" -eq 2 ] || fail "shape 19: expected two genus-0 components"
+  text=$("$lsmap" check "$data/topology/genus/fertility.off") || fail "text check exited with $?"
+  grep -q "genus 4" <<<"$text" || fail "text output lacks 'genus 4'"
+  if [ "$failures" -ne 0 ]; then
+    echo "$failures check(s) failed" >&2
+    exit 1
+  fi
+  echo "check_test (corpus): all passed"
+  exit 0
+fi
+
 expect_json "$cgal/cow.off" 'vertices": 2904' 'genus": 0' 'boundary_loops": 0' \
   'closed_manifold": true'
-expect_json "$data/paper/cow.obj" 'non_manifold_vertices": 1' 'genus": -1'
-expect_json "$data/topology/genus/rocker-arm.obj" 'genus": 1'
-expect_json "$data/topology/genus/3holes.off" 'genus": 3'
-expect_json "$data/topology/genus/fertility.off" 'genus": 4'
-expect_json "$data/paper/stanford-bunny.obj" 'boundary_loops": 5' \
-  'unreferenced_vertices": 1113'
 
 # Every documented key is present.
-out=$("$lsmap" check --json "$data/gt-correspondence/shrec19/shapes/19.off")
+out=$("$lsmap" check --json "$cgal/cow.off")
 for key in vertices faces components euler_characteristic genus boundary_loops orientable \
   non_manifold_edges non_manifold_vertices degenerate_faces duplicate_faces \
   unreferenced_vertices inconsistent_orientation_edges welded_vertices fan_triangulated notes; do
   grep -qF "\"$key\":" <<<"$out" || fail "JSON key $key missing"
 done
-[ "$(grep -c '"genus": 0' <<<"$out")" -eq 2 ] || fail "shape 19: expected two genus-0 components"
 
 # Text output names the fields.
-text=$("$lsmap" check "$data/topology/genus/fertility.off") || fail "text check exited with $?"
-grep -q "genus 4" <<<"$text" || fail "text output lacks 'genus 4'"
+text=$("$lsmap" check "$cgal/cow.off") || fail "text check exited with $?"
+grep -q "genus 0" <<<"$text" || fail "text output lacks 'genus 0'"
 grep -q "^non-manifold vertices: 0" <<<"$text" || fail "text output lacks non-manifold vertices"
 
 # A polygon file: fan triangulation is reported.

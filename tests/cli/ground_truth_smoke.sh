@@ -11,7 +11,11 @@
 set -u
 lsmap=$1
 experiments=$2
-data=$3
+data=${LSMAP_TEST_DATA:-$3}
+if [ ! -d "$data" ]; then
+  echo "SKIP: corpus not found at $data: set LSMAP_TEST_DATA to the corpus folder (data/MANIFEST.md, scripts/fetch_corpus.sh)"
+  exit 77  # CTest's SKIP_RETURN_CODE
+fi
 upper=0.08
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

@@ -73,6 +73,7 @@ TEST(Malformed, TruncatedAsciiPly) {
 }
 
 TEST(Malformed, TruncatedBinaryPly) {
+  LSMAP_REQUIRE_CORPUS();
   // Write a real binary file, then cut it in the middle of the face list.
   const Mesh m = read_mesh(test::shared_data("paper/horse.ply"));
   const std::string dir = test::temp_dir();

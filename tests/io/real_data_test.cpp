@@ -10,6 +10,7 @@ namespace lsmap {
 namespace {
 
 TEST(RealData, HorseBinaryLittleEndianPly) {
+  LSMAP_REQUIRE_CORPUS();
   MeshReadInfo info;
   const Mesh m = read_mesh(test::shared_data("paper/horse.ply"), &info);
   EXPECT_EQ(info.format, "ply-binary-le");
@@ -21,6 +22,7 @@ TEST(RealData, HorseBinaryLittleEndianPly) {
 }
 
 TEST(RealData, CowObj) {
+  LSMAP_REQUIRE_CORPUS();
   MeshReadInfo info;
   const Mesh m = read_mesh(test::shared_data("paper/cow.obj"), &info);
   EXPECT_EQ(info.format, "obj");
@@ -29,6 +31,7 @@ TEST(RealData, CowObj) {
 }
 
 TEST(RealData, BunnyKeepsUnreferencedVertices) {
+  LSMAP_REQUIRE_CORPUS();
   MeshReadInfo info;
   const Mesh m = read_mesh(test::shared_data("paper/stanford-bunny.obj"), &info);
   EXPECT_EQ(m.num_vertices(), 35947);
@@ -37,6 +40,7 @@ TEST(RealData, BunnyKeepsUnreferencedVertices) {
 }
 
 TEST(RealData, CamelheadOffWithCrlf) {
+  LSMAP_REQUIRE_CORPUS();
   MeshReadInfo info;
   const Mesh m = read_mesh(test::shared_data("topology/disk/camelhead.off"), &info);
   EXPECT_EQ(info.format, "off");
@@ -46,6 +50,7 @@ TEST(RealData, CamelheadOffWithCrlf) {
 }
 
 TEST(RealData, SumnerObjWithPerVertexNormals) {
+  LSMAP_REQUIRE_CORPUS();
   // f v//vn with vn index == v index: normals are consistent per vertex.
   MeshReadInfo info;
   const Mesh m = read_mesh(
@@ -57,6 +62,7 @@ TEST(RealData, SumnerObjWithPerVertexNormals) {
 }
 
 TEST(RealData, CubeObjWithCornerUvsAndFaceNormals) {
+  LSMAP_REQUIRE_CORPUS();
   // f v/vt/vn with one normal per face: UVs kept per corner, normals dropped with a note.
   MeshReadInfo info;
   const Mesh m = read_mesh(test::shared_data("topology/pairs/cube/cube.obj"), &info);

@@ -177,6 +177,7 @@ TEST(RoundTrip, PlyUcharAndFloatColors) {
 }
 
 TEST(RoundTrip, RealMeshThroughEveryWriter) {
+  LSMAP_REQUIRE_CORPUS();
   const Mesh horse = read_mesh(test::shared_data("paper/horse.ply"));
   const std::string dir = test::temp_dir();
   for (const char* name : {"h.obj", "h.off", "h.ply"}) {

@@ -26,6 +26,7 @@ void expect_vertex_pair(const RawLandmark& r, Index i, Index j) {
 }
 
 TEST(LandmarkCsv, HorseCamelConsWithCountLine) {
+  LSMAP_REQUIRE_CORPUS();
   auto in = test::open_shared("gt-correspondence/sumner-deftransfer/markers/horse_camel.cons");
   const RawLandmarks r = read_landmarks_csv(in, "horse_camel.cons");
   ASSERT_EQ(r.size(), 107u);
@@ -36,6 +37,7 @@ TEST(LandmarkCsv, HorseCamelConsWithCountLine) {
 }
 
 TEST(LandmarkCsv, CatLionMarkersWithComments) {
+  LSMAP_REQUIRE_CORPUS();
   auto in = test::open_shared("gt-correspondence/sumner-deftransfer/markers/CatLionMarkers.txt");
   const RawLandmarks r = read_landmarks_csv(in, "CatLionMarkers.txt");
   ASSERT_EQ(r.size(), 55u);
@@ -45,6 +47,7 @@ TEST(LandmarkCsv, CatLionMarkersWithComments) {
 }
 
 TEST(LandmarkCsv, PyfmLandmarksSpaceSeparated) {
+  LSMAP_REQUIRE_CORPUS();
   auto in = test::open_shared("gt-correspondence/pyfm-cat-lion/landmarks.txt");
   const RawLandmarks r = read_landmarks_csv(in, "landmarks.txt");
   ASSERT_EQ(r.size(), 20u);

@@ -187,6 +187,7 @@ TEST(ValidateLandmarks, OutOfRangePointsFromTheApi) {
 
 // The real marker files against their real meshes.
 TEST(ValidateLandmarks, RealMarkerFilesOnTheirMeshes) {
+  LSMAP_REQUIRE_CORPUS();
   const std::string dir = "gt-correspondence/sumner-deftransfer/";
   struct Case {
     std::string markers, m1, m2;

@@ -37,6 +37,7 @@ TEST(TopologyReal, CgalCowIsClosedGenusZero) {
 }
 
 TEST(TopologyReal, GenusMeshes) {
+  LSMAP_REQUIRE_CORPUS();
   expect_closed_genus(test::shared_data("topology/genus/rocker-arm.obj"), 1);
   expect_closed_genus(test::shared_data("topology/genus/3holes.off"), 3);
   expect_closed_genus(test::shared_data("topology/genus/fertility.off"), 4);
@@ -45,6 +46,7 @@ TEST(TopologyReal, GenusMeshes) {
 }
 
 TEST(TopologyReal, BunnyHasFiveHolesAndUnreferencedVertices) {
+  LSMAP_REQUIRE_CORPUS();
   const MeshCheck c = check_file(test::shared_data("paper/stanford-bunny.obj"));
   EXPECT_EQ(c.vertices, 35947);
   EXPECT_EQ(c.faces, 69451);
@@ -59,6 +61,7 @@ TEST(TopologyReal, BunnyHasFiveHolesAndUnreferencedVertices) {
 }
 
 TEST(TopologyReal, PaperCowHasOnePinchVertex) {
+  LSMAP_REQUIRE_CORPUS();
   const MeshCheck c = check_file(test::shared_data("paper/cow.obj"));
   EXPECT_EQ(c.vertices, 2903);
   EXPECT_EQ(c.non_manifold_vertices.size(), 1u);
@@ -70,6 +73,7 @@ TEST(TopologyReal, PaperCowHasOnePinchVertex) {
 }
 
 TEST(TopologyReal, ShrecShape19HasTwoComponents) {
+  LSMAP_REQUIRE_CORPUS();
   const MeshCheck c = check_file(test::shared_data("gt-correspondence/shrec19/shapes/19.off"));
   ASSERT_EQ(c.components.size(), 2u);
   EXPECT_EQ(c.euler_characteristic, 4);
@@ -77,6 +81,7 @@ TEST(TopologyReal, ShrecShape19HasTwoComponents) {
 }
 
 TEST(TopologyReal, HoledMeshes) {
+  LSMAP_REQUIRE_CORPUS();
   {
     const MeshCheck c = check_file(test::shared_data("topology/pairs/plane/plane_holes.obj"));
     ASSERT_EQ(c.components.size(), 1u);
@@ -103,6 +108,7 @@ TEST(TopologyReal, HoledMeshes) {
 }
 
 TEST(TopologyReal, DefectiveMeshes) {
+  LSMAP_REQUIRE_CORPUS();
   {
     const MeshCheck c =
         check_file(test::shared_data("gt-correspondence/sumner-deftransfer/camel/camel_ref.obj"));

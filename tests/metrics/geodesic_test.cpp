@@ -196,6 +196,7 @@ TEST(GroundTruthMapError, SparsePairsOnAGrid) {
 }
 
 TEST(GroundTruthMapError, IdentityOnToscaCat) {
+  LSMAP_REQUIRE_CORPUS();
   const Mesh cat0 = read_mesh(test::shared_data("gt-correspondence/tosca/cat0.off"));
   const Mesh cat1 = read_mesh(test::shared_data("gt-correspondence/tosca/cat1.off"));
   ASSERT_EQ(cat0.num_vertices(), cat1.num_vertices());
@@ -276,6 +277,7 @@ TEST(GroundTruthMapError, UnreachablePairsAreCountedNotAveraged) {
 }
 
 TEST(DenseMap, Shrec19OneBasedGroundTruth) {
+  LSMAP_REQUIRE_CORPUS();
   const Mesh a = read_mesh(test::shared_data("gt-correspondence/shrec19/shapes/37.off"));
   const Mesh b = read_mesh(test::shared_data("gt-correspondence/shrec19/shapes/39.off"));
   std::ifstream in(test::shared_data("gt-correspondence/shrec19/gt/37_39.txt"));
@@ -309,6 +311,7 @@ TEST(DenseMap, Shrec19OneBasedGroundTruth) {
 }
 
 TEST(DenseMap, PyfmLionToCatIsZeroBased) {
+  LSMAP_REQUIRE_CORPUS();
   std::ifstream in(test::shared_data("gt-correspondence/pyfm-cat-lion/lion2cat"));
   ASSERT_TRUE(in);
   DenseMapFormat format;

@@ -47,6 +47,7 @@ System lsmesh_system(const Mesh& mesh, const SparseMatrix& L, Index k) {
 }
 
 TEST(RealMesh, CowLeastSquaresMeshAgreesWithEigen) {
+  LSMAP_REQUIRE_CORPUS();
   const Mesh cow = read_mesh(test::shared_data("paper/cow.obj"));
   ASSERT_GT(cow.num_vertices(), 1000);
   for (const LaplacianType type : {LaplacianType::combinatorial, LaplacianType::cotangent}) {
@@ -69,6 +70,7 @@ TEST(RealMesh, CowLeastSquaresMeshAgreesWithEigen) {
 }
 
 TEST(RealMesh, CowUpdatesMatchAFreshFactorization) {
+  LSMAP_REQUIRE_CORPUS();
   const Mesh cow = read_mesh(test::shared_data("paper/cow.obj"));
   const System s = lsmesh_system(cow, combinatorial_laplacian(cow), 6);
   CholeskySolver solver;
