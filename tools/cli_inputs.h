@@ -27,6 +27,8 @@ struct LoadedLandmarks {
   Landmarks landmarks;
   std::array<std::vector<Index>, 2> pins;  ///< vertices to keep in place (policy pin)
   std::vector<std::string> notes;
+  /// Signs of a probably wrong input (LandmarkReport::warnings).
+  std::vector<std::string> warnings;
 };
 
 /// Reads, resolves and validates landmarks. `paths` holds one file (.csv,

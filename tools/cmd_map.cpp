@@ -15,6 +15,7 @@
 #include "lsmap/io/mesh_io.h"
 #include "lsmap/pipeline/surface_mapper.h"
 #include "lsmap/render/figures.h"
+#include "map_warnings.h"
 #include "mapping_args.h"
 #include "output_stage.h"
 
@@ -52,9 +53,15 @@ int run_map(const MapArgs& a) {
   const LoadedLandmarks lm = load_landmarks(a.landmarks, m1, m2, policy, a.index_base);
   const double load_s = t.seconds();
   for (const std::string& note : lm.notes) std::cerr << "lsmap map: note: " << note << "\n";
+  std::vector<std::string> warnings = lm.warnings;
+  for (const std::string& w : lm.warnings) std::cerr << "lsmap map: warning: " << w << "\n";
 
   const MapResult r = map_surfaces(m1, m2, lm.landmarks, opt, lm.pins);
   const MapOptions used = opt.resolved();
+  for (const std::string& w : map_result_warnings(m1, m2, r, opt.compute_metrics)) {
+    std::cerr << "lsmap map: warning: " << w << "\n";
+    warnings.push_back(w);
+  }
 
   // Outputs, built in memory.
   std::ostringstream csv, corr;
@@ -116,7 +123,8 @@ int run_map(const MapArgs& a) {
         {"transfer", 0.0},
         {"metrics", r.timings.metrics},
         {"map", r.timings.total}}},
-      {"notes", lm.notes}};
+      {"notes", lm.notes},
+      {"warnings", warnings}};
   if (opt.compute_metrics) {
     report["metrics"] = {
         {"m1_as_m2", metrics_json(r.m1_as_m2_metrics.error, r.m1_as_m2_metrics.quality,

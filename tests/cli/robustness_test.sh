@@ -224,7 +224,7 @@ good non_manifold_edge "" nm_edge.off b.off lm.csv
 two_copies a.off | awk 'NR == 2 { nv = $1 / 2 } NR > 2 && NR <= 2 * nv + 2 { print; next }
   NR > 2 { for (k = 2; k <= 4; k++) if ($k == nv + 8) $k = 0 } { print }' >nm_vertex.off
 check_json non_manifold_vertex nm_vertex.off 'non_manifold_vertices": 1'
-printf '0,0\n4,4\n80,80\n84,84\n164,164\n244,244\n' >lm_two.csv
+printf '0,0\n4,4\n80,80\n84,84\n164,164\n244,244\n166,166\n' >lm_two.csv
 two_copies b.off >b2.off
 good non_manifold_vertex "" nm_vertex.off b2.off lm_two.csv
 
@@ -247,6 +247,47 @@ good component_without_landmark_pin "has no landmark; it will be pinned" a2.off 
 awk '{ print } END { n = split("0 4 8 12 80 84 88 92", k, " "); for (i = 1; i <= n; i++) print k[i] + 160 "," k[i] + 160 }' \
   lm.csv >lm2.csv
 good components_with_landmarks "" a2.off b2.off lm2.csv
+
+# --- guard rails against silently wrong results (issue 14 item 2)
+# Fewer than 3 landmarks, or collinear ones, on a component: exit 3 with the reason.
+printf '0,0\n4,4\n' >lm_2.csv
+bad two_landmarks 3 "lm_2.csv: M1 (a.off) holds only 2 landmarks (line 1 and line 2)" a.off b.off lm_2.csv
+printf '0,0\n1,1\n2,2\n3,3\n4,4\n5,5\n6,6\n7,7\n' >lm_1row.csv  # one ring of a.off: a circle, fine
+good one_ring_of_landmarks "" a.off b.off lm_1row.csv
+printf 'OFF\n4 2 0\n0 0 0\n1 0 0\n2 0 0\n1 1 0\n3 0 1 3\n3 1 2 3\n' >line3.off
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' >tri.off
+printf '0,0\n1,1\n2,2\n' >lm_line.csv
+bad collinear_landmarks 3 "lm_line.csv: M1 (line3.off): its 3 landmarks (line 1, line 2 and line 3) lie on one line" \
+  line3.off tri.off lm_line.csv
+# A 1-based file read as 0-based (no index 0, one equal to the vertex count 160), and the opposite.
+awk -F, '{ print $1 + 1 "," $2 + 1 }' lm.csv >lm_1based.csv
+printf '160,160\n' >>lm_1based.csv
+bad one_based_file 3 "the file looks 1-based: pass --index-base 1" a.off b.off lm_1based.csv
+good one_based_file_with_flag "" a.off b.off lm_1based.csv --index-base 1
+bad zero_based_file_as_one_based 3 "the file looks 0-based: drop --index-base 1" a.off b.off lm.csv \
+  --index-base 1
+# Landmarks whose M2 side is shuffled: a warning asks about swapped meshes or columns,
+# and the folded result warns about its flipped faces; both also in report.json.
+paste -d, <(cut -d, -f1 lm.csv) <(cut -d, -f2 lm.csv | awk '{ a[NR] = $0 } END { for (i = 1; i <= NR; i++) print a[(i * 3) % NR + 1] }') >lm_shuffled.csv
+good shuffled_landmarks "are M1 and M2, or the file's two columns, swapped?" a.off b.off lm_shuffled.csv
+grep -qF "flipped faces (more than 5.0 %)" shuffled_landmarks.stderr ||
+  fail "shuffled_landmarks: no flipped-faces warning: $(tail -n 3 shuffled_landmarks.stderr)"
+python3 -c "
+import json, sys; w = json.load(open('out-shuffled_landmarks/report.json'))['warnings']
+assert any('swapped?' in x for x in w) and any('flipped faces' in x for x in w), w
+" || fail "shuffled_landmarks: report.json warnings lack the swap or flip warning"
+# data/e2 (the tori of the thesis' E2, 16 landmarks) maps with no warning. (The tiny
+# 160-vertex tori above fold: 44 % flipped faces, which is warned about.)
+good good_landmarks_no_warning "" "$repo/data/e2/m1.off" "$repo/data/e2/m2.off" "$repo/data/e2/landmarks.csv"
+grep -q "warning" good_landmarks_no_warning.stderr && fail "good landmarks gave a warning: $(cat good_landmarks_no_warning.stderr)"
+python3 -c "
+import json; assert json.load(open('out-good_landmarks_no_warning/report.json'))['warnings'] == []
+" || fail "good_landmarks_no_warning: report.json warnings not empty"
+# M1' collapsed: M2 is the thin torus plus a pinned triangle 1000 units away, so
+# M1' (the torus part only) has 0.3 % of M2's bounding-box diagonal.
+awk 'NR == 2 { print $1 + 3, $2 + 1, 0; nv = $1; next } NR == nv + 2 { print; print "1000 0 0"; print "1001 0 0"; print "1000 1 0"; next }
+     { print } END { print 3, nv, nv + 1, nv + 2 }' b.off >b_far.off
+good collapsed "M1' collapsed: its bounding-box diagonal is" a.off b_far.off lm.csv --component-policy pin
 
 # --- landmark index out of range
 printf '0,0\n4,4\n8,170\n' >lm_oor.csv
@@ -284,7 +325,9 @@ bad one_vertex 3 "v1.off" v1.off v1.off l1.csv
 bad two_vertices 3 "v2.off" v2.off v2.off l2.csv
 bad one_vertex_to_torus 3 "v1.off" v1.off a.off l1.csv
 good three_vertices "" v3.off v3.off l3.csv
-good triangle_to_torus "" v3.off a.off l1.csv
+good triangle_to_torus "" v3.off a.off l3.csv
+bad triangle_to_torus_one_landmark 3 "l1.csv: M1 (v3.off) holds only 1 landmark (line 1)" \
+  v3.off a.off l1.csv
 
 # --- very different scales (1e-6 and 1e6 units): succeed, errors stay small
 # (they are fractions of the target's bounding-box diagonal) and do not depend

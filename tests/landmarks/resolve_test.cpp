@@ -50,7 +50,7 @@ TEST(ResolveLandmarks, OutOfRangeVertexNamesFileLineAndMesh) {
                    "vertices; expected 0..7"),
             std::string::npos)
       << m;
-  m = input_error([&] { resolve_landmarks(csv("4,0\n"), m1, m2, "pairs.csv"); });
+  m = input_error([&] { resolve_landmarks(csv("4,0\n0,1\n"), m1, m2, "pairs.csv"); });
   EXPECT_NE(m.find("pairs.csv: line 1: src vertex 4 is out of range for M1 (m1.off)"),
             std::string::npos)
       << m;
@@ -58,6 +58,40 @@ TEST(ResolveLandmarks, OutOfRangeVertexNamesFileLineAndMesh) {
   m = input_error([&] { resolve_landmarks(csv("1,1\n5,1\n", 1), m1, m2, "one.csv"); });
   EXPECT_NE(m.find("one.csv: line 2: src vertex 5 (1-based) is out of range for M1 (m1.off) with 4 "
                    "vertices; expected 1..4"),
+            std::string::npos)
+      << m;
+}
+
+// A 1-based file read as 0-based: no index 0 on a side and one equal to the
+// vertex count is refused with what to do; the same file with index base 1 reads.
+TEST(ResolveLandmarks, FileThatLooksOneBased) {
+  const Mesh m1 = test::tetrahedron("m1.off"), m2 = test::two_tetrahedra("m2.off");
+  std::string m =
+      input_error([&] { resolve_landmarks(csv("1,1\n2,5\n3,3\n4,8\n"), m1, m2, "one.csv"); });
+  EXPECT_NE(m.find("one.csv: line 4: src vertex 4 equals the vertex count of M1 (m1.off) and no "
+                   "src vertex is 0: the file looks 1-based: pass --index-base 1"),
+            std::string::npos)
+      << m;
+  // Only the M2 column reaches its count (8): the message is about dst.
+  m = input_error([&] { resolve_landmarks(csv("0,1\n2,8\n3,3\n"), m1, m2, "one.csv"); });
+  EXPECT_NE(m.find("line 2: dst vertex 8 equals the vertex count of M2 (m2.off) and no dst vertex "
+                   "is 0: the file looks 1-based"),
+            std::string::npos)
+      << m;
+  const Landmarks l = resolve_landmarks(csv("1,1\n2,5\n3,3\n4,8\n", 1), m1, m2, "one.csv");
+  ASSERT_EQ(l.size(), 4u);
+  EXPECT_EQ(l[3].src.vertices[0], 3);
+  EXPECT_EQ(l[3].dst.vertices[0], 7);
+  // A 0 on that side makes it an ordinary out-of-range index.
+  m = input_error([&] { resolve_landmarks(csv("0,1\n4,2\n"), m1, m2, "z.csv"); });
+  EXPECT_NE(m.find("z.csv: line 2: src vertex 4 is out of range"), std::string::npos) << m;
+}
+
+// The opposite mistake: --index-base 1 on a file that holds index 0.
+TEST(ResolveLandmarks, OneBasedReadingOfAFileWithZero) {
+  const std::string m = input_error([&] { csv("0,1\n2,3\n", 1); });
+  EXPECT_NE(m.find("line 1: vertex index 0 is below the index base 1 (indices start at 1): the "
+                   "file looks 0-based: drop --index-base 1"),
             std::string::npos)
       << m;
 }

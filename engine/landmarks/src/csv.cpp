@@ -68,10 +68,11 @@ Index vertex_index(std::string_view token, Index index_base, const std::string& 
                    const std::string& element) {
   const long long value = parse_integer(token, source, element, "vertex index");
   if (value < index_base) {
-    throw_input_error(source, element,
-                      "vertex index " + std::string(token) + " is below the index base " +
-                          std::to_string(index_base) + " (indices start at " +
-                          std::to_string(index_base) + ")");
+    throw_input_error(
+        source, element,
+        "vertex index " + std::string(token) + " is below the index base " +
+            std::to_string(index_base) + " (indices start at " + std::to_string(index_base) + ")" +
+            (value == 0 && index_base == 1 ? ": the file looks 0-based: drop --index-base 1" : ""));
   }
   if (value - index_base > std::numeric_limits<Index>::max()) {
     throw_input_error(source, element, "vertex index " + std::string(token) + " is too large");

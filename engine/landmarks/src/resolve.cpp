@@ -111,6 +111,29 @@ MeshPoint resolve_point(const RawPoint& p, Target& target, const RawLandmark& r,
   throw_input_error(source, element, "unknown landmark kind");
 }
 
+// A file written 1-based but read as 0-based shifts every landmark by one
+// vertex: a silently wrong map, unless an index reaches the vertex count. So:
+// no vertex index 0 on a side, and one equal to that mesh's vertex count, is
+// an error that says what to do.
+void check_not_one_based(const RawLandmarks& raw, const Mesh& mesh, bool src_side,
+                         const char* which, const std::string& source) {
+  const RawLandmark* at_count = nullptr;
+  for (const RawLandmark& r : raw) {
+    if (r.index_base != 0) return;
+    const RawPoint& p = src_side ? r.src : r.dst;
+    if (p.kind != RawPoint::Kind::vertex) continue;
+    if (p.vertex == 0) return;
+    if (p.vertex == mesh.num_vertices() && !at_count) at_count = &r;
+  }
+  if (!at_count) return;
+  throw_input_error(
+      source, at_count->element,
+      std::string(src_side ? "src" : "dst") + " vertex " + std::to_string(mesh.num_vertices()) +
+          " equals the vertex count of " + mesh_label(which, mesh) + " and no " +
+          (src_side ? "src" : "dst") +
+          " vertex is 0: the file looks 1-based: pass --index-base 1 (in JSON, \"index_base\": 1)");
+}
+
 }  // namespace
 
 Landmarks resolve_landmarks(const RawLandmarks& raw, const Mesh& m1, const Mesh& m2,
@@ -118,6 +141,8 @@ Landmarks resolve_landmarks(const RawLandmarks& raw, const Mesh& m1, const Mesh&
                             ResolveReport* report) {
   Target t1{m1, "M1", "src", LandmarkSide::src, nullptr};
   Target t2{m2, "M2", "dst", LandmarkSide::dst, nullptr};
+  check_not_one_based(raw, m1, true, "M1", source);
+  check_not_one_based(raw, m2, false, "M2", source);
   Landmarks out;
   out.reserve(raw.size());
   if (report) *report = ResolveReport{};

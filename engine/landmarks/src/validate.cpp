@@ -1,9 +1,12 @@
-// Landmark validation: conflicts, duplicates, and a landmark on every component.
+// Landmark validation: conflicts, duplicates, a landmark on every component, at
+// least three non-collinear landmarks per constrained component, and the
+// distance-correlation warning.
 
 #include "lsmap/landmarks/validate.h"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <utility>
 
@@ -13,6 +16,7 @@
 
 namespace lsmap {
 
+using landmarks_detail::format_double;
 using landmarks_detail::format_vec;
 using landmarks_detail::mesh_label;
 
@@ -125,6 +129,70 @@ Index component_of(const MeshPoint& p, const Components& components) {
   return components.face_component[p.face];
 }
 
+// "line 1, line 2 and line 3" (the first few labels of `held`).
+std::string label_list(const std::vector<std::string>& labels,
+                       const std::vector<std::size_t>& held) {
+  constexpr std::size_t shown = 4;
+  std::string out;
+  for (std::size_t k = 0; k < held.size() && k < shown; ++k) {
+    if (k > 0) out += (k + 1 == held.size()) ? " and " : ", ";
+    out += labels[held[k]];
+  }
+  if (held.size() > shown) out += " and " + std::to_string(held.size() - shown) + " more";
+  return out;
+}
+
+// A component that holds landmarks needs at least 3 of them not on one line:
+// otherwise the least-squares system fixes it only up to a point, a segment or
+// a line, and the mapped component collapses onto it (exit 3, not a silent
+// degenerate result). `part` is "component 3", or empty for a one-component mesh.
+void check_spread(const Landmarks& kept, const std::vector<std::string>& labels,
+                  const std::vector<std::size_t>& held, const Mesh& mesh, const char* which,
+                  bool src_side, const std::string& source, const std::string& part) {
+  if (held.empty()) return;
+  const std::string where = mesh_label(which, mesh) + (part.empty() ? "" : " " + part);
+  const std::string need =
+      "; a mapped surface needs at least 3 landmarks that are not on one line on each "
+      "connected component that holds any (with fewer it collapses onto them)";
+  if (held.size() < 3) {
+    throw_input_error(source, "",
+                      where + " holds only " + std::to_string(held.size()) + " landmark" +
+                          (held.size() == 1 ? "" : "s") + " (" + label_list(labels, held) + ")" +
+                          need);
+  }
+  std::vector<Vec3> p;
+  p.reserve(held.size());
+  for (std::size_t i : held) {
+    p.push_back((src_side ? kept[i].src : kept[i].dst).position(mesh.vertices()));
+  }
+  // Farthest point a from p[0], farthest b from a: |ab| is at least half the
+  // set's diameter, and the set is on one line iff every point is on line ab.
+  const auto farthest = [&](const Vec3& from) {
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < p.size(); ++k) {
+      if ((p[k] - from).squaredNorm() > (p[best] - from).squaredNorm()) best = k;
+    }
+    return best;
+  };
+  const Vec3 a = p[farthest(p[0])];
+  const Vec3 b = p[farthest(a)];
+  const Scalar length = (b - a).norm();
+  Scalar off_line = 0;
+  if (length > 0) {
+    const Vec3 u = (b - a) / length;
+    for (const Vec3& q : p) {
+      const Vec3 d = q - a;
+      off_line = std::max(off_line, (d - d.dot(u) * u).norm());
+    }
+  }
+  constexpr Scalar collinear_tolerance = 1e-6;  // relative to |ab|
+  if (off_line <= collinear_tolerance * length) {
+    throw_input_error(source, "",
+                      where + ": its " + std::to_string(held.size()) + " landmarks (" +
+                          label_list(labels, held) + ") lie on one line" + need);
+  }
+}
+
 // Checks mesh `which` (M1: src sides, M2: dst sides); fills the report's lists.
 void check_components(const Landmarks& kept, const std::vector<std::string>& labels,
                       const Mesh& mesh, const char* which, bool src_side, const std::string& source,
@@ -135,6 +203,7 @@ void check_components(const Landmarks& kept, const std::vector<std::string>& lab
   count = components.count;
   unreferenced = components.isolated_vertices;
   std::vector<bool> has_landmark(static_cast<std::size_t>(components.count), false);
+  std::vector<std::vector<std::size_t>> held(static_cast<std::size_t>(components.count));
   for (std::size_t i = 0; i < kept.size(); ++i) {
     const MeshPoint& p = src_side ? kept[i].src : kept[i].dst;
     const Index c = component_of(p, components);
@@ -144,6 +213,11 @@ void check_components(const Landmarks& kept, const std::vector<std::string>& lab
       continue;
     }
     has_landmark[static_cast<std::size_t>(c)] = true;
+    held[static_cast<std::size_t>(c)].push_back(i);
+  }
+  for (Index c = 0; c < components.count; ++c) {
+    check_spread(kept, labels, held[static_cast<std::size_t>(c)], mesh, which, src_side, source,
+                 components.count > 1 ? "component " + std::to_string(c) : std::string());
   }
 
   std::vector<UnconstrainedComponent> missing;
@@ -220,6 +294,13 @@ LandmarkReport validate_landmarks(const Landmarks& landmarks, const Mesh& m1, co
   };
 
   LandmarkReport report;
+  // Before anything about landmarks: a mesh without faces cannot be mapped (the
+  // pipeline's message, so both checks read the same).
+  for (const Mesh* m : {&m1, &m2}) {
+    if (m->num_faces() == 0) {
+      throw_input_error(m->source(), "", "mesh has no faces; expected a triangle mesh");
+    }
+  }
   if (landmarks.empty()) {
     throw_input_error(source, "", "no landmarks; at least one landmark pair is needed");
   }
@@ -272,7 +353,48 @@ LandmarkReport validate_landmarks(const Landmarks& landmarks, const Mesh& m1, co
   check_components(report.landmarks, kept_labels, m2, "M2", false, source, policy,
                    report.m2_components, report.m2_unconstrained, report.m2_unreferenced,
                    report.notes);
+
+  report.distance_correlation = landmark_distance_correlation(report.landmarks, m1, m2);
+  if (report.distance_correlation < distance_correlation_warning) {
+    report.warnings.push_back(
+        source + ": the pairwise distances of the landmarks on M1 and on M2 correlate only " +
+        format_double(std::round(report.distance_correlation * 1000) / 1000) +
+        " (expected close to 1 for corresponding points): are M1 and M2, or the file's two "
+        "columns, swapped?");
+  }
   return report;
+}
+
+Scalar landmark_distance_correlation(const Landmarks& landmarks, const Mesh& m1, const Mesh& m2) {
+  constexpr std::size_t max_landmarks = 2000;  // 2 million distances at most
+  const std::size_t n = std::min(landmarks.size(), max_landmarks);
+  if (n < 4) return std::numeric_limits<Scalar>::quiet_NaN();
+  std::vector<Vec3> a(n), b(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    a[i] = landmarks[i].src.position(m1.vertices());
+    b[i] = landmarks[i].dst.position(m2.vertices());
+  }
+  // Two passes (means, then centred sums) keep the sums well conditioned.
+  const auto for_each_pair = [&](auto&& f) {
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j) f((a[i] - a[j]).norm(), (b[i] - b[j]).norm());
+    }
+  };
+  Scalar sum_x = 0, sum_y = 0;
+  for_each_pair([&](Scalar x, Scalar y) {
+    sum_x += x;
+    sum_y += y;
+  });
+  const Scalar count = static_cast<Scalar>(n * (n - 1) / 2);
+  const Scalar mean_x = sum_x / count, mean_y = sum_y / count;
+  Scalar sxx = 0, syy = 0, sxy = 0;
+  for_each_pair([&](Scalar x, Scalar y) {
+    sxx += (x - mean_x) * (x - mean_x);
+    syy += (y - mean_y) * (y - mean_y);
+    sxy += (x - mean_x) * (y - mean_y);
+  });
+  if (!(sxx > 0) || !(syy > 0)) return std::numeric_limits<Scalar>::quiet_NaN();
+  return sxy / std::sqrt(sxx * syy);
 }
 
 }  // namespace lsmap

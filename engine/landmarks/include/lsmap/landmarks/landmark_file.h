@@ -194,7 +194,9 @@ struct ResolveReport {
 /// @throws InputError  naming `source`, the record's element and the mesh
 ///   (M1/M2 and its source) for a vertex or face index out of range, face weights
 ///   that are not finite, non-negative and summing to 1, a non-finite position,
-///   or a position on a mesh without faces.
+///   or a position on a mesh without faces; and for a 0-based file that looks
+///   1-based: on one side no vertex index is 0 and one equals that mesh's vertex
+///   count (the message says "looks 1-based: pass --index-base 1").
 Landmarks resolve_landmarks(const RawLandmarks& raw, const Mesh& m1, const Mesh& m2,
                             const std::string& source, const ResolveOptions& options = {},
                             ResolveReport* report = nullptr);

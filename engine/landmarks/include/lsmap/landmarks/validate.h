@@ -1,9 +1,11 @@
 #pragma once
 /// @file validate.h
 /// Checks that a set of landmark pairs can drive a mapping between two meshes:
-/// no point constrained to two different targets, at least one landmark, and a
+/// no point constrained to two different targets, at least one landmark, a
 /// landmark on every connected component (or a record of which components the
-/// caller must pin in place).
+/// caller must pin in place), at least three landmarks not on one line on every
+/// component that holds any, and a warning when the two sides' pairwise
+/// distances hardly agree (swapped meshes or columns).
 
 #include <cstddef>
 #include <string>
@@ -55,10 +57,33 @@ struct LandmarkReport {
   /// Human-readable notes (dropped duplicates, pinned components, unreferenced
   /// vertices, landmarks on unreferenced vertices), one sentence each.
   std::vector<std::string> notes;
+  /// Pearson correlation of the pairwise landmark distances on M1 and on M2
+  /// (landmark_distance_correlation()); NaN with fewer than 4 landmarks.
+  Scalar distance_correlation = 0;
+  /// Signs of a probably wrong input that is still usable (a distance
+  /// correlation below distance_correlation_warning), one sentence each.
+  std::vector<std::string> warnings;
 };
+
+/// Below this correlation of pairwise landmark distances, validate_landmarks()
+/// warns that M1/M2 or the file's columns may be swapped. Measured on the six real
+/// landmark sets the project uses (E2 16 pairs, the cow/bull demo 36, E1 cow/horse
+/// 51, horse/camel 107, cat/lion 55, pyFM cat/lion 20): 0.857 to 0.986; with one
+/// side's indices shuffled (20 shuffles each): at most 0.140.
+inline constexpr Scalar distance_correlation_warning = 0.5;
+
+/// Pearson correlation between the Euclidean distances |p_i - p_j| of the M1
+/// sides and those of the M2 sides, over all pairs i < j of the first 2000
+/// landmarks. Close to 1 when the landmarks sit at corresponding places of two
+/// shapes of similar proportions, whatever their scale, position or rotation;
+/// near 0 for unrelated points. NaN with fewer than 4 landmarks or when one
+/// side's distances are all equal. Points must be in range (validate_landmarks()
+/// checks that first).
+Scalar landmark_distance_correlation(const Landmarks& landmarks, const Mesh& m1, const Mesh& m2);
 
 /// Validates landmark pairs between M1 (src sides) and M2 (dst sides).
 ///
+/// - Both meshes must have faces (message as the pipeline's, naming the mesh).
 /// - Every point must be in range (vertex index, face index and its corners).
 /// - Two pairs that put the same point of M1 (or of M2) on different points of
 ///   the other mesh are an error naming both. Points are compared by their
@@ -69,6 +94,11 @@ struct LandmarkReport {
 /// - There must be at least one landmark.
 /// - Every connected component with faces (connected_components() in
 ///   topology.h) must contain a landmark point; see ComponentPolicy.
+/// - A component that holds landmarks must hold at least 3 that are not on one
+///   line (within 1e-6 of their largest distance): with fewer, the mapped
+///   component collapses onto a point, a segment or a line.
+/// - A landmark_distance_correlation() below distance_correlation_warning adds
+///   a warning (not an error).
 /// - Unreferenced vertices are listed (not an error).
 ///
 /// @param source    the landmark file's name, which messages start with.
@@ -76,7 +106,8 @@ struct LandmarkReport {
 /// @param elements  optional, one label per landmark ("line 7"), as
 ///   ResolveReport::elements gives; without it messages say "landmark 3" (0-based).
 /// @throws InputError  for any of the errors above; a missing landmark on a
-///   component names the mesh, the component id, its vertex count and a vertex of it.
+///   component names the mesh, the component id, its vertex count and a vertex of
+///   it; too few or collinear landmarks name the mesh, the component and the landmarks.
 LandmarkReport validate_landmarks(const Landmarks& landmarks, const Mesh& m1, const Mesh& m2,
                                   const std::string& source,
                                   ComponentPolicy policy = ComponentPolicy::require,
