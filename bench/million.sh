@@ -47,7 +47,7 @@ Commit `{commit}`, {threads} threads, `bench/million.sh`: TOSCA david0 ↔ david
 
 | peak RSS | total | factorize M1 / M2 | refactorize | enrich | pair | solve | metrics |
 |---|---|---|---|---|---|---|---|
-| **{data['peak_rss_gib']:.2f} GiB** (limit 24 GiB) | {t['total']:.1f} s | {t['factorize'][0]:.1f} / {t['factorize'][1]:.1f} s | {t['refactorize']:.1f} s | {t['enrich']:.1f} s | {t['pair']:.1f} s | {t['solve']:.1f} s | {t['metrics']:.1f} s |
+| **{data['peak_rss_gib']:.2f} GiB** (limit 24 GiB) | {t['total']:.1f} s | {t['factorize']['m1']:.1f} / {t['factorize']['m2']:.1f} s | {t['refactorize']:.1f} s | {t['enrich']:.1f} s | {t['pair']:.1f} s | {t['solve']:.1f} s | {t['metrics']:.1f} s |
 
 Error M1'→M2 mean / max {m['m1_as_m2']['error_mean']:.5f} / {m['m1_as_m2']['error_max']:.4f},
 M2'→M1 {m['m2_as_m1']['error_mean']:.5f} / {m['m2_as_m1']['error_max']:.4f} (fractions of the diagonal);

@@ -39,7 +39,7 @@ for e in exps:
     t, m, c = r["timings_s"], r["metrics"], r["constraints"]
     data[e] = {"report": r, "peak_rss_mib": rss / 1024}
     rows.append(f"| {e.upper()} | {r['inputs']['m1']['vertices']} / {r['inputs']['m2']['vertices']} | "
-                f"{c['initial']} → {c['total']} | {t['factorize'][0]:.2f} s / {t['factorize'][1]:.2f} s | "
+                f"{c['initial']} → {c['total']} | {t['factorize']['m1']:.2f} s / {t['factorize']['m2']:.2f} s | "
                 f"{t['enrich']:.2f} | {t['pair']:.2f} | {t['total']:.2f} s | "
                 f"{m['m1_as_m2']['error_mean']:.4f} / {m['m1_as_m2']['error_max']:.4f} | "
                 f"{m['m2_as_m1']['error_mean']:.4f} / {m['m2_as_m1']['error_max']:.4f} | "

@@ -70,7 +70,8 @@ def main():
             }
         p, f = entry["paper"], entry["fast"]
         pt, ft = p["timings_s"], f["timings_s"]
-        fact_p, fact_f = sum(pt["factorize"]), sum(ft["factorize"])
+        fact_p = pt["factorize"]["m1"] + pt["factorize"]["m2"]
+        fact_f = ft["factorize"]["m1"] + ft["factorize"]["m2"]
         entry["ratios"] = {
             "paper_over_fast_total": ratio(pt["total"], ft["total"]),
             "paper_over_fast": {ph: ratio(pt.get(ph, 0), ft.get(ph, 0)) for ph in PHASES},
@@ -85,8 +86,8 @@ def main():
         rows.append(
             f"| {e.upper()} | {v[0]} / {v[1]} | {p['constraints']['initial']} → "
             f"{p['constraints']['total']} / {f['constraints']['total']} | "
-            f"{pt['factorize'][0]:.2f} / {pt['factorize'][1]:.2f} | "
-            f"{ft['factorize'][0]:.2f} / {ft['factorize'][1]:.2f} | {pt['total']:.1f} s | "
+            f"{pt['factorize']['m1']:.2f} / {pt['factorize']['m2']:.2f} | "
+            f"{ft['factorize']['m1']:.2f} / {ft['factorize']['m2']:.2f} | {pt['total']:.1f} s | "
             f"{ft['total']:.2f} s (target {TARGET_FAST_S[e]:g}) | "
             f"**{entry['ratios']['paper_over_fast_total']:.1f}×** | "
             f"{entry['ratios']['paper_total_over_factorization']:.0f}× / "

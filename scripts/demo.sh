@@ -21,4 +21,4 @@ lsmap="$build/tools/lsmap"
 # Least-squares meshes of Fig. 5.1 on CGAL's armadillo (10, 100, 1000 constraints).
 "$lsmap" lsmesh "$meshes/armadillo.off" --constraints 10,100,1000 \
   --out "$out/lsmesh/armadillo.ply" --report "$out/lsmesh/report.json"
-echo "demo: results in $out (report.json, m1_as_m2.obj, m2_as_m1.obj, correspondences.csv, figure_6_2.png)"
+echo "demo: results in $out (report.json, m1_as_m2.obj, m2_as_m1.obj, correspondences.csv, m1_to_m2.csv, figure_6_2.png)"

@@ -6,7 +6,18 @@ target_include_directories(lsmap_landmark_files PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(lsmap_landmark_files PUBLIC lsmap::engine PRIVATE lsmap_build_flags)
 add_subdirectory(pick)  # lsmap_pick: the server behind `lsmap pick` (docs/picker.md)
 file(GLOB _cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(lsmap main.cpp cli_common.cpp cli_inputs.cpp output_stage.cpp openmp_env.cpp mapping_args.cpp map_warnings.cpp ${_cmd_sources})
+# lsmap --version and report.json's lsmap_version: git describe at build time.
+set(_version_cpp ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
+add_custom_target(lsmap_version_cpp
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DFALLBACK=${PROJECT_VERSION}
+    -DIN=${CMAKE_CURRENT_SOURCE_DIR}/version.cpp.in -DOUT=${_version_cpp}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/version.cmake
+  BYPRODUCTS ${_version_cpp}
+  COMMENT "lsmap version from git")
+add_executable(lsmap main.cpp cli_common.cpp cli_inputs.cpp output_stage.cpp openmp_env.cpp
+  mapping_args.cpp map_warnings.cpp ${_version_cpp} ${_cmd_sources})
+add_dependencies(lsmap lsmap_version_cpp)
+target_include_directories(lsmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lsmap PRIVATE lsmap::engine lsmap_landmark_files lsmap_pick CLI11::CLI11 nlohmann_json::nlohmann_json lsmap_build_flags)
 install(TARGETS lsmap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_subdirectory(experiments)

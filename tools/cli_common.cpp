@@ -7,6 +7,17 @@
 
 namespace lsmap::cli {
 
+namespace {
+std::vector<std::string>& stored_command_line() {
+  static std::vector<std::string> args;
+  return args;
+}
+}  // namespace
+
+void set_command_line(int argc, char** argv) { stored_command_line().assign(argv, argv + argc); }
+
+const std::vector<std::string>& command_line() { return stored_command_line(); }
+
 std::vector<Command>& commands() {
   static std::vector<Command> all;
   return all;

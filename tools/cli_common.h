@@ -31,6 +31,12 @@ struct Register {
 /// when it is a terminal (auto), JSON lines otherwise.
 ProgressCallback make_progress(const std::string& mode);
 
+/// Records the process's arguments (main() calls it first).
+void set_command_line(int argc, char** argv);
+/// The arguments recorded by set_command_line() (argv[0] included), e.g. for
+/// report.json's `command`.
+const std::vector<std::string>& command_line();
+
 /// Adds --progress to a subcommand, storing the choice in `mode`.
 void add_progress_option(CLI::App& app, std::string& mode);
 

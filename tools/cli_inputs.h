@@ -39,7 +39,7 @@ LoadedLandmarks load_landmarks(const std::vector<std::string>& paths, const Mesh
 /// Writes `text` to `path` atomically.
 void write_text(const std::string& path, const std::string& text);
 
-/// The DESIGN §5 metrics block of one mapped mesh.
+/// The metrics block of one mapped mesh in report.json (docs/formats.md).
 nlohmann::json metrics_json(const ApproximationError& e, const TriangleQuality& q, double flipped);
 
 /// Parses "component policy" names: require, pin.

@@ -2,6 +2,7 @@
 // Everything is computed in memory first; only then are the outputs written,
 // into a staging folder that is moved into place as a whole (OutputStage), so a
 // failed run leaves no half-written result.
+#include <charconv>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -15,9 +16,11 @@
 #include "lsmap/io/mesh_io.h"
 #include "lsmap/pipeline/surface_mapper.h"
 #include "lsmap/render/figures.h"
+#include "lsmap/spatial/surface_index.h"
 #include "map_warnings.h"
 #include "mapping_args.h"
 #include "output_stage.h"
+#include "version.h"
 
 namespace lsmap::cli {
 namespace {
@@ -31,6 +34,40 @@ struct MapArgs {
   double group_separation = -1;
   bool no_metrics = false, pictures = false;
 };
+
+/// report.json's schema: 2 added schema_version, lsmap_version, command, units
+/// and warnings, and turned the per-mesh [M1, M2] arrays into {"m1", "m2"}.
+constexpr int report_schema_version = 2;
+
+/// A per-mesh pair of values as {"m1": ..., "m2": ...}.
+template <class Pair>
+nlohmann::json per_mesh(const Pair& values) {
+  if (values.size() != 2) return nullptr;
+  return {{"m1", values[0]}, {"m2", values[1]}};
+}
+
+/// The dense map from a mesh to `target` (docs/formats.md): for every vertex v,
+/// the point of `target` closest to v's mapped position (`mapped`, M1' for
+/// m1_to_m2.csv) as `vertex,face,w0,w1,w2`, weights in the face's corner order,
+/// shortest round-trip decimals.
+std::string dense_map_csv(const Points& mapped, const Mesh& target) {
+  const std::vector<SurfacePoint> points = SurfaceIndex(target).closest_points(mapped);
+  std::string out = "vertex,face,w0,w1,w2\n";
+  out.reserve(out.size() + points.size() * 64);
+  char buffer[32];
+  const auto number = [&](double x) {
+    out.append(buffer, std::to_chars(buffer, buffer + sizeof buffer, x).ptr);
+  };
+  for (std::size_t v = 0; v < points.size(); ++v) {
+    out += std::to_string(v) + "," + std::to_string(points[v].face);
+    for (int c = 0; c < 3; ++c) {
+      out += ',';
+      number(points[v].weights[c]);
+    }
+    out += '\n';
+  }
+  return out;
+}
 
 nlohmann::json point_json(const MeshPoint& p) {
   if (p.is_vertex()) return {{"vertex", p.vertices[0]}};
@@ -85,7 +122,17 @@ int run_map(const MapArgs& a) {
                           {"solve_s", r.sorting[i].solve_seconds},
                           {"query_s", r.sorting[i].query_seconds}});
   }
+  // report.json, schema in docs/formats.md (bump report_schema_version on any
+  // change that breaks a reader).
   nlohmann::json report = {
+      {"schema_version", report_schema_version},
+      {"lsmap_version", lsmap_version()},
+      {"command", command_line()},
+      {"units",
+       {{"lengths", "the input meshes' units"},
+        {"errors", "fraction of the target mesh's bounding-box diagonal"},
+        {"shares", "fraction of the faces, 0..1"},
+        {"times", "seconds"}}},
       {"mode", to_string(opt.mode)},
       {"threads", limit.threads()},
       {"inputs",
@@ -109,13 +156,13 @@ int run_map(const MapArgs& a) {
        {{"initial", r.initial_constraints},
         {"total", r.correspondences.size()},
         {"per_iteration", r.constraints_per_iteration},
-        {"pinned", r.pinned}}},
+        {"pinned", per_mesh(r.pinned)}}},
       {"iterations", iterations},
       {"timings_s",
        {{"total", 0.0},
         {"load", load_s},
         {"setup", r.timings.setup},
-        {"factorize", r.timings.factorize},
+        {"factorize", per_mesh(r.timings.factorize)},
         {"refactorize", r.timings.refactorize},
         {"enrich", r.timings.enrich},
         {"pair", r.timings.pair},
@@ -146,6 +193,11 @@ int run_map(const MapArgs& a) {
     report["timings_s"]["pictures"] = tp.seconds();
   }
 
+  Timer td;
+  const std::string m1_to_m2 = dense_map_csv(r.m1_as_m2, m2);
+  const std::string m2_to_m1 = dense_map_csv(r.m2_as_m1, m1);
+  report["timings_s"]["dense_maps"] = td.seconds();
+
   OutputStage stage;
   stage.create_folder(a.out);
   const std::string dir = a.out + "/";
@@ -153,6 +205,8 @@ int run_map(const MapArgs& a) {
   write_mesh(stage.path_for(dir + "m2_as_m1." + a.format), m2.with_vertices(r.m2_as_m1));
   write_text(stage.path_for(dir + "correspondences.csv"), csv.str());
   write_text(stage.path_for(dir + "correspondences.json"), corr_json.dump(1) + "\n");
+  write_text(stage.path_for(dir + "m1_to_m2.csv"), m1_to_m2);
+  write_text(stage.path_for(dir + "m2_to_m1.csv"), m2_to_m1);
   if (a.pictures) {
     write_file_atomically(stage.path_for(dir + "figure_6_2.png"), [&](std::ostream& os) {
       os.write(reinterpret_cast<const char*>(figure.data()),
@@ -188,7 +242,7 @@ const Register reg{Command{
           ->expected(1, 2);
       app.add_option("--out,-o", a->out,
                      "Output folder: m1_as_m2.*, m2_as_m1.*, correspondences.csv/.json, "
-                     "report.json")
+                     "m1_to_m2.csv, m2_to_m1.csv (dense maps), report.json (docs/formats.md)")
           ->required();
       add_mapping_options(app, a->mapping);
       app.add_option("--iterations", a->iterations, "Enrichment iterations (default 3)")

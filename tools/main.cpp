@@ -8,6 +8,7 @@
 #include "openmp_env.h"
 
 int main(int argc, char** argv) {
+  lsmap::cli::set_command_line(argc, argv);
   lsmap::cli::limit_openmp_threads(argv);
   CLI::App app{"lsmap: maps one triangle mesh onto another with constrained Laplacians"};
   app.require_subcommand(1);

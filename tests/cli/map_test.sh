@@ -49,6 +49,48 @@ assert m["m1_as_m2"]["error_mean"] < 0.01 and m["m2_as_m1"]["error_mean"] < 0.01
 pi = r["constraints"]["per_iteration"]
 assert pi == sorted(pi) and pi[-1] > pi[0] and pi[-1] == r["constraints"]["total"]
 PY
+# The report describes itself (docs/formats.md): schema, version, command, units,
+# per-mesh values as {"m1", "m2"}, warnings.
+python3 - "$out/report.json" "$lsmap" <<'PY' || fail "report: not self-describing (docs/formats.md)"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["schema_version"] == 2, r["schema_version"]
+assert isinstance(r["lsmap_version"], str) and r["lsmap_version"], r["lsmap_version"]
+assert r["command"][0] == sys.argv[2] and r["command"][1] == "map" and "--threads" in r["command"], r["command"]
+assert set(r["units"]) == {"lengths", "errors", "shares", "times"}, r["units"]
+for v in (r["timings_s"]["factorize"], r["constraints"]["pinned"]):
+    assert set(v) == {"m1", "m2"}, v
+assert r["constraints"]["pinned"] == {"m1": 0, "m2": 0}
+assert r["warnings"] == [], r["warnings"]
+PY
+# The dense maps: one line per vertex, a face of the other mesh, weights summing to 1,
+# and the vertex lands (within the map's error) where M1' puts it.
+python3 - "$out" "$e2" <<'PY' || fail "m1_to_m2.csv / m2_to_m1.csv: wrong content (docs/formats.md)"
+import sys
+out, e2 = sys.argv[1], sys.argv[2]
+def off(p):
+    t = open(p).read().split()
+    nv, nf = int(t[1]), int(t[2])
+    v = [tuple(map(float, t[4 + 3 * i:7 + 3 * i])) for i in range(nv)]
+    f = [tuple(map(int, t[5 + 3 * nv + 4 * k:8 + 3 * nv + 4 * k])) for k in range(nf)]
+    return v, f
+m2v, m2f = off(e2 + "/m2.off")
+prime = [tuple(map(float, l.split()[1:4])) for l in open(out + "/m1_as_m2.obj") if l.startswith("v ")]
+for name in ("m1_to_m2.csv", "m2_to_m1.csv"):
+    lines = open(out + "/" + name).read().splitlines()
+    assert lines[0] == "vertex,face,w0,w1,w2", lines[0]
+    rows = [l.split(",") for l in lines[1:]]
+    assert len(rows) == 1000 and [int(r[0]) for r in rows] == list(range(1000))
+    for r in rows:
+        assert 0 <= int(r[1]) < 2000 and abs(sum(map(float, r[2:])) - 1) < 1e-9, r
+rows = [l.split(",") for l in open(out + "/m1_to_m2.csv").read().splitlines()[1:]]
+worst = 0
+for v, r in enumerate(rows):
+    f, w = m2f[int(r[1])], list(map(float, r[2:]))
+    p = [sum(w[c] * m2v[f[c]][k] for c in range(3)) for k in range(3)]
+    worst = max(worst, sum((p[k] - prime[v][k]) ** 2 for k in range(3)) ** 0.5)
+assert worst < 0.01, worst  # M1' lies within 0.3 % of M2's diagonal (3.4) of M2
+PY
 # correspondences.csv: the landmarks first, then one line per added pair.
 pairs=$(grep -vc '^#' "$out/correspondences.csv")
 [[ $pairs == $(json_get "$out/report.json" '["constraints"]["total"]') ]] || fail "correspondences.csv has $pairs pairs"

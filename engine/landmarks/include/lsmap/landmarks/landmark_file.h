@@ -1,6 +1,6 @@
 #pragma once
 /// @file landmark_file.h
-/// Landmark files (DESIGN §5): parsing into raw records, writing, and resolving
+/// Landmark files (docs/formats.md): parsing into raw records, writing, and resolving
 /// raw records into MeshPoint pairs on two meshes.
 ///
 /// Three formats are read and written:
@@ -86,7 +86,7 @@ LandmarkFormat landmark_format_from_path(const std::string& path);
 /// @throws UsageError  if index_base is neither 0 nor 1.
 RawLandmarks read_landmarks_csv(std::istream& in, const std::string& source, Index index_base = 0);
 
-/// Reads a JSON landmark file (schema in the file comment; DESIGN §5). The
+/// Reads a JSON landmark file (schema above and in docs/formats.md). The
 /// file's own `index_base` (0 or 1, default 0) applies to its vertex and face
 /// indices. Unknown keys are ignored.
 /// @throws InputError  for invalid JSON (naming the line and column), a wrong
