@@ -15,7 +15,8 @@ add_custom_target(lsmap_version_cpp
   BYPRODUCTS ${_version_cpp}
   COMMENT "lsmap version from git")
 add_executable(lsmap main.cpp cli_common.cpp cli_inputs.cpp output_stage.cpp openmp_env.cpp
-  mapping_args.cpp map_warnings.cpp ${_version_cpp} ${_cmd_sources})
+  mapping_args.cpp map_warnings.cpp progress_bar.cpp help_examples.cpp verbosity.cpp
+  ${_version_cpp} ${_cmd_sources})
 add_dependencies(lsmap lsmap_version_cpp)
 target_include_directories(lsmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lsmap PRIVATE lsmap::engine lsmap_landmark_files lsmap_pick CLI11::CLI11 nlohmann_json::nlohmann_json lsmap_build_flags)

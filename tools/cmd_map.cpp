@@ -20,6 +20,8 @@
 #include "map_warnings.h"
 #include "mapping_args.h"
 #include "output_stage.h"
+#include "progress_bar.h"
+#include "verbosity.h"
 #include "version.h"
 
 namespace lsmap::cli {
@@ -89,14 +91,15 @@ int run_map(const MapArgs& a) {
   const Mesh m2 = read_mesh(a.m2);
   const LoadedLandmarks lm = load_landmarks(a.landmarks, m1, m2, policy, a.index_base);
   const double load_s = t.seconds();
-  for (const std::string& note : lm.notes) std::cerr << "lsmap map: note: " << note << "\n";
+  for (const std::string& note : lm.notes) print_note("map", note);
   std::vector<std::string> warnings = lm.warnings;
-  for (const std::string& w : lm.warnings) std::cerr << "lsmap map: warning: " << w << "\n";
+  for (const std::string& w : lm.warnings) print_warning("map", w);
 
   const MapResult r = map_surfaces(m1, m2, lm.landmarks, opt, lm.pins);
   const MapOptions used = opt.resolved();
+  end_progress_line();
   for (const std::string& w : map_result_warnings(m1, m2, r, opt.compute_metrics)) {
-    std::cerr << "lsmap map: warning: " << w << "\n";
+    print_warning("map", w);
     warnings.push_back(w);
   }
 
@@ -217,15 +220,24 @@ int run_map(const MapArgs& a) {
   write_text(stage.path_for(dir + "report.json"), report.dump(2) + "\n");
   stage.commit();
 
-  std::cout << "lsmap map (" << to_string(opt.mode) << ", " << limit.threads()
-            << " threads): " << r.initial_constraints << " -> " << r.correspondences.size()
-            << " constraints in " << report["timings_s"]["total"].get<double>() << " s";
-  if (opt.compute_metrics) {
-    std::cout << "; error mean/max M1'->M2 " << r.m1_as_m2_metrics.error.mean << "/"
-              << r.m1_as_m2_metrics.error.max << ", M2'->M1 " << r.m2_as_m1_metrics.error.mean
-              << "/" << r.m2_as_m1_metrics.error.max;
+  if (verbosity() == Verbosity::verbose) {
+    std::cerr << "lsmap map: constraints per iteration:";
+    for (const auto c : r.constraints_per_iteration) std::cerr << " " << c;
+    std::cerr << "\nlsmap map: times (s): load " << load_s << ", setup " << r.timings.setup
+              << ", factorize " << r.timings.factorize[0] << " + " << r.timings.factorize[1]
+              << ", enrich " << r.timings.enrich << ", pair " << r.timings.pair << ", solve "
+              << r.timings.solve << ", metrics " << r.timings.metrics << "\n";
   }
-  std::cout << " -> " << a.out << "\n";
+  std::ostream& out = summary_stream();
+  out << "lsmap map (" << to_string(opt.mode) << ", " << limit.threads()
+      << " threads): " << r.initial_constraints << " -> " << r.correspondences.size()
+      << " constraints in " << report["timings_s"]["total"].get<double>() << " s";
+  if (opt.compute_metrics) {
+    out << "; error mean/max M1'->M2 " << r.m1_as_m2_metrics.error.mean << "/"
+        << r.m1_as_m2_metrics.error.max << ", M2'->M1 " << r.m2_as_m1_metrics.error.mean << "/"
+        << r.m2_as_m1_metrics.error.max;
+  }
+  out << " -> " << a.out << "\n";
   return 0;
 }
 

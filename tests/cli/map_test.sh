@@ -135,6 +135,28 @@ assert all(x['constrained_max_error'] < 1e-6 for x in r['runs'])
 " || fail "lsmesh: errors do not fall or constraints not reproduced"
 expect_exit 3 "line 1" "$lsmap" lsmesh "$e2/m1.off" -c <(echo 5000) -o "$tmp/ls2.obj"
 
+# Command-line habits (issue 14): --version, a suggestion for a mistyped command,
+# examples in every --help, -q/-v, one progress bar that ends its line.
+expect_exit 0 "" "$lsmap" --version
+grep -q "^lsmap ." "$tmp/out" || fail "--version printed: $(cat "$tmp/out")"
+expect_exit 2 "unknown command 'mpa' (did you mean 'map'?)" "$lsmap" mpa a.off b.off
+for cmd in map transfer morph eval lsmesh render check pick; do
+  "$lsmap" "$cmd" --help >"$tmp/help" 2>&1 || fail "$cmd --help exited $?"
+  grep -q "^Examples:" "$tmp/help" && grep -q "^  lsmap $cmd " "$tmp/help" ||
+    fail "$cmd --help has no example"
+done
+expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/q" -q
+[[ ! -s "$tmp/out" && ! -s "$tmp/err" ]] || fail "map -q printed: $(cat "$tmp/out" "$tmp/err")"
+expect_exit 0 "" "$lsmap" -v map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/v" --progress none
+grep -q "constraints per iteration: 16 " "$tmp/err" || fail "map -v: no per-iteration line: $(cat "$tmp/err")"
+expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/bar" --progress bar
+# One line, redrawn in place (\r), ended by one newline before the summary on stdout.
+[[ $(tr -cd '\n' <"$tmp/err" | wc -c) -eq 1 ]] || fail "progress bar: $(tr -cd '\n' <"$tmp/err" | wc -c) lines, expected 1"
+[[ $(tr -cd '\r' <"$tmp/err" | wc -c) -gt 3 ]] || fail "progress bar was not redrawn in place"
+tr '\r' '\n' <"$tmp/err" | grep -q "iteration 3/3 pair .*elapsed" || fail "progress bar lacks iteration 3/3"
+tr '\r' '\n' <"$tmp/err" | grep -q "ETA" || fail "progress bar lacks an ETA"
+grep -q "^lsmap map (fast" "$tmp/out" || fail "summary not on its own line: $(cat "$tmp/out")"
+
 if ((failures)); then
   echo "$failures failure(s)"
   exit 1
