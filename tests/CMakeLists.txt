@@ -70,7 +70,7 @@ if(TARGET lsmap::metrics)
     "GroundTruthMapError.IdentityOnToscaCat:DenseMap.Shrec19OneBasedGroundTruth:DenseMap.PyfmLionToCatIsZeroBased")
 endif()
 if(TARGET lsmap::landmarks)
-  lsmap_add_test(landmarks LIBS lsmap::landmarks lsmap::spatial lsmap::io CORPUS
+  lsmap_add_test(landmarks LIBS lsmap::landmarks lsmap::landmark_files lsmap::spatial lsmap::io CORPUS
     "ValidateLandmarks.RealMarkerFilesOnTheirMeshes:LandmarkCsv.HorseCamelConsWithCountLine:LandmarkCsv.CatLionMarkersWithComments:LandmarkCsv.PyfmLandmarksSpaceSeparated")
 endif()
 if(TARGET lsmap::render)

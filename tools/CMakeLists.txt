@@ -1,9 +1,5 @@
 # The lsmap command line: the only code that touches files (through lsmap::io).
 # Each subcommand lives in its own cmd_<name>.cpp and registers itself.
-# Landmark-file reading shared by the subcommands and the picker.
-add_library(lsmap_landmark_files STATIC landmark_files.cpp)
-target_include_directories(lsmap_landmark_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lsmap_landmark_files PUBLIC lsmap::engine PRIVATE lsmap_build_flags)
 add_subdirectory(pick)  # lsmap_pick: the server behind `lsmap pick` (docs/picker.md)
 file(GLOB _cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 # lsmap --version and report.json's lsmap_version: git describe at build time.
@@ -19,6 +15,6 @@ add_executable(lsmap main.cpp cli_common.cpp cli_inputs.cpp output_stage.cpp ope
   ${_version_cpp} ${_cmd_sources})
 add_dependencies(lsmap lsmap_version_cpp)
 target_include_directories(lsmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lsmap PRIVATE lsmap::engine lsmap_landmark_files lsmap_pick CLI11::CLI11 nlohmann_json::nlohmann_json lsmap_build_flags)
+target_link_libraries(lsmap PRIVATE lsmap::engine lsmap_pick CLI11::CLI11 nlohmann_json::nlohmann_json lsmap_build_flags)
 install(TARGETS lsmap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_subdirectory(experiments)

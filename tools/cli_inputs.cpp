@@ -8,9 +8,9 @@
 #include <cstdlib>
 #include <limits>
 
-#include "landmark_files.h"
 #include "lsmap/core/error.h"
 #include "lsmap/io/atomic_file.h"
+#include "lsmap/landmarks/landmark_files.h"
 
 namespace lsmap::cli {
 ComponentPolicy parse_component_policy(const std::string& name) {
@@ -22,7 +22,7 @@ ComponentPolicy parse_component_policy(const std::string& name) {
 LoadedLandmarks load_landmarks(const std::vector<std::string>& paths, const Mesh& m1,
                                const Mesh& m2, ComponentPolicy policy, Index index_base) {
   std::string source;
-  const RawLandmarks raw = read_landmark_files(paths, index_base, source);
+  const RawLandmarks raw = read_landmark_files(paths, index_base, &source);
   ResolveReport resolve_report;
   const Landmarks resolved = resolve_landmarks(raw, m1, m2, source, {}, &resolve_report);
   const LandmarkReport report =

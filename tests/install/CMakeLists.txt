@@ -1,6 +1,7 @@
 # Proves the exported package works: install the build tree into a scratch
 # prefix, then configure, build and run a tiny consumer that does
-# find_package(lsmap) and links lsmap::engine.
+# find_package(lsmap) and links lsmap::engine, and maps the repository's
+# data/e2 files with map_surfaces() as the README shows.
 #
 # A sanitized tree (LSMAP_SANITIZE) builds the consumer with the same compiler
 # and sanitizer flags: the libraries' Eigen then allocates the way the
@@ -17,6 +18,7 @@ add_test(NAME install.consumer
     -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/prefix
     -DCONSUMER_SRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer
     -DCONSUMER_BUILD=${CMAKE_CURRENT_BINARY_DIR}/consumer-build
+    -DDATA_DIR=${PROJECT_SOURCE_DIR}/data/e2
     -DBUILD_TYPE=$<CONFIG>
     -DCONSUMER_CXX=${CMAKE_CXX_COMPILER}
     "-DCONSUMER_FLAGS=${_consumer_flags}"

@@ -116,4 +116,4 @@ set_source_files_properties(${_generated} PROPERTIES OBJECT_DEPENDS "${_files}")
 add_library(lsmap_pick STATIC pick_session.cpp pick_server.cpp pick_assets.cpp ${_generated})
 target_include_directories(lsmap_pick PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lsmap_pick PUBLIC lsmap::engine nlohmann_json::nlohmann_json lsmap_httplib
-                      PRIVATE lsmap_landmark_files lsmap_build_flags)
+                      PRIVATE lsmap_build_flags)

@@ -4,10 +4,10 @@
 #include <cstring>
 #include <sstream>
 
-#include "landmark_files.h"
 #include "lsmap/core/error.h"
 #include "lsmap/core/timer.h"
 #include "lsmap/io/atomic_file.h"
+#include "lsmap/landmarks/landmark_files.h"
 #include "lsmap/metrics/approximation.h"
 
 namespace lsmap::pick {
@@ -177,7 +177,7 @@ nlohmann::json PickSession::parse_landmarks(const nlohmann::json& request) const
 
 nlohmann::json PickSession::load_landmark_files(const std::vector<std::string>& paths) const {
   std::string source;
-  const RawLandmarks raw = cli::read_landmark_files(paths, 0, source);
+  const RawLandmarks raw = read_landmark_files(paths, 0, &source);
   const Landmarks resolved = resolve_landmarks(raw, m1_.mesh, m2_.mesh, source);
   return pairs_to_json(resolved);
 }
