@@ -34,7 +34,7 @@ struct MapArgs {
   int threads = 0, iterations = 3;
   Index index_base = 0;
   double group_separation = -1;
-  bool no_metrics = false, pictures = false;
+  bool no_metrics = false, pictures = false, deterministic = false;
 };
 
 /// report.json's schema: 2 added schema_version, lsmap_version, command, units
@@ -77,7 +77,9 @@ nlohmann::json point_json(const MeshPoint& p) {
 }
 
 int run_map(const MapArgs& a) {
-  const ThreadLimit limit(a.threads);
+  // Measured: one thread gives byte-identical outputs run after run, two do not
+  // (pair order within a batch and last-bit sums differ; README "Determinism").
+  const ThreadLimit limit(a.deterministic ? 1 : a.threads);
   MapOptions opt = a.mapping.map_options();
   opt.iterations = a.iterations;
   opt.group_separation = a.group_separation;
@@ -154,7 +156,8 @@ int run_map(const MapArgs& a) {
         {"separation", used.separation},
         {"distance_ratio", used.distance_ratio},
         {"group_separation", used.group_separation},
-        {"component_policy", a.mapping.policy}}},
+        {"component_policy", a.mapping.policy},
+        {"deterministic", a.deterministic}}},
       {"constraints",
        {{"initial", r.initial_constraints},
         {"total", r.correspondences.size()},
@@ -263,6 +266,9 @@ const Register reg{Command{
                      "Laplace Voronoi: sites this many constraint spacings apart share one "
                      "solve (paper 0 = one solve per site, fast 4)");
       app.add_option("--threads", a->threads, "Threads (default: all cores)");
+      app.add_flag("--deterministic", a->deterministic,
+                   "Byte-identical outputs for the same inputs and options: runs on one thread "
+                   "(overrides --threads; see the README)");
       app.add_option("--format", a->format, "Mesh output format: obj (default), off, ply")
           ->check(CLI::IsMember({"obj", "off", "ply"}));
       app.add_option("--index-base", a->index_base, "Index base of CSV landmarks (0 or 1)")

@@ -157,6 +157,19 @@ tr '\r' '\n' <"$tmp/err" | grep -q "iteration 3/3 pair .*elapsed" || fail "progr
 tr '\r' '\n' <"$tmp/err" | grep -q "ETA" || fail "progress bar lacks an ETA"
 grep -q "^lsmap map (fast" "$tmp/out" || fail "summary not on its own line: $(cat "$tmp/out")"
 
+# --deterministic: byte-identical outputs at any --threads (two runs at 2 threads
+# and one at 1; without it, 2-thread runs differ in the last bits and pair order).
+for run in t2a t2b t1; do
+  threads=2
+  [[ $run == t1 ]] && threads=1
+  expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/det-$run" \
+    --threads "$threads" --deterministic --progress none
+done
+for f in m1_as_m2.obj m2_as_m1.obj correspondences.csv correspondences.json m1_to_m2.csv m2_to_m1.csv; do
+  cmp -s "$tmp/det-t2a/$f" "$tmp/det-t2b/$f" || fail "--deterministic: $f differs between two runs"
+  cmp -s "$tmp/det-t2a/$f" "$tmp/det-t1/$f" || fail "--deterministic: $f differs from --threads 1"
+done
+
 if ((failures)); then
   echo "$failures failure(s)"
   exit 1
