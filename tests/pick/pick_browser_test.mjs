@@ -3,8 +3,8 @@
 //
 //   node pick_browser_test.mjs LSMAP REPO_DIR OUT_DIR
 //
-// Starts `lsmap pick data/e2/m1.off data/e2/m2.off`, clicks two landmark pairs
-// on the canvases (one as a point on a face, one snapped to a vertex), saves
+// Starts `lsmap pick data/e2/m1.off data/e2/m2.off`, clicks three landmark pairs
+// on the canvases (one as a point on a face, two snapped to vertices), saves
 // them as JSON, checks the file and maps with it (`lsmap map --iterations 0`),
 // bakes, loads E2's 16 pairs through the file input, bakes twice more, checks
 // M1' is shown coloured, shows an input error, writes OUT_DIR/pick.png (and
@@ -93,7 +93,7 @@ async function drawnShare(page, selector) {
 // The first vertex of `candidates` that is the visible surface in both views.
 async function visibleVertex(page, candidates, not) {
   for (const v of candidates) {
-    if (v === not) continue;
+    if ([].concat(not).includes(v)) continue;
     const [a, b] = await page.evaluate((v) => [1, 2].map((w) => window.lsmapPick.screenPointOfVertex(w, v)), v);
     if (a.visible && b.visible) return { v, a, b };
   }
@@ -137,16 +137,20 @@ async function main() {
   const ring = Array.from({ length: 40 }, (_, i) => 6 * 40 + i);
   const first = await visibleVertex(page, ring);
   const second = await visibleVertex(page, [...ring.slice(20), ...ring.slice(0, 20)], first.v);
-  console.log(`clicking vertices ${first.v} and ${second.v}`);
+  const third = await visibleVertex(page, [...ring.slice(10), ...ring.slice(0, 10)], [first.v, second.v]);
+  console.log(`clicking vertices ${first.v}, ${second.v} and ${third.v}`);
 
-  // Pair 1: a point on a face (snap off). Pair 2: snapped to the vertex.
+  // Pair 1: a point on a face (snap off). Pairs 2 and 3: snapped to the vertex
+  // (a mapping needs 3 landmarks not on one line: three points of a ring).
   await page.mouse.click(first.a.x, first.a.y);
   await page.mouse.click(first.b.x, first.b.y);
   await page.check('#snap');
   await page.mouse.click(second.a.x, second.a.y);
   await page.mouse.click(second.b.x, second.b.y);
-  await page.waitForSelector('#pairs[data-count="2"]', { timeout: 10000 });
-  check(await page.locator('#pairs li').count() === 2, 'the page lists 2 pairs');
+  await page.mouse.click(third.a.x, third.a.y);
+  await page.mouse.click(third.b.x, third.b.y);
+  await page.waitForSelector('#pairs[data-count="3"]', { timeout: 10000 });
+  check(await page.locator('#pairs li').count() === 3, 'the page lists 3 pairs');
 
   // Save as JSON to a temporary path and check the file.
   const saved = path.join(tmp, 'picked.json');
@@ -155,7 +159,7 @@ async function main() {
   await page.click('#save');
   await page.waitForSelector('#status[data-state="ok"]', { timeout: 10000 });
   const doc = JSON.parse(fs.readFileSync(saved, 'utf8'));
-  check(doc.format === 'landmark-pairs' && doc.version === 1 && doc.pairs.length === 2, 'saved JSON holds 2 pairs');
+  check(doc.format === 'landmark-pairs' && doc.version === 1 && doc.pairs.length === 3, 'saved JSON holds 3 pairs');
   const faces = await page.evaluate(() => [1, 2].map((w) => Array.from(window.lsmapPick.state.meshes[w].indices)));
   for (const [side, which] of [['src', 0], ['dst', 1]]) {
     const p = doc.pairs[0][side];
@@ -179,7 +183,7 @@ async function main() {
   execFileSync(lsmap, ['map', m1, m2, '--landmarks', saved, '--iterations', '0', '--no-metrics',
     '--out', mapOut, '--threads', '2'], { stdio: ['ignore', 'ignore', 'inherit'] });
   const report = JSON.parse(fs.readFileSync(path.join(mapOut, 'report.json'), 'utf8'));
-  check(report.inputs.landmarks === 2 && report.constraints.initial === 2, 'lsmap map reads the saved file: 2 landmarks');
+  check(report.inputs.landmarks === 3 && report.constraints.initial === 3, 'lsmap map reads the saved file: 3 landmarks');
 
   // Bake: M1' and M2' coloured by error.
   await page.click('#bake');
@@ -197,7 +201,7 @@ async function main() {
   await page.waitForSelector('#pairs[data-count="16"]', { timeout: 10000 });
   check(true, 'loading data/e2/landmarks.csv lists 16 pairs');
   await page.click('#bake');
-  await page.waitForSelector('#result-view[data-constraints]:not([data-constraints="2"])', { timeout: 60000 });
+  await page.waitForSelector('#result-view[data-constraints]:not([data-constraints="3"])', { timeout: 60000 });
   const rv16 = await page.$eval('#result-view', (el) => ({ ...el.dataset }));
   check(rv16.iterations === '1' && Number(rv16.constraints) >= 16,
     `16 landmarks: the mapper is rebuilt (iteration ${rv16.iterations}, ${rv16.constraints} constraints)`);
