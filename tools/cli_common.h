@@ -27,8 +27,8 @@ struct Register {
   explicit Register(Command c);
 };
 
-/// Progress output selected by --progress auto|bar|jsonl|none: a bar on stderr
-/// when it is a terminal (auto), JSON lines otherwise.
+/// --progress auto|bar|jsonl|none (progress_bar.cpp, nothing under -q): one bar
+/// on stderr (auto: only on a terminal), or JSON lines for other programs.
 ProgressCallback make_progress(const std::string& mode);
 
 /// Records the process's arguments (main() calls it first).
