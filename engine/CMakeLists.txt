@@ -1,5 +1,5 @@
 # One static library per concern; data flows io -> mesh -> operators -> solve -> stages -> pipeline.
-foreach(module core mesh io laplacian solve spatial lsmesh enrich pairing landmarks metrics pipeline render transfer)
+foreach(module core mesh io laplacian solve spatial lsmesh enrich pairing register landmarks metrics pipeline render transfer)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
