@@ -28,6 +28,7 @@ find_package(embree 3 REQUIRED)
 find_package(CHOLMOD REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
+find_package(Freetype REQUIRED)  # engine/render: figure text (DejaVu Sans, read by tools/)
 
 add_subdirectory(engine)
 if(LSMAP_BUILD_TOOLS)

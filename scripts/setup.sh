@@ -11,6 +11,8 @@ packages=(
   libeigen3-dev libtbb-dev libembree-dev
   libgtest-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libpng-dev
+  # figures: text through FreeType with DejaVu Sans (engine/render, tools/figure_support.h)
+  libfreetype-dev fonts-dejavu-core
   libcgal-demo
   # scripts/fuzz.sh: clang with libFuzzer and its sanitizer runtimes, and
   # assimp's test models (malformed and format-edge-case meshes) as seeds.

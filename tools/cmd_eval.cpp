@@ -8,16 +8,21 @@
 
 #include "cli_common.h"
 #include "cli_inputs.h"
+#include "figure_support.h"
 #include "lsmap/core/error.h"
 #include "lsmap/core/threads.h"
+#include "lsmap/io/atomic_file.h"
 #include "lsmap/io/mesh_io.h"
 #include "lsmap/metrics/ground_truth.h"
+#include "lsmap/render/plot.h"
+#include "lsmap/render/png.h"
 
 namespace lsmap::cli {
 namespace {
 
 struct EvalArgs {
-  std::string mapped, target, gt = "identity", gt_format = "dense", out;
+  std::string mapped, target, gt = "identity", gt_format = "dense", out, plot, label;
+  double plot_max = 0.25;
   int gt_base = 0, threads = 0;
   Index max_vertices = 0;
 };
@@ -27,8 +32,24 @@ nlohmann::json finite_or_null(double x) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
 }
 
+// The cumulative error curve of `e` as PNG bytes.
+std::vector<unsigned char> error_plot(const MapError& e, const EvalArgs& a) {
+  PlotOptions po;
+  po.layout.font = load_figure_font();
+  po.x_max = a.plot_max;
+  po.title = "mean " + format_value(e.mean) + ", median " + format_value(e.median) + " (" +
+             std::to_string(e.evaluated) + " vertices" +
+             (e.unreachable > 0 ? ", " + std::to_string(e.unreachable) + " unreachable" : "") + ")";
+  CurveSeries s;
+  s.label = a.label;
+  s.errors = e.errors;
+  return encode_png(cumulative_error_plot({s}, po));
+}
+
 int run_eval(const EvalArgs& a) {
+  if (!(a.plot_max > 0)) throw UsageError("--plot-max: expected a positive error");
   const ThreadLimit limit(a.threads);
+  if (!a.plot.empty()) load_figure_font();  // a missing font fails before the work
   const Mesh mapped = read_mesh(a.mapped);
   const Mesh target = read_mesh(a.target);
   GroundTruth truth = GroundTruth::identity();
@@ -69,6 +90,12 @@ int run_eval(const EvalArgs& a) {
                                  {"median", finite_or_null(e.median)},
                                  {"curve", curve},
                                  {"threads", limit.threads()}};
+  if (!a.plot.empty()) {
+    const std::vector<unsigned char> png = error_plot(e, a);
+    write_file_atomically(a.plot, [&](std::ostream& os) {
+      os.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    });
+  }
   if (!a.out.empty()) write_text(a.out, report.dump(2) + "\n");
   std::cout << report.dump(2) << "\n";
   return 0;
@@ -94,6 +121,12 @@ const Register reg{Command{
                      "Evaluate at most this many vertices (deterministic subsample; 0 = all)");
       app.add_option("--out,-o", a->out, "Also write the JSON here");
       app.add_option("--threads", a->threads, "Threads (default: all cores)");
+      app.add_option(
+          "--plot", a->plot,
+          "Also write the cumulative error curve as a PNG: x = error / sqrt(area of M2), "
+          "y = share of evaluated vertices with at most that error");
+      app.add_option("--plot-max", a->plot_max, "Right end of the curve's x axis (default 0.25)");
+      app.add_option("--label", a->label, "Legend entry of the curve (default: none)");
       return [a] { return run_eval(*a); };
     }}};
 

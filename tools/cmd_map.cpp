@@ -8,6 +8,7 @@
 
 #include "cli_common.h"
 #include "cli_inputs.h"
+#include "figure_support.h"
 #include "lsmap/core/error.h"
 #include "lsmap/core/threads.h"
 #include "lsmap/core/timer.h"
@@ -128,13 +129,21 @@ int run_map(const MapArgs& a) {
   std::vector<unsigned char> figure;
   if (a.pictures) {
     Timer tp;
-    std::vector<Index> c1, c2;
-    for (const LandmarkPair& p : r.correspondences) {
-      c1.push_back(p.src.nearest_vertex());
-      c2.push_back(p.dst.nearest_vertex());
+    // The first initial_constraints pairs are the user's landmarks (numbered in
+    // the figure), the rest the enrichment's (figure_support.h).
+    FigureConstraints c;
+    for (size_t k = 0; k < r.correspondences.size(); ++k) {
+      const LandmarkPair& p = r.correspondences[k];
+      const bool landmark = static_cast<Index>(k) < r.initial_constraints;
+      (landmark ? c.landmarks1 : c.enrichment1).push_back(p.src.nearest_vertex());
+      (landmark ? c.landmarks2 : c.enrichment2).push_back(p.dst.nearest_vertex());
     }
+    FigureOptions fo = figure_options(FigureArgs{});
+    std::string note;
+    fo.m1_to_m2 = landmark_alignment(m1, m2, c.landmarks1, c.landmarks2, &note);
+    if (!note.empty()) std::cerr << "lsmap map: note: " << note << "\n";
     figure =
-        figure_6_2_png(m1, m1.with_vertices(r.m1_as_m2), m2, m2.with_vertices(r.m2_as_m1), c1, c2);
+        figure_6_2_png(m1, m1.with_vertices(r.m1_as_m2), m2, m2.with_vertices(r.m2_as_m1), c, fo);
     report["timings_s"]["pictures"] = tp.seconds();
   }
 

@@ -8,10 +8,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli_common.h"
+#include "figure_support.h"
 #include "lsmap/core/error.h"
 #include "lsmap/io/atomic_file.h"
 #include "lsmap/io/mesh_io.h"
@@ -26,7 +28,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct RenderArgs {
-  std::string mesh, map_dir, out, view = "front", size, scalar, dots, range;
+  std::string mesh, map_dir, out, size, scalar, dots, range;
+  FigureArgs figure;
   int dots_column = 0;
   bool flat = false;
 };
@@ -235,11 +238,32 @@ int run_map_figure(const RenderArgs& a, const FigureOptions& fo) {
                           std::to_string(m2.num_vertices()) + " like M2 (" + p2 + ")");
   }
   const std::string csv = (fs::path(a.map_dir) / "correspondences.csv").string();
-  const std::vector<Index> c1 = unique_sorted(read_vertex_column(csv, 0, m1.num_vertices(), "M1"));
-  const std::vector<Index> c2 = unique_sorted(read_vertex_column(csv, 1, m2.num_vertices(), "M2"));
-  write_png(a.out, figure_6_2_png(m1, m1_as_m2, m2, m2_as_m1, c1, c2, fo));
-  std::cout << "lsmap render: Fig. 6.2 of " << a.map_dir << " (" << c1.size() << " + " << c2.size()
-            << " constrained vertices) -> " << a.out << "\n";
+  const std::vector<Index> c1 = read_vertex_column(csv, 0, m1.num_vertices(), "M1");
+  const std::vector<Index> c2 = read_vertex_column(csv, 1, m2.num_vertices(), "M2");
+  // The first constraints.initial pairs are the user's landmarks (lsmap map
+  // writes them first); without that count every pair is drawn small.
+  size_t initial = 0;
+  if (const auto it = report.find("constraints"); it != report.end() && it->is_object() &&
+                                                  it->contains("initial") &&
+                                                  (*it)["initial"].is_number_unsigned()) {
+    initial = std::min((*it)["initial"].get<size_t>(), c1.size());
+  } else {
+    std::cerr << "lsmap render: note: " << report_path
+              << " has no constraints.initial; landmarks are not told apart\n";
+  }
+  FigureConstraints c;
+  c.landmarks1.assign(c1.begin(), c1.begin() + initial);
+  c.landmarks2.assign(c2.begin(), c2.begin() + initial);
+  c.enrichment1 = unique_sorted({c1.begin() + initial, c1.end()});
+  c.enrichment2 = unique_sorted({c2.begin() + initial, c2.end()});
+  FigureOptions options = fo;
+  std::string note;
+  options.m1_to_m2 = landmark_alignment(m1, m2, c.landmarks1, c.landmarks2, &note);
+  if (!note.empty()) std::cerr << "lsmap render: note: " << note << "\n";
+  write_png(a.out, figure_6_2_png(m1, m1_as_m2, m2, m2_as_m1, c, options));
+  std::cout << "lsmap render: Fig. 6.2 of " << a.map_dir << " (" << c.landmarks1.size()
+            << " landmarks, " << c.enrichment1.size() << " + " << c.enrichment2.size()
+            << " enrichment vertices) -> " << a.out << "\n";
   return 0;
 }
 
@@ -249,18 +273,16 @@ int run_render(const RenderArgs& a) {
   }
   int w = 0, h = 0;
   parse_size(a.size, w, h);
-  const View view = parse_view(a.view);
+  FigureOptions fo = figure_options(a.figure);
+  fo.smooth = !a.flat;
   if (!a.map_dir.empty()) {
     if (!a.scalar.empty() || !a.dots.empty()) {
       throw UsageError("render --map: --scalar and --dots apply to a single MESH only");
     }
-    FigureOptions fo;
     if (w > 0) {
       fo.panel_width = w;
       fo.panel_height = h;
     }
-    fo.view = view;
-    fo.smooth = !a.flat;
     if (!a.range.empty()) {
       Scalar lo = 0, hi = 0;
       parse_range(a.range, lo, hi);
@@ -275,33 +297,53 @@ int run_render(const RenderArgs& a) {
     style.width = w;
     style.height = h;
   }
-  style.view = view;
-  style.smooth = !a.flat;
+  style.view = fo.view;
+  style.smooth = fo.smooth;
+  style.camera = fit_camera({&mesh.vertices()}, fo.view, pca_frame(mesh.vertices(), fo.up),
+                            style.width, style.height);
+  std::vector<Scalar> values;
   if (!a.scalar.empty()) {
     style.color_source = ColorSource::scalar;
     style.scalar = read_scalar(a.scalar, mesh.num_vertices());
-    if (!a.range.empty()) parse_range(a.range, style.scalar_min, style.scalar_max);
+    values.assign(style.scalar.data(), style.scalar.data() + style.scalar.size());
+    ColorScale scale = make_color_scale(values, fo.clip_percentile, fo.log_scale, false);
+    if (!a.range.empty()) parse_range(a.range, scale.lo, scale.hi);
+    if (scale.log && !(scale.lo > 0)) {
+      throw UsageError("--log with --range '" + a.range + "': expected LO > 0");
+    }
+    style.scale = scale;
   } else if (mesh.attributes().colors.rows() == mesh.num_vertices() && mesh.num_vertices() > 0) {
     style.color_source = ColorSource::vertex_colors;
     style.colors = mesh.attributes().colors.leftCols(3);
   }
   if (!a.dots.empty()) {
+    DotSet dots;
     for (const Index v : read_vertex_column(a.dots, a.dots_column, mesh.num_vertices(), a.mesh)) {
-      style.dots.push_back(mesh.vertex(v));
+      dots.points.push_back(mesh.vertex(v));
     }
+    style.dots.push_back(std::move(dots));
   }
   Image image = render_mesh(mesh, style);
   if (style.color_source == ColorSource::scalar) {
-    const auto [lo, hi] = scalar_range(style);
-    ComposeOptions co;
-    co.title_scale = image.width() >= 400 ? 2 : 1;
-    image = compose_column({image, legend_bar(std::clamp(image.width() / 2, 100, 640), 14, lo, hi,
-                                              fs::path(a.scalar).filename().string(), co)},
-                           co);
+    const ColorScale scale = *style.scale;
+    Scalar max_value = -std::numeric_limits<Scalar>::infinity();
+    for (const Scalar v : values) {
+      if (std::isfinite(v)) max_value = std::max(max_value, v);
+    }
+    LegendOptions legend;
+    legend.caption = fs::path(a.scalar).filename().string() + (scale.log ? ", log scale" : "") +
+                     " (max " + format_value(max_value) + ")";
+    legend.clipped_high = max_value > scale.hi;
+    if (legend.clipped_high && a.range.empty()) {
+      legend.high_note = format_value(fo.clip_percentile) + "th percentile";
+    }
+    ComposeOptions co = fo.layout;
+    image = compose_column(
+        {image, legend_bar(std::clamp(image.width() / 2, 100, 640), 14, scale, legend, co)}, co);
   }
   write_png(a.out, encode_png(image));
-  std::cout << "lsmap render: " << a.mesh << " (" << to_string(view) << ", " << image.width() << "x"
-            << image.height() << ") -> " << a.out << "\n";
+  std::cout << "lsmap render: " << a.mesh << " (" << to_string(fo.view) << ", " << image.width()
+            << "x" << image.height() << ") -> " << a.out << "\n";
   return 0;
 }
 
@@ -314,10 +356,11 @@ const Register reg{Command{
                      "or use --map");
       app.add_option("--map", a->map_dir,
                      "Output folder of lsmap map: render thesis Fig. 6.2 (M1 | M2' | M1' | M2, "
-                     "coloured by approximation error, constraints as green dots)");
+                     "coloured by approximation error, the landmarks numbered, the enrichment "
+                     "constraints as small dots; M1 aligned to M2 by the landmarks' similarity, "
+                     "one camera for all panels)");
       app.add_option("--out,-o", a->out, "PNG file to write (atomically)")->required();
-      app.add_option("--view", a->view, "front (default), side, top, three-quarter")
-          ->check(CLI::IsMember({"front", "side", "top", "three-quarter"}));
+      add_figure_options(app, a->figure, true);
       app.add_option("--size", a->size,
                      "Image size WxH (default 800x800; with --map the size of one panel, "
                      "default 400x400)");
@@ -325,10 +368,10 @@ const Register reg{Command{
                      "Colour by a per-vertex scalar (viridis), one value per vertex; adds a "
                      "legend under the picture");
       app.add_option("--range", a->range,
-                     "Colormap range LO,HI (default: the data's extent; with --map only HI is "
-                     "used, the error range is 0..HI)");
+                     "Colour scale range LO,HI (default: the data's minimum to --clip's "
+                     "percentile; with --map only HI is used, the error scale is 0..HI)");
       app.add_option("--dots", a->dots,
-                     "Draw vertices as green dots: a CSV whose lines start with vertex "
+                     "Draw vertices as dots: a CSV whose lines start with vertex "
                      "indices (# comments), e.g. correspondences.csv");
       app.add_option("--dots-column", a->dots_column,
                      "Which comma-separated column of --dots holds the indices (default 0)")

@@ -12,6 +12,7 @@
 
 #include "cli_common.h"
 #include "cli_inputs.h"
+#include "figure_support.h"
 #include "lsmap/core/error.h"
 #include "lsmap/core/threads.h"
 #include "lsmap/core/timer.h"
@@ -290,6 +291,7 @@ int run_transfer(const TransferArgs& a) {
         panels.push_back({&tgt, e.col(0), {}, std::filesystem::path(extra).stem().string()});
       }
       FigureOptions fo;
+      fo.layout.font = load_figure_font();
       fo.panel_width = fo.panel_height = 360;
       png = encode_png(transfer_picture(panels, fo));
     }

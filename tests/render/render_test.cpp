@@ -16,6 +16,7 @@
 #include "lsmap/render/figures.h"
 #include "lsmap/render/png.h"
 #include "test_data.h"
+#include "test_font.h"
 
 namespace lsmap {
 namespace {
@@ -129,20 +130,23 @@ TEST(Render, DotOnVisibleSideShowsAndHiddenOneDoesNot) {
   RenderStyle s;
   s.width = 120;
   s.height = 120;
-  s.dot_radius = 5;
+  DotSet dot;
+  dot.radius = 5;
   const Image plain = render_mesh(sphere, s);
   const Index front = extreme_vertex(sphere, 2, true), back = extreme_vertex(sphere, 2, false);
   const Camera cam = camera_for(sphere, s);
 
   RenderStyle f = s;
-  f.dots = {sphere.vertex(front)};
+  dot.points = {sphere.vertex(front)};
+  f.dots = {dot};
   const Image with_front = render_mesh(sphere, f);
   const Vec3 p = cam.project(sphere.vertex(front));
-  EXPECT_EQ(with_front.at(static_cast<int>(p.x()), static_cast<int>(p.y())), to_rgb(s.dot_color));
+  EXPECT_EQ(with_front.at(static_cast<int>(p.x()), static_cast<int>(p.y())), to_rgb(dot.color));
   EXPECT_FALSE(with_front == plain);
 
   RenderStyle b = s;
-  b.dots = {sphere.vertex(back)};
+  dot.points = {sphere.vertex(back)};
+  b.dots = {dot};
   EXPECT_TRUE(render_mesh(sphere, b) == plain);
 
   // Turn the sphere half around the y axis: the same vertex is now at the back.
@@ -151,7 +155,8 @@ TEST(Render, DotOnVisibleSideShowsAndHiddenOneDoesNot) {
   flipped.col(0) *= -1;
   const Mesh turned = sphere.with_vertices(flipped);
   RenderStyle t = s;
-  t.dots = {turned.vertex(front)};
+  dot.points = {turned.vertex(front)};
+  t.dots = {dot};
   EXPECT_TRUE(render_mesh(turned, t) == render_mesh(turned, s));
 }
 
@@ -163,7 +168,11 @@ TEST(Render, DeterministicBytes) {
   s.view = View::three_quarter;
   s.color_source = ColorSource::scalar;
   s.scalar = cow.vertices().col(1);
-  s.dots = {cow.vertex(0), cow.vertex(100), cow.vertex(2000)};
+  DotSet dots;
+  dots.points = {cow.vertex(0), cow.vertex(100), cow.vertex(2000)};
+  dots.labels = {"1", "2", "3"};
+  s.dots = {dots};
+  s.font = test::dejavu();
   const std::vector<unsigned char> a = encode_png(render_mesh(cow, s));
   const std::vector<unsigned char> b = encode_png(render_mesh(cow, s));
   EXPECT_EQ(a, b);
@@ -181,6 +190,50 @@ TEST(Render, WrongAttributeSizesThrow) {
   EXPECT_THROW(render_mesh(sphere, s), UsageError);
   s.color_source = ColorSource::vertex_colors;
   EXPECT_NO_THROW(render_mesh(sphere, s));
+  // Labels: one per dot, and a font to draw them.
+  DotSet d;
+  d.points = {sphere.vertex(0), sphere.vertex(1)};
+  d.labels = {"1"};
+  s.dots = {d};
+  s.font = test::dejavu();
+  EXPECT_THROW(render_mesh(sphere, s), UsageError);
+  d.labels = {"1", "2"};
+  s.dots = {d};
+  s.font.reset();
+  EXPECT_THROW(render_mesh(sphere, s), UsageError);
+}
+
+TEST(Render, LandmarkLabelIsWrittenBesideItsDot) {
+  const Mesh sphere = uv_sphere();
+  RenderStyle s;
+  s.width = s.height = 160;
+  s.font = test::dejavu();
+  const Index front = extreme_vertex(sphere, 2, true);
+  DotSet d;
+  d.points = {sphere.vertex(front)};
+  d.radius = 6;
+  const Image unlabelled = [&] {
+    RenderStyle u = s;
+    u.dots = {d};
+    return render_mesh(sphere, u);
+  }();
+  d.labels = {"17"};
+  s.dots = {d};
+  const Image labelled = render_mesh(sphere, s);
+  // The label's dark ink lies above and to the right of the dot's centre.
+  const Vec3 p = camera_for(sphere, s).project(sphere.vertex(front));
+  int ink_up_right = 0, changed_elsewhere = 0;
+  for (int y = 0; y < labelled.height(); ++y) {
+    for (int x = 0; x < labelled.width(); ++x) {
+      if (labelled.at(x, y) == unlabelled.at(x, y)) continue;
+      const bool up_right = x >= p.x() && y <= p.y();
+      const Rgb c = labelled.at(x, y);
+      if (up_right && c.r + c.g + c.b < 150) ++ink_up_right;
+      if (!up_right) ++changed_elsewhere;
+    }
+  }
+  EXPECT_GT(ink_up_right, 15);
+  EXPECT_EQ(changed_elsewhere, 0);
 }
 
 TEST(Colormap, EndpointsAndMonotoneLuminance) {
@@ -258,27 +311,39 @@ TEST(Camera, FitKeepsTheWholeBoxInFrame) {
   EXPECT_THROW(parse_view("diagonal"), UsageError);
 }
 
-TEST(Compose, TextPanelsAndLegend) {
-  Image im(40, 10, {255, 255, 255});
-  draw_text(im, 1, 1, "Ab1", {0, 0, 0});
-  int ink = 0;
-  for (int y = 0; y < im.height(); ++y) {
-    for (int x = 0; x < im.width(); ++x) ink += im.at(x, y) == Rgb{0, 0, 0};
-  }
-  EXPECT_GT(ink, 20);
-  EXPECT_EQ(text_width("Ab1", 2), (3 * 6 - 1) * 2);
-
+TEST(Compose, PanelsTitlesAndLegend) {
   ComposeOptions o;
+  o.font = test::dejavu();
   const Image row =
       compose_row({{Image(30, 20, {1, 2, 3}), "a"}, {Image(50, 40, {4, 5, 6}), "b"}}, o);
   EXPECT_EQ(row.width(), o.gap + 30 + o.gap + 50 + o.gap);
-  EXPECT_EQ(row.height(), o.gap + text_height(o.title_scale) + o.gap + 40 + o.gap);
-  const Image legend = legend_bar(200, 12, 0, 0.05, "error", o);
+  EXPECT_EQ(row.height(), o.gap + o.font->line_height(o.title_px) + o.gap / 2 + 40 + o.gap);
+  // Titles need a font; untitled panels do not.
+  ComposeOptions none = o;
+  none.font.reset();
+  EXPECT_THROW(compose_row({{Image(30, 20), "a"}}, none), UsageError);
+  EXPECT_EQ(compose_row({{Image(30, 20), ""}}, none).height(), 20 + 2 * o.gap);
+
+  ColorScale scale;
+  scale.lo = 0;
+  scale.hi = 0.05;
+  const Image legend = legend_bar(200, 12, scale, {"error", false, ""}, o);
   EXPECT_GE(legend.width(), 200);
   // The bar runs from viridis(0) on the left to viridis(1) on the right.
   const int bx = (legend.width() - 200) / 2;
   EXPECT_EQ(legend.at(bx, o.gap + 5), to_rgb(viridis(0)));
   EXPECT_EQ(legend.at(bx + 199, o.gap + 5), to_rgb(viridis(1)));
+  // Clipped: an arrow in the top colour after the bar and a note above it.
+  const Image clipped = legend_bar(200, 12, scale, {"error", true, "95th percentile"}, o);
+  const int line = o.font->line_height(o.label_px);
+  const int cx = (clipped.width() - 200 - 12) / 2;
+  EXPECT_EQ(clipped.at(cx + 200 + 3, o.gap + line + 6), to_rgb(viridis(1)));
+  int note_ink = 0;
+  for (int y = 0; y < o.gap + line; ++y) {
+    for (int x = 0; x < clipped.width(); ++x) note_ink += clipped.at(x, y) != o.background;
+  }
+  EXPECT_GT(note_ink, 30);
+  EXPECT_THROW(legend_bar(200, 12, scale, {}, none), UsageError);
 }
 
 TEST(Figures, Figure62AndFriends) {
@@ -299,13 +364,24 @@ TEST(Figures, Figure62AndFriends) {
   FigureOptions fo;
   fo.panel_width = 120;
   fo.panel_height = 100;
-  const Image fig = figure_6_2(a, a_as_b, b, b_as_a, e1, e2, {0, 5}, {1}, fo);
-  EXPECT_EQ(fig.width(), 4 * 120 + 5 * fo.layout.gap);
+  fo.layout.font = test::dejavu();
+  FigureConstraints c;
+  c.landmarks1 = {0, 5, 9};
+  c.landmarks2 = {1, 6, 12};
+  c.enrichment1 = {20, 30};
+  c.enrichment2 = {25};
+  const Image fig = figure_6_2(a, a_as_b, b, b_as_a, e1, e2, c, fo);
+  EXPECT_GE(fig.width(), 4 * 120 + 5 * fo.layout.gap);  // the key and legend may be wider
   EXPECT_GT(fig.height(), 100);
-  const std::vector<unsigned char> png = figure_6_2_png(a, a_as_b, b, b_as_a, {0, 5}, {1}, fo);
+  const std::vector<unsigned char> png = figure_6_2_png(a, a_as_b, b, b_as_a, c, fo);
   EXPECT_TRUE(decode(png) == fig);
-  EXPECT_THROW(figure_6_2(a, a_as_b, b, b_as_a, e1, e2, {a.num_vertices()}, {1}, fo), UsageError);
-  EXPECT_THROW(figure_6_2(a, b_as_a, b, a_as_b, e1, e2, {}, {}, fo), UsageError);
+  FigureConstraints bad = c;
+  bad.enrichment1 = {a.num_vertices()};
+  EXPECT_THROW(figure_6_2(a, a_as_b, b, b_as_a, e1, e2, bad, fo), UsageError);
+  EXPECT_THROW(figure_6_2(a, b_as_a, b, a_as_b, e1, e2, {}, fo), UsageError);
+  FigureOptions no_font = fo;
+  no_font.layout.font.reset();
+  EXPECT_THROW(figure_6_2(a, a_as_b, b, b_as_a, e1, e2, c, no_font), UsageError);
 
   const Image strip = morph_strip({a, a.with_vertices(squashed)}, fo);
   EXPECT_EQ(strip.width(), 2 * 120 + 3 * fo.layout.gap);

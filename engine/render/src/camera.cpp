@@ -1,7 +1,9 @@
 #include "lsmap/render/camera.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "lsmap/core/error.h"
 
@@ -102,6 +104,139 @@ Camera fit_camera(const Vec3& lo, const Vec3& hi, View view, int width, int heig
   c.half_width = hh * aspect;
   const Scalar diag = valid ? (hi - lo).norm() : 0;
   c.distance = diag > 0 ? diag : 1;
+  return c;
+}
+
+UpAxis parse_up_axis(const std::string& name) {
+  if (name == "auto") return UpAxis::automatic;
+  if (name == "x" || name == "+x") return UpAxis::x;
+  if (name == "y" || name == "+y") return UpAxis::y;
+  if (name == "z" || name == "+z") return UpAxis::z;
+  if (name == "-x") return UpAxis::minus_x;
+  if (name == "-y") return UpAxis::minus_y;
+  if (name == "-z") return UpAxis::minus_z;
+  throw UsageError("up axis '" + name + "': expected auto, x, y, z, -x, -y or -z");
+}
+
+namespace {
+
+Vec3 up_vector(UpAxis up) {
+  switch (up) {
+    case UpAxis::x:
+      return Vec3::UnitX();
+    case UpAxis::minus_x:
+      return -Vec3::UnitX();
+    case UpAxis::z:
+      return Vec3::UnitZ();
+    case UpAxis::minus_z:
+      return -Vec3::UnitZ();
+    case UpAxis::minus_y:
+      return -Vec3::UnitY();
+    default:
+      return Vec3::UnitY();
+  }
+}
+
+// The world axis index (0, 1, 2) closest to direction d.
+int closest_axis(const Vec3& d) {
+  int k = 0;
+  d.cwiseAbs().maxCoeff(&k);
+  return k;
+}
+
+}  // namespace
+
+Frame pca_frame(const Points& points, UpAxis up) {
+  Frame f;
+  const Index n = points.rows();
+  Vec3 thin = Vec3::UnitZ();
+  Vec3 middle = Vec3::UnitX();
+  bool spread = false;
+  if (n > 0) f.origin = points.colwise().mean().transpose();
+  if (n >= 3 && points.allFinite()) {
+    const Points c = points.rowwise() - f.origin.transpose();
+    const Eigen::Matrix3d cov = (c.transpose() * c) / static_cast<Scalar>(n);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // 3x3: ascending eigenvalues
+    if (eig.info() == Eigen::Success && eig.eigenvalues()[2] > 0) {
+      thin = eig.eigenvectors().col(0);
+      middle = eig.eigenvectors().col(1);
+      spread = true;
+    }
+  }
+  if (up == UpAxis::automatic) {
+    // Meshes come y-up or z-up. Thinnest along z: y-up, facing z. Along y:
+    // z-up, facing y. Along x (either, facing x): the one of y, z the shape
+    // spreads less along, as an animal's height is less than its length.
+    up = UpAxis::y;
+    if (spread) {
+      const int t = closest_axis(thin);
+      const Points c = points.rowwise() - f.origin.transpose();
+      if (t == 1 || (t == 0 && c.col(2).squaredNorm() < c.col(1).squaredNorm())) up = UpAxis::z;
+    }
+  }
+  const Vec3 y = up_vector(up);
+  if (!spread) {
+    // World axes, turned so that Y is the chosen up.
+    thin = std::abs(y.z()) < 0.5 ? Vec3::UnitZ() : Vec3(-Vec3::UnitY());
+    middle = Vec3::UnitX();
+  }
+  Vec3 z = thin - thin.dot(y) * y;
+  if (z.norm() < 0.3) z = middle - middle.dot(y) * y;  // the thin axis is (nearly) up
+  z.normalize();
+  int k = 0;
+  z.cwiseAbs().maxCoeff(&k);
+  if (spread && z[k] < 0) z = -z;
+  f.axes.col(1) = y;
+  f.axes.col(2) = z;
+  f.axes.col(0) = y.cross(z);
+  return f;
+}
+
+Camera fit_camera(const std::vector<const Points*>& point_sets, View view, const Frame& frame,
+                  int width, int height, Scalar margin) {
+  if (width <= 0 || height <= 0) {
+    throw UsageError("camera image size " + std::to_string(width) + "x" + std::to_string(height) +
+                     ": expected positive sizes");
+  }
+  Camera c;
+  c.width = width;
+  c.height = height;
+  Vec3 forward, up_hint;
+  view_axes(view, forward, up_hint);
+  c.forward = (frame.axes * forward).normalized();
+  const Vec3 up_world = frame.axes * up_hint;
+  c.right = c.forward.cross(up_world).normalized();
+  c.up = c.right.cross(c.forward).normalized();
+
+  constexpr Scalar inf = std::numeric_limits<Scalar>::infinity();
+  Vec3 lo = Vec3::Constant(inf), hi = Vec3::Constant(-inf);  // in (right, up, -forward)
+  for (const Points* set : point_sets) {
+    if (set == nullptr) continue;
+    for (Index i = 0; i < set->rows(); ++i) {
+      const Vec3 p = set->row(i).transpose();
+      if (!p.allFinite()) continue;
+      const Vec3 q(p.dot(c.right), p.dot(c.up), -p.dot(c.forward));
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+  }
+  if (!(lo.x() <= hi.x())) {
+    c.center = frame.origin;
+    c.half_height = 1;
+    c.half_width = static_cast<Scalar>(width) / height;
+    return c;
+  }
+  const Vec3 mid = 0.5 * (lo + hi);
+  c.center = mid.x() * c.right + mid.y() * c.up - mid.z() * c.forward;
+  const Scalar aspect = static_cast<Scalar>(width) / height;
+  Scalar hh = std::max(0.5 * (hi.y() - lo.y()), 0.5 * (hi.x() - lo.x()) / aspect);
+  if (!(hh > 0)) hh = 1;
+  hh *= 1 + std::max(margin, Scalar(0));
+  c.half_height = hh;
+  c.half_width = hh * aspect;
+  // Rays start in front of everything: half the depth extent, plus slack.
+  const Scalar size = (hi - lo).norm();
+  c.distance = 0.5 * (hi.z() - lo.z()) + std::max(size, Scalar(1e-9));
   return c;
 }
 

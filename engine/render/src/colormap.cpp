@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace lsmap {
 
@@ -61,6 +62,68 @@ Color colormap_value(Scalar value, Scalar lo, Scalar hi) {
   if (std::isnan(value)) return viridis(value);
   if (!(hi > lo)) return viridis(0.5);
   return viridis((value - lo) / (hi - lo));
+}
+
+Scalar ColorScale::position(Scalar value) const {
+  if (std::isnan(value)) return value;
+  if (!(hi > lo)) return 0.5;
+  Scalar t;
+  if (log && lo > 0) {
+    t = value > 0 ? std::log(value / lo) / std::log(hi / lo) : 0;
+  } else {
+    t = (value - lo) / (hi - lo);
+  }
+  return std::clamp(t, Scalar(0), Scalar(1));
+}
+
+Scalar ColorScale::value_at(Scalar t) const {
+  t = std::clamp(t, Scalar(0), Scalar(1));
+  if (log && lo > 0 && hi > lo) return lo * std::pow(hi / lo, t);
+  return lo + t * (hi - lo);
+}
+
+Color ColorScale::color(Scalar value) const { return viridis(position(value)); }
+
+Scalar percentile(std::vector<Scalar> values, Scalar p) {
+  values.erase(
+      std::remove_if(values.begin(), values.end(), [](Scalar v) { return !std::isfinite(v); }),
+      values.end());
+  if (values.empty()) return std::numeric_limits<Scalar>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  const Scalar rank = std::clamp(p, Scalar(0), Scalar(100)) / 100 * (values.size() - 1);
+  const size_t i = static_cast<size_t>(std::floor(rank));
+  if (i + 1 >= values.size()) return values.back();
+  const Scalar f = rank - static_cast<Scalar>(i);
+  return (1 - f) * values[i] + f * values[i + 1];
+}
+
+ColorScale make_color_scale(const std::vector<Scalar>& values, Scalar clip_percentile, bool log,
+                            bool from_zero) {
+  ColorScale s;
+  s.log = log;
+  Scalar lo = std::numeric_limits<Scalar>::infinity(), min_positive = lo;
+  for (const Scalar v : values) {
+    if (!std::isfinite(v)) continue;
+    lo = std::min(lo, v);
+    if (v > 0) min_positive = std::min(min_positive, v);
+  }
+  Scalar hi = percentile(values, clip_percentile);
+  if (!std::isfinite(lo) || !std::isfinite(hi)) {
+    lo = 0;
+    hi = 1;
+  }
+  if (from_zero) lo = std::min(Scalar(0), lo);
+  if (log) {
+    if (!(hi > 0)) hi = 1;
+    lo = std::isfinite(min_positive) ? min_positive : hi / 1000;
+    if (lo < hi * 1e-6) lo = hi / 1000;
+    if (!(lo < hi)) lo = hi / 10;
+  } else if (!(hi > lo)) {
+    hi = lo + (lo != 0 ? std::abs(lo) * 1e-3 : 1e-6);
+  }
+  s.lo = lo;
+  s.hi = hi;
+  return s;
 }
 
 Color label_color(Index i) {

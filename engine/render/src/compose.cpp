@@ -1,36 +1,33 @@
 #include "lsmap/render/compose.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
-#include "font.h"
+#include "lsmap/core/error.h"
 
 namespace lsmap {
 
-int text_width(const std::string& text, int scale) {
-  if (text.empty()) return 0;
-  return (6 * static_cast<int>(text.size()) - 1) * scale;
+const Font& require_font(const ComposeOptions& options, const char* what) {
+  if (!options.font) {
+    throw UsageError(std::string(what) + ": text needs a font (ComposeOptions::font is empty)");
+  }
+  return *options.font;
 }
 
-int text_height(int scale) { return 7 * scale; }
-
-void draw_text(Image& image, int x, int y, const std::string& text, Rgb color, int scale) {
-  scale = std::max(scale, 1);
-  for (size_t k = 0; k < text.size(); ++k) {
-    const std::uint8_t* rows = detail::glyph(text[k]);
-    const int gx = x + static_cast<int>(k) * 6 * scale;
-    for (int r = 0; r < 7; ++r) {
-      for (int c = 0; c < 5; ++c) {
-        if (rows[r] & (1u << (4 - c)))
-          image.fill_rect(gx + c * scale, y + r * scale, scale, scale, color);
-      }
-    }
-  }
+void draw_text_centered(Image& image, int x, int y, const std::string& text, int px,
+                        const ComposeOptions& options) {
+  const Font& font = require_font(options, "draw_text_centered");
+  font.draw(image, x - font.text_width(text, px) / 2, y, text, options.text, px);
 }
 
 Image compose_row(const std::vector<Panel>& panels, const ComposeOptions& options) {
   const int gap = std::max(options.gap, 0);
-  const int title_h = options.title_scale > 0 ? text_height(options.title_scale) + gap : 0;
+  bool titled = false;
+  for (const Panel& p : panels) titled = titled || !p.title.empty();
+  titled = titled && options.title_px > 0;
+  const int title_h =
+      titled ? require_font(options, "compose_row").line_height(options.title_px) + gap / 2 : 0;
   int width = gap, inner_h = 0;
   for (const Panel& p : panels) {
     width += p.image.width() + gap;
@@ -39,9 +36,8 @@ Image compose_row(const std::vector<Panel>& panels, const ComposeOptions& option
   Image out(width, gap + title_h + inner_h + gap, options.background);
   int x = gap;
   for (const Panel& p : panels) {
-    if (title_h > 0 && !p.title.empty()) {
-      const int tx = x + (p.image.width() - text_width(p.title, options.title_scale)) / 2;
-      draw_text(out, tx, gap, p.title, options.text, options.title_scale);
+    if (titled && !p.title.empty()) {
+      draw_text_centered(out, x + p.image.width() / 2, gap, p.title, options.title_px, options);
     }
     out.blit(p.image, x, gap + title_h);
     x += p.image.width() + gap;
@@ -70,21 +66,43 @@ std::string format_value(Scalar v) {
   return buf;
 }
 
-Image legend_bar(int width, int height, Scalar lo, Scalar hi, const std::string& caption,
+namespace {
+
+// Tick values of a legend: the ends and, between them, quarters (linear) or
+// powers of ten (log).
+std::vector<Scalar> ticks(const ColorScale& s) {
+  std::vector<Scalar> t{s.lo};
+  if (s.log && s.lo > 0 && s.hi > s.lo) {
+    for (int k = static_cast<int>(std::ceil(std::log10(s.lo)));
+         k <= static_cast<int>(std::floor(std::log10(s.hi))); ++k) {
+      t.push_back(std::pow(10.0, k));
+    }
+  } else {
+    for (int k = 1; k < 4; ++k) t.push_back(s.value_at(k / 4.0));
+  }
+  t.push_back(s.hi);
+  return t;
+}
+
+}  // namespace
+
+Image legend_bar(int width, int height, const ColorScale& scale, const LegendOptions& legend,
                  const ComposeOptions& options) {
-  const int scale = std::max(options.title_scale, 1);
+  const Font& font = require_font(options, "legend_bar");
+  const int px = std::max(options.label_px, 6);
   const int gap = std::max(options.gap, 2);
   width = std::max(width, 2);
   height = std::max(height, 2);
-  const std::string lo_text = format_value(lo), hi_text = format_value(hi);
-  const int label_h = text_height(scale);
-  const int caption_w = text_width(caption, scale);
-  const int total_w =
-      std::max({width, caption_w, text_width(lo_text, scale) + text_width(hi_text, scale) + gap}) +
-      2 * gap;
-  const int total_h = gap + height + gap + label_h + (caption.empty() ? 0 : gap + label_h) + gap;
+  const int line = font.line_height(px);
+  const int arrow = legend.clipped_high ? height : 0;  // the arrow's length
+  const int caption_w = legend.caption.empty() ? 0 : font.text_width(legend.caption, px);
+  const int hi_w = font.text_width(format_value(scale.hi), px);
+  const int total_w = std::max(width + arrow + hi_w, caption_w) + 2 * gap;
+  const int note_h = legend.high_note.empty() ? 0 : line;
+  const int total_h =
+      gap + note_h + height + gap / 2 + line + (legend.caption.empty() ? 0 : line + gap / 2) + gap;
   Image out(total_w, total_h, options.background);
-  const int bx = (total_w - width) / 2, by = gap;
+  const int bx = (total_w - width - arrow) / 2, by = gap + note_h;
   for (int i = 0; i < width; ++i) {
     const Rgb c = to_rgb(viridis(width > 1 ? static_cast<Scalar>(i) / (width - 1) : 0.5));
     out.fill_rect(bx + i, by, 1, height, c);
@@ -94,15 +112,40 @@ Image legend_bar(int width, int height, Scalar lo, Scalar hi, const std::string&
   out.fill_rect(bx - 1, by + height, width + 2, 1, options.text);
   out.fill_rect(bx - 1, by - 1, 1, height + 2, options.text);
   out.fill_rect(bx + width, by - 1, 1, height + 2, options.text);
-  const int ly = by + height + gap;
-  draw_text(out, std::max(bx - text_width(lo_text, scale) / 2, 0), ly, lo_text, options.text,
-            scale);
-  draw_text(
-      out,
-      std::min(bx + width - text_width(hi_text, scale) / 2, total_w - text_width(hi_text, scale)),
-      ly, hi_text, options.text, scale);
-  if (!caption.empty()) {
-    draw_text(out, (total_w - caption_w) / 2, ly + label_h + gap, caption, options.text, scale);
+  if (arrow > 0) {
+    // A triangle in the top colour: values above hi are drawn in it.
+    const Rgb top = to_rgb(viridis(1));
+    for (int i = 0; i < arrow; ++i) {
+      const int half = static_cast<int>(std::lround((height / 2.0) * (1.0 - (i + 0.5) / arrow)));
+      out.fill_rect(bx + width + 1 + i, by + height / 2 - half, 1, 2 * half, top);
+    }
+  }
+  if (!legend.high_note.empty()) {
+    const int w = font.text_width(legend.high_note, px);
+    font.draw(out, std::max(bx + width - w, 0), gap, legend.high_note, options.text, px);
+  }
+  // Tick marks and labels, left to right, skipping labels that would overlap.
+  const int ly = by + height + gap / 2;
+  int last_right = -1000000;
+  const std::vector<Scalar> tv = ticks(scale);
+  for (size_t k = 0; k < tv.size(); ++k) {
+    const int x = bx + static_cast<int>(std::lround(scale.position(tv[k]) * (width - 1)));
+    const std::string text = format_value(tv[k]);
+    const int w = font.text_width(text, px);
+    int tx = std::clamp(x - w / 2, 0, total_w - w);
+    const bool is_end = k == 0 || k + 1 == tv.size();
+    if (tx < last_right + px / 2) {
+      if (!is_end || k == 0) continue;
+      // The hi end always gets its label: move it right when it would overlap.
+      tx = std::min(last_right + px / 2, total_w - w);
+    }
+    out.fill_rect(x, by + height, 1, gap / 2, options.text);
+    font.draw(out, tx, ly, text, options.text, px);
+    last_right = tx + w;
+  }
+  if (!legend.caption.empty()) {
+    font.draw(out, (total_w - caption_w) / 2, ly + line + gap / 2, legend.caption, options.text,
+              px);
   }
   return out;
 }

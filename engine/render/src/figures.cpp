@@ -15,19 +15,34 @@ namespace {
 
 constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
 
-struct Box {
-  Vec3 lo = Vec3::Constant(kInf), hi = Vec3::Constant(-kInf);
-  void add(const Mesh& m) {
-    if (m.num_vertices() == 0) return;
-    lo = lo.cwiseMin(m.bbox_min());
-    hi = hi.cwiseMax(m.bbox_max());
-  }
-};
+const Color kLandmarkColor{0.93, 0.30, 0.10};    // orange-red: the user's landmarks
+const Color kEnrichmentColor{0.15, 0.35, 0.85};  // blue: the pairs the enrichment added
 
-Camera camera_for_meshes(std::initializer_list<const Mesh*> meshes, const FigureOptions& o) {
-  Box box;
-  for (const Mesh* m : meshes) box.add(*m);
-  return fit_camera(box.lo, box.hi, o.view, o.panel_width, o.panel_height);
+// One camera for `sets`; with o.trim_height, the panel loses the rows the
+// content leaves empty (a wide animal in a square panel), down to a third.
+Camera camera_for_sets(const std::vector<const Points*>& sets, const Frame& frame,
+                       const FigureOptions& o) {
+  const Camera cam = fit_camera(sets, o.view, frame, o.panel_width, o.panel_height);
+  if (!o.trim_height) return cam;
+  Scalar lo = kInf, hi = -kInf;
+  for (const Points* p : sets) {
+    for (Index i = 0; i < p->rows(); ++i) {
+      const Scalar v = (p->row(i).transpose() - cam.center).dot(cam.up);
+      if (!std::isfinite(v)) continue;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  if (!(hi > lo)) return cam;
+  const Scalar needed = (hi - lo) / cam.pixel_size() * 1.08;  // the fit's margin and a little
+  const int h = std::clamp(static_cast<int>(std::ceil(needed)), std::max(1, o.panel_height / 3),
+                           o.panel_height);
+  if (h >= o.panel_height) return cam;
+  return fit_camera(sets, o.view, frame, o.panel_width, h);
+}
+
+Camera camera_for_mesh(const Mesh& mesh, const FigureOptions& o) {
+  return camera_for_sets({&mesh.vertices()}, pca_frame(mesh.vertices(), o.up), o);
 }
 
 RenderStyle base_style(const Camera& camera, const FigureOptions& o) {
@@ -38,6 +53,8 @@ RenderStyle base_style(const Camera& camera, const FigureOptions& o) {
   s.view = o.view;
   s.smooth = o.smooth;
   s.background = o.layout.background;
+  s.font = o.layout.font;
+  s.label_px = std::max(12, std::min(o.panel_width, o.panel_height) / 28);
   return s;
 }
 
@@ -55,6 +72,23 @@ std::vector<Vec3> dot_positions(const Mesh& mesh, const std::vector<Index>& vert
   return dots;
 }
 
+// Landmarks (large, numbered) over enrichment constraints (small).
+std::vector<DotSet> constraint_dots(const Mesh& mesh, const std::vector<Index>& landmarks,
+                                    const std::vector<Index>& enrichment, const Camera& cam,
+                                    const char* what) {
+  const Scalar side = std::min(cam.width, cam.height);
+  DotSet small;
+  small.points = dot_positions(mesh, enrichment, what);
+  small.color = kEnrichmentColor;
+  small.radius = std::max(1.5, side / 260);
+  DotSet large;
+  large.points = dot_positions(mesh, landmarks, what);
+  large.color = kLandmarkColor;
+  large.radius = std::max(4.0, side / 70);
+  for (size_t k = 0; k < landmarks.size(); ++k) large.labels.push_back(std::to_string(k + 1));
+  return {small, large};
+}
+
 void check_size(Index got, Index expected, const std::string& what) {
   if (got != expected) {
     throw UsageError(what + " has " + std::to_string(got) + " entries; expected " +
@@ -62,17 +96,63 @@ void check_size(Index got, Index expected, const std::string& what) {
   }
 }
 
-Scalar finite_max(const Vector& v, Scalar start) {
-  Scalar m = start;
-  for (Index i = 0; i < v.size(); ++i) {
-    if (std::isfinite(v[i])) m = std::max(m, v[i]);
+Scalar finite_max(const std::vector<Scalar>& v) {
+  Scalar m = -kInf;
+  for (const Scalar x : v) {
+    if (std::isfinite(x)) m = std::max(m, x);
   }
   return m;
 }
 
 int legend_width(int figure_width) { return std::clamp(figure_width / 2, 120, 640); }
 
+Points moved(const Points& p, const Eigen::Affine3d& a) {
+  Points out = p * a.linear().transpose();
+  out.rowwise() += a.translation().transpose();
+  return out;
+}
+
+// A row explaining the dots: a large orange dot, "landmarks (n, numbered)",
+// a small blue dot, "enrichment constraints (m)".
+Image dot_key(size_t landmarks, size_t enrichment, const ComposeOptions& o) {
+  const Font& font = require_font(o, "figure_6_2");
+  const int px = std::max(o.label_px, 6);
+  const std::string a = std::to_string(landmarks) + " landmarks (numbered in input order)";
+  const std::string b = std::to_string(enrichment) + " enrichment constraints";
+  const int line = font.line_height(px), r_big = line / 3, r_small = std::max(2, line / 8);
+  const int w = o.gap + 2 * r_big + 6 + font.text_width(a, px) + 3 * o.gap + 2 * r_big + 6 +
+                font.text_width(b, px) + o.gap;
+  Image out(w, line + o.gap, o.background);
+  auto disc = [&](int cx, int cy, int r, const Color& c) {
+    for (int y = -r; y <= r; ++y) {
+      for (int x = -r; x <= r; ++x) {
+        if (x * x + y * y <= r * r) out.set(cx + x, cy + y, to_rgb(c));
+      }
+    }
+  };
+  int x = o.gap;
+  const int cy = line / 2;
+  disc(x + r_big, cy, r_big, kLandmarkColor);
+  x += 2 * r_big + 6;
+  font.draw(out, x, 0, a, o.text, px);
+  x += font.text_width(a, px) + 3 * o.gap;
+  disc(x + r_big, cy, r_small, kEnrichmentColor);
+  x += 2 * r_big + 6;
+  font.draw(out, x, 0, b, o.text, px);
+  return out;
+}
+
 }  // namespace
+
+ColorScale figure_scale(const std::vector<Scalar>& values, const FigureOptions& options) {
+  if (options.range_max > 0) {
+    ColorScale s = make_color_scale(values, 100, options.log_scale, true);
+    s.hi = options.range_max;
+    if (!(s.lo < s.hi)) s.lo = options.log_scale ? s.hi / 1000 : 0;
+    return s;
+  }
+  return make_color_scale(values, options.clip_percentile, options.log_scale, true);
+}
 
 Vector approximation_errors(const Mesh& mapped, const Mesh& target) {
   if (target.num_faces() == 0) {
@@ -92,53 +172,65 @@ Vector approximation_errors(const Mesh& mapped, const Mesh& target) {
 }
 
 Image figure_6_2(const Mesh& m1, const Mesh& m1_as_m2, const Mesh& m2, const Mesh& m2_as_m1,
-                 const Vector& error1, const Vector& error2, const std::vector<Index>& constrained1,
-                 const std::vector<Index>& constrained2, const FigureOptions& options) {
+                 const Vector& error1, const Vector& error2, const FigureConstraints& constraints,
+                 const FigureOptions& options) {
   check_size(m1_as_m2.num_vertices(), m1.num_vertices(), "figure_6_2: M1' (vertices)");
   check_size(m2_as_m1.num_vertices(), m2.num_vertices(), "figure_6_2: M2' (vertices)");
   check_size(static_cast<Index>(error1.size()), m1_as_m2.num_vertices(), "figure_6_2: error1");
   check_size(static_cast<Index>(error2.size()), m2_as_m1.num_vertices(), "figure_6_2: error2");
+  require_font(options.layout, "figure_6_2");
 
-  // M2' looks like M1 and M1' like M2: each pair shares a camera.
-  const Camera cam1 = camera_for_meshes({&m1, &m2_as_m1}, options);
-  const Camera cam2 = camera_for_meshes({&m2, &m1_as_m2}, options);
-  Scalar hi = options.range_max > 0 ? options.range_max : finite_max(error2, finite_max(error1, 0));
-  if (!(hi > 0)) hi = 1e-6;
+  // M1 and M2' (M1's shape) in M2's frame; one camera for all four panels.
+  const Eigen::Affine3d align = options.m1_to_m2.value_or(Eigen::Affine3d::Identity());
+  const Mesh a1 = m1.with_vertices(moved(m1.vertices(), align));
+  const Mesh a2 = m2_as_m1.with_vertices(moved(m2_as_m1.vertices(), align));
+  const Frame frame = pca_frame(m2.vertices(), options.up);
+  const Camera cam = camera_for_sets(
+      {&a1.vertices(), &a2.vertices(), &m1_as_m2.vertices(), &m2.vertices()}, frame, options);
 
-  RenderStyle in1 = base_style(cam1, options);
-  in1.dots = dot_positions(m1, constrained1, "figure_6_2: constrained1");
-  RenderStyle in2 = base_style(cam2, options);
-  in2.dots = dot_positions(m2, constrained2, "figure_6_2: constrained2");
-  RenderStyle ap2 = base_style(cam1, options);
+  std::vector<Scalar> values(error1.data(), error1.data() + error1.size());
+  values.insert(values.end(), error2.data(), error2.data() + error2.size());
+  const ColorScale scale = figure_scale(values, options);
+  const Scalar max_error = finite_max(values);
+
+  RenderStyle in1 = base_style(cam, options);
+  in1.dots = constraint_dots(a1, constraints.landmarks1, constraints.enrichment1, cam,
+                             "figure_6_2: constraints on M1");
+  RenderStyle in2 = base_style(cam, options);
+  in2.dots = constraint_dots(m2, constraints.landmarks2, constraints.enrichment2, cam,
+                             "figure_6_2: constraints on M2");
+  RenderStyle ap2 = base_style(cam, options);
   ap2.color_source = ColorSource::scalar;
   ap2.scalar = error2;
-  ap2.scalar_min = 0;
-  ap2.scalar_max = hi;
+  ap2.scale = scale;
   RenderStyle ap1 = ap2;
-  ap1.camera = cam2;
-  ap1.width = cam2.width;
-  ap1.height = cam2.height;
   ap1.scalar = error1;
 
-  const Image row = compose_row({{render_mesh(m1, in1), "M1"},
-                                 {render_mesh(m2_as_m1, ap2), "M2'"},
-                                 {render_mesh(m1_as_m2, ap1), "M1'"},
+  const Image row = compose_row({{render_mesh(a1, in1), "M1"},
+                                 {render_mesh(a2, ap2), "M2' (M2 onto M1)"},
+                                 {render_mesh(m1_as_m2, ap1), "M1' (M1 onto M2)"},
                                  {render_mesh(m2, in2), "M2"}},
                                 options.layout);
-  const Image legend = legend_bar(legend_width(row.width()), 16, 0, hi,
-                                  "approximation error / bbox diagonal", options.layout);
-  return compose_column({row, legend}, options.layout);
+  LegendOptions legend;
+  legend.clipped_high = max_error > scale.hi;
+  legend.caption = std::string("approximation error / bbox diagonal") +
+                   (scale.log ? ", log scale" : "") + " (max " + format_value(max_error) + ")";
+  if (legend.clipped_high && options.range_max <= 0) {
+    legend.high_note = format_value(options.clip_percentile) + "th percentile";
+  }
+  const Image bar = legend_bar(legend_width(row.width()), 16, scale, legend, options.layout);
+  const Image key =
+      dot_key(constraints.landmarks1.size(), constraints.enrichment1.size(), options.layout);
+  return compose_column({row, key, bar}, options.layout);
 }
 
 std::vector<unsigned char> figure_6_2_png(const Mesh& m1, const Mesh& m1_as_m2, const Mesh& m2,
                                           const Mesh& m2_as_m1,
-                                          const std::vector<Index>& constrained1,
-                                          const std::vector<Index>& constrained2,
+                                          const FigureConstraints& constraints,
                                           const FigureOptions& options) {
   const Vector e1 = approximation_errors(m1_as_m2, m2);
   const Vector e2 = approximation_errors(m2_as_m1, m1);
-  return encode_png(
-      figure_6_2(m1, m1_as_m2, m2, m2_as_m1, e1, e2, constrained1, constrained2, options));
+  return encode_png(figure_6_2(m1, m1_as_m2, m2, m2_as_m1, e1, e2, constraints, options));
 }
 
 Image morph_strip(const std::vector<Mesh>& frames, const FigureOptions& options,
@@ -148,10 +240,10 @@ Image morph_strip(const std::vector<Mesh>& frames, const FigureOptions& options,
     check_size(static_cast<Index>(titles.size()), static_cast<Index>(frames.size()),
                "morph_strip: titles");
   }
-  Box box;
-  for (const Mesh& m : frames) box.add(m);
+  std::vector<const Points*> sets;
+  for (const Mesh& m : frames) sets.push_back(&m.vertices());
   const Camera cam =
-      fit_camera(box.lo, box.hi, options.view, options.panel_width, options.panel_height);
+      camera_for_sets(sets, pca_frame(frames.back().vertices(), options.up), options);
   const RenderStyle style = base_style(cam, options);
   std::vector<Panel> panels;
   const size_t n = frames.size();
@@ -167,45 +259,43 @@ Image morph_strip(const std::vector<Mesh>& frames, const FigureOptions& options,
 Image voronoi_picture(const Mesh& mesh, const std::vector<Index>& face_cell,
                       const std::vector<Index>& sites, const FigureOptions& options) {
   check_size(static_cast<Index>(face_cell.size()), mesh.num_faces(), "voronoi_picture: face_cell");
-  RenderStyle style = base_style(camera_for_meshes({&mesh}, options), options);
+  RenderStyle style = base_style(camera_for_mesh(mesh, options), options);
   style.color_source = ColorSource::face_colors;
   style.colors.resize(mesh.num_faces(), 3);
   for (Index f = 0; f < mesh.num_faces(); ++f)
     style.colors.row(f) = label_color(face_cell[f]).transpose();
-  style.dots = dot_positions(mesh, sites, "voronoi_picture: sites");
+  DotSet dots;
+  dots.points = dot_positions(mesh, sites, "voronoi_picture: sites");
+  style.dots = {dots};
   return render_mesh(mesh, style);
 }
 
 Image transfer_picture(const std::vector<FieldPanel>& panels, const FigureOptions& options) {
   if (panels.empty()) throw UsageError("transfer_picture: no panels");
-  Scalar lo = kInf, hi = -kInf;
+  std::vector<Scalar> values;
   for (size_t k = 0; k < panels.size(); ++k) {
     const FieldPanel& p = panels[k];
     const std::string what = "transfer_picture: panel " + std::to_string(k);
     if (p.mesh == nullptr) throw UsageError(what + ": no mesh");
     if (p.scalar.size() > 0) {
       check_size(static_cast<Index>(p.scalar.size()), p.mesh->num_vertices(), what + " scalar");
-      for (Index i = 0; i < p.scalar.size(); ++i) {
-        if (!std::isfinite(p.scalar[i])) continue;
-        lo = std::min(lo, p.scalar[i]);
-        hi = std::max(hi, p.scalar[i]);
-      }
+      values.insert(values.end(), p.scalar.data(), p.scalar.data() + p.scalar.size());
     } else if (p.colors.rows() > 0) {
       check_size(static_cast<Index>(p.colors.rows()), p.mesh->num_vertices(), what + " colors");
     }
   }
-  const bool any_scalar = lo <= hi;
-  if (options.range_max > 0) hi = options.range_max;
-  if (any_scalar && !(hi > lo)) hi = lo + 1;
+  const bool any_scalar = std::isfinite(finite_max(values));
+  // Fields are not errors: the full extent (no clipping), from their minimum.
+  ColorScale scale = make_color_scale(values, 100, options.log_scale, false);
+  if (options.range_max > scale.lo) scale.hi = options.range_max;
 
   std::vector<Panel> out;
   for (const FieldPanel& p : panels) {
-    RenderStyle s = base_style(camera_for_meshes({p.mesh}, options), options);
+    RenderStyle s = base_style(camera_for_mesh(*p.mesh, options), options);
     if (p.scalar.size() > 0) {
       s.color_source = ColorSource::scalar;
       s.scalar = p.scalar;
-      s.scalar_min = lo;
-      s.scalar_max = hi;
+      s.scale = scale;
     } else if (p.colors.rows() > 0) {
       s.color_source = ColorSource::vertex_colors;
       s.colors = p.colors;
@@ -214,8 +304,8 @@ Image transfer_picture(const std::vector<FieldPanel>& panels, const FigureOption
   }
   Image row = compose_row(out, options.layout);
   if (!any_scalar) return row;
-  return compose_column(
-      {row, legend_bar(legend_width(row.width()), 16, lo, hi, "", options.layout)}, options.layout);
+  return compose_column({row, legend_bar(legend_width(row.width()), 16, scale, {}, options.layout)},
+                        options.layout);
 }
 
 Image transfer_picture(const Mesh& m1, const Vector& f, const Mesh& m2, const Vector& g,

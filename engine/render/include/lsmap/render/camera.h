@@ -7,18 +7,20 @@
 /// scale does not depend on depth, and fitting to a bounding box is exact.
 
 #include <string>
+#include <vector>
 
 #include "lsmap/core/types.h"
 #include "lsmap/mesh/mesh.h"
 
 namespace lsmap {
 
-/// Fixed view directions. The world's +y is "up" in every view except `top`.
+/// Fixed view directions, given in a Frame (the world's axes unless a frame is
+/// passed): the frame's +Y is "up" in every view except `top`.
 enum class View {
-  front,          ///< looking along -z (the camera sits on the +z side)
-  side,           ///< looking along -x (the camera sits on the +x side)
-  top,            ///< looking along -y, +z towards the bottom of the image
-  three_quarter,  ///< from the +x +y +z octant: 35 degrees azimuth, 25 degrees elevation
+  front,          ///< looking along -Z (the camera sits on the +Z side)
+  side,           ///< looking along -X (the camera sits on the +X side)
+  top,            ///< looking along -Y, +Z towards the bottom of the image
+  three_quarter,  ///< from the +X +Y +Z octant: 35 degrees azimuth, 25 degrees elevation
 };
 
 /// Parses "front", "side", "top", "three-quarter" (also "three_quarter").
@@ -56,6 +58,40 @@ struct Camera {
   /// World length of one pixel.
   Scalar pixel_size() const { return 2 * half_height / height; }
 };
+
+/// A right-handed orthonormal frame the views are given in: X to the right of
+/// the front view, Y up, Z towards the front view's camera.
+struct Frame {
+  Vec3 origin = Vec3::Zero();
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  ///< columns X, Y, Z (world coordinates)
+};
+
+/// Which world direction is up in a figure.
+enum class UpAxis { automatic, x, y, z, minus_x, minus_y, minus_z };
+
+/// Parses "auto", "x", "y", "z", "-x", "-y", "-z" (also "+x" ...).
+/// Throws UsageError for anything else.
+UpAxis parse_up_axis(const std::string& name);
+
+/// A figure frame from the principal axes (PCA, vertex-weighted covariance) of
+/// `points` (one row each): origin at their centroid, Y = the chosen world up
+/// axis, Z = the direction of least spread orthogonal to Y (so that `front`
+/// looks at the broadest side), X = Y x Z. UpAxis::automatic takes meshes to
+/// be y-up or z-up: +y when the direction of least spread is closest to z, +z
+/// when it is closest to y, and when it is closest to x, whichever of +y, +z
+/// the points spread less along (an animal's height is less than its length;
+/// CGAL's cow is y-up, TOSCA's and the thesis' horse z-up). Z's sign puts the camera on the
+/// positive side of its largest world component. Fewer than 3 points or a degenerate spread give
+/// the world axes (with the chosen up).
+Frame pca_frame(const Points& points, UpAxis up = UpAxis::automatic);
+
+/// A camera looking from `view` (in `frame`) at every row of every matrix of
+/// `point_sets`, zoomed so that all of them project inside the image with a
+/// margin of `margin` (a fraction of the image half-size) on the tighter side
+/// and centred on their extent. No points give a unit view at the frame origin.
+/// Throws UsageError for a non-positive image size.
+Camera fit_camera(const std::vector<const Points*>& point_sets, View view, const Frame& frame,
+                  int width, int height, Scalar margin = 0.06);
 
 /// A camera looking from `view` at the box [lo, hi], centred on the box centre
 /// and zoomed so that all eight box corners project inside the image with a

@@ -1,25 +1,17 @@
 #pragma once
 /// @file compose.h
-/// Putting pictures together: text in a built-in 5x7 bitmap font, panels side
-/// by side with titles, and a colormap legend bar.
+/// Putting pictures together: panels side by side with titles, images stacked,
+/// and a colormap legend bar. Text is drawn through FreeType (font.h).
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "lsmap/render/colormap.h"
+#include "lsmap/render/font.h"
 #include "lsmap/render/image.h"
 
 namespace lsmap {
-
-/// Width in pixels of `text` drawn with draw_text() at `scale` (6 * scale per
-/// character, less the trailing column).
-int text_width(const std::string& text, int scale = 1);
-/// Height in pixels of one line of text at `scale` (7 * scale).
-int text_height(int scale = 1);
-
-/// Draws `text` (printable ASCII; anything else shows as '?') with its top-left
-/// corner at (x, y), each font pixel a scale x scale block. Clipped to the image.
-void draw_text(Image& image, int x, int y, const std::string& text, Rgb color, int scale = 1);
 
 /// A picture with a title above it.
 struct Panel {
@@ -27,25 +19,45 @@ struct Panel {
   std::string title;
 };
 
-/// Layout of compose_row().
+/// Layout and text style of the composers.
 struct ComposeOptions {
-  int gap = 8;          ///< pixels between panels and around the border
-  int title_scale = 2;  ///< font scale of titles (0: no title row)
+  int gap = 8;        ///< pixels between panels and around the border
+  int title_px = 20;  ///< pixel size of titles (0: no title row)
+  int label_px = 15;  ///< pixel size of legend labels and captions
   Rgb background{255, 255, 255};
   Rgb text{20, 20, 20};
+  /// The font of every title and label. Needed as soon as there is text to draw.
+  std::shared_ptr<const Font> font;
 };
 
+/// The font of `options`. Throws UsageError naming `what` when there is none.
+const Font& require_font(const ComposeOptions& options, const char* what);
+
+/// Draws `text` centred on x (its line's top at y) with options.font at `px`.
+/// Throws UsageError when options has no font.
+void draw_text_centered(Image& image, int x, int y, const std::string& text, int px,
+                        const ComposeOptions& options);
+
 /// Panels side by side, top-aligned, each with its title centred above it.
+/// Throws UsageError if a panel has a title and options has no font.
 Image compose_row(const std::vector<Panel>& panels, const ComposeOptions& options = {});
 
 /// Images stacked top to bottom, each centred horizontally.
 Image compose_column(const std::vector<Image>& images, const ComposeOptions& options = {});
 
-/// A horizontal legend: a `width` x `height` viridis bar from lo (left) to hi
-/// (right) with a thin frame, the values of lo and hi written under its ends
-/// and `caption` centred under it.
-Image legend_bar(int width, int height, Scalar lo, Scalar hi, const std::string& caption,
-                 const ComposeOptions& options = {});
+/// What legend_bar() writes besides the colours.
+struct LegendOptions {
+  std::string caption;        ///< centred under the bar
+  bool clipped_high = false;  ///< values above scale.hi exist: the bar ends in an arrow
+  std::string high_note;      ///< written above the bar's right end (e.g. "95th percentile")
+};
+
+/// A horizontal legend: a `width` x `height` viridis bar along `scale` (log or
+/// linear) with a thin frame and tick labels under it (lo, hi and, on a log
+/// scale, the powers of ten between them; on a linear one, quarters).
+/// Throws UsageError when options has no font.
+Image legend_bar(int width, int height, const ColorScale& scale, const LegendOptions& legend,
+                 const ComposeOptions& options);
 
 /// A short decimal form of `v` for labels ("%.3g").
 std::string format_value(Scalar v);

@@ -7,12 +7,15 @@
 /// rendered in parallel (TBB); the output is deterministic: the same input
 /// gives the same pixels, whatever the thread count.
 
+#include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "lsmap/mesh/mesh.h"
 #include "lsmap/render/camera.h"
 #include "lsmap/render/colormap.h"
+#include "lsmap/render/font.h"
 #include "lsmap/render/image.h"
 
 namespace lsmap {
@@ -26,6 +29,18 @@ enum class ColorSource {
   vertex_colors,  ///< RenderStyle::colors, one row per vertex, interpolated barycentrically
   face_colors,    ///< RenderStyle::colors, one row per face
   scalar,         ///< RenderStyle::scalar, one value per vertex, interpolated, then viridis
+};
+
+/// Points drawn as filled discs with a darker rim (e.g. constrained vertices).
+/// A dot appears only where it is not hidden by the surface; its label (if
+/// any) is written beside it, above and to the right, with a light halo.
+struct DotSet {
+  std::vector<Vec3> points;  ///< world positions
+  Color color{0.10, 0.80, 0.20};
+  /// Disc radius in pixels; 0 picks max(2.5, min(width, height) / 130).
+  Scalar radius = 0;
+  /// One label per point, or none (empty vector). Needs RenderStyle::font.
+  std::vector<std::string> labels;
 };
 
 /// How a picture is drawn.
@@ -47,28 +62,27 @@ struct RenderStyle {
   Color base_color{0.78, 0.76, 0.72};
   ColorMatrix colors;  ///< vertex_colors / face_colors
   Vector scalar;       ///< ColorSource::scalar: one value per vertex (NaN: grey)
-  /// Colormap range for `scalar`; when scalar_min >= scalar_max the finite
-  /// minimum and maximum of `scalar` are used.
-  Scalar scalar_min = 0, scalar_max = 0;
+  /// How `scalar` maps to colours; empty: linear over its finite extent.
+  std::optional<ColorScale> scale;
 
-  /// Dots drawn as filled discs (world positions, e.g. constrained vertices).
-  /// A dot appears only where it is not hidden by the surface.
-  std::vector<Vec3> dots;
-  Color dot_color{0.10, 0.80, 0.20};
-  /// Disc radius in pixels; 0 picks max(2.5, min(width, height) / 130).
-  Scalar dot_radius = 0;
+  /// Dot sets, drawn in order (later sets over earlier ones).
+  std::vector<DotSet> dots;
+  /// Font of dot labels (needed only when a DotSet has labels).
+  std::shared_ptr<const Font> font;
+  int label_px = 14;  ///< pixel size of dot labels
 };
 
-/// The colormap range render_mesh() uses for `style` (scalar_min/max, or the
-/// finite extent of the scalar field; [0, 1] when there is none).
-std::pair<Scalar, Scalar> scalar_range(const RenderStyle& style);
+/// The colour scale render_mesh() uses for `style`: style.scale, or linear over
+/// the finite extent of the scalar field ([0, 1] when there is none).
+ColorScale scalar_scale(const RenderStyle& style);
 
 /// The camera render_mesh() uses: style.camera, or fit_camera(mesh, style.view, ...).
 Camera camera_for(const Mesh& mesh, const RenderStyle& style);
 
 /// Renders `mesh` as described by `style`. Both sides of every triangle are
 /// lit (open meshes and holes look right). Throws UsageError if colours or the
-/// scalar field have the wrong number of rows for the chosen ColorSource, or
+/// scalar field have the wrong number of rows for the chosen ColorSource, a
+/// DotSet has labels but not one per point or there is no font for them, or
 /// the image size is not positive.
 Image render_mesh(const Mesh& mesh, const RenderStyle& style);
 
