@@ -124,24 +124,31 @@ Image legend_bar(int width, int height, const ColorScale& scale, const LegendOpt
     const int w = font.text_width(legend.high_note, px);
     font.draw(out, std::max(bx + width - w, 0), gap, legend.high_note, options.text, px);
   }
-  // Tick marks and labels, left to right, skipping labels that would overlap.
+  // Tick marks and labels: both ends always, then the inner ticks whose
+  // labels keep clear of every label placed so far.
   const int ly = by + height + gap / 2;
-  int last_right = -1000000;
   const std::vector<Scalar> tv = ticks(scale);
-  for (size_t k = 0; k < tv.size(); ++k) {
-    const int x = bx + static_cast<int>(std::lround(scale.position(tv[k]) * (width - 1)));
-    const std::string text = format_value(tv[k]);
+  struct Placed {
+    int x, left, right;
+    std::string text;
+  };
+  std::vector<Placed> placed;
+  auto place = [&](Scalar value, bool force) {
+    const int x = bx + static_cast<int>(std::lround(scale.position(value) * (width - 1)));
+    const std::string text = format_value(value);
     const int w = font.text_width(text, px);
-    int tx = std::clamp(x - w / 2, 0, total_w - w);
-    const bool is_end = k == 0 || k + 1 == tv.size();
-    if (tx < last_right + px / 2) {
-      if (!is_end || k == 0) continue;
-      // The hi end always gets its label: move it right when it would overlap.
-      tx = std::min(last_right + px / 2, total_w - w);
+    const int tx = std::clamp(x - w / 2, 0, total_w - w);
+    for (const Placed& p : placed) {
+      if (!force && tx < p.right + px / 2 && tx + w + px / 2 > p.left) return;
     }
-    out.fill_rect(x, by + height, 1, gap / 2, options.text);
-    font.draw(out, tx, ly, text, options.text, px);
-    last_right = tx + w;
+    placed.push_back({x, tx, tx + w, text});
+  };
+  place(tv.front(), true);
+  place(tv.back(), true);
+  for (size_t k = 1; k + 1 < tv.size(); ++k) place(tv[k], false);
+  for (const Placed& p : placed) {
+    out.fill_rect(p.x, by + height, 1, gap / 2, options.text);
+    font.draw(out, p.left, ly, p.text, options.text, px);
   }
   if (!legend.caption.empty()) {
     font.draw(out, (total_w - caption_w) / 2, ly + line + gap / 2, legend.caption, options.text,
