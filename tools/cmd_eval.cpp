@@ -127,6 +127,10 @@ const Register reg{Command{
           "y = share of evaluated vertices with at most that error");
       app.add_option("--plot-max", a->plot_max, "Right end of the curve's x axis (default 0.25)");
       app.add_option("--label", a->label, "Legend entry of the curve (default: none)");
+      app.footer(
+          "Examples:\n"
+          "  lsmap eval out/m1_as_m2.obj wolf1.off --gt identity --plot curve.png\n"
+          "  lsmap eval out/m1_as_m2.obj B.off --gt gt/A_B.txt --gt-base 1 --out eval.json");
       return [a] { return run_eval(*a); };
     }}};
 

@@ -377,6 +377,14 @@ const Register reg{Command{
                      "Which comma-separated column of --dots holds the indices (default 0)")
           ->check(CLI::NonNegativeNumber);
       app.add_flag("--flat", a->flat, "Flat shading (triangle normals) instead of smooth");
+      app.footer(
+          "Text uses DejaVu Sans (/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf, Debian's "
+          "fonts-dejavu-core; $LSMAP_FONT overrides).\n"
+          "Examples:\n"
+          "  lsmap render --map out/demo --out fig.png\n"
+          "  lsmap render --map out/e1 --up z --view three-quarter --log --out fig.png\n"
+          "  lsmap render horse.ply --size 800x600 --out horse.png\n"
+          "  lsmap render cow.off --scalar field.txt --clip 99 --out field.png");
       return [a] { return run_render(*a); };
     }}};
 
