@@ -47,6 +47,7 @@ int run_map(const MapArgs& a) {
   opt.memory_limit_bytes = resolve_memory_cap(a.memory_cap);
   const ComponentPolicy policy = parse_component_policy(a.mapping.policy);
 
+  if (a.pictures) load_figure_font();  // a missing font fails before the work
   Timer total, t;
   const Mesh m1 = read_mesh(a.m1);
   const Mesh m2 = read_mesh(a.m2);

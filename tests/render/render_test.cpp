@@ -394,6 +394,20 @@ TEST(Figures, Figure62AndFriends) {
 
   const Vector f = a.vertices().col(0), g = b.vertices().col(1);
   const Image tr = transfer_picture(a, f, b, g, fo);
+  // A negative field keeps its own top (not 0): its maximum, -1 on the half
+  // x >= 0, gets the top colour.
+  const Vector neg = f.cwiseMin(0) - Vector::Ones(f.size());
+  FieldPanel only;
+  only.mesh = &a;
+  only.scalar = neg;
+  FigureOptions flat = fo;
+  flat.trim_height = false;
+  const Image tn = transfer_picture(std::vector<FieldPanel>{only}, flat);
+  int top_colour = 0;
+  for (int y = 0; y < 100 + 2 * fo.layout.gap; ++y) {
+    for (int x = 0; x < tn.width(); ++x) top_colour += tn.at(x, y).r > 200 && tn.at(x, y).b < 80;
+  }
+  EXPECT_GT(top_colour, 0) << "no panel pixel in the top (yellow) colour";
   EXPECT_EQ(tr.width(), 2 * 120 + 3 * fo.layout.gap);
 }
 

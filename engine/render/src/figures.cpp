@@ -287,7 +287,7 @@ Image transfer_picture(const std::vector<FieldPanel>& panels, const FigureOption
   const bool any_scalar = std::isfinite(finite_max(values));
   // Fields are not errors: the full extent (no clipping), from their minimum.
   ColorScale scale = make_color_scale(values, 100, options.log_scale, false);
-  if (options.range_max > scale.lo) scale.hi = options.range_max;
+  if (options.range_max > 0 && options.range_max > scale.lo) scale.hi = options.range_max;
 
   std::vector<Panel> out;
   for (const FieldPanel& p : panels) {
