@@ -32,6 +32,9 @@ struct GltfOptions {
 /// indices, one morph target of POSITION deltas (target - base), initial
 /// weight 0, and one animation "morph" driving every mesh's weight along
 /// 0 -> 1 -> 0 (linear). Coordinates are written as they are (glTF is y-up).
+/// No normals on purpose: Blender imports given normals as custom normals,
+/// which do not follow a shape key, while it (and three.js, flat-shaded)
+/// computes its own from the morphed positions.
 /// Throws UsageError if there is no mesh, base and target rows differ, a face
 /// index is out of range, or a coordinate is not finite.
 std::vector<unsigned char> encode_glb_morph(const std::vector<MorphMesh>& meshes,
