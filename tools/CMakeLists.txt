@@ -16,5 +16,7 @@ add_executable(lsmap main.cpp cli_common.cpp cli_inputs.cpp output_stage.cpp ope
 add_dependencies(lsmap lsmap_version_cpp)
 target_include_directories(lsmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lsmap PRIVATE lsmap::engine lsmap_pick CLI11::CLI11 nlohmann_json::nlohmann_json lsmap_build_flags)
+# The figure plumbing shared by the picture-making subcommands (font, options, alignment).
+target_sources(lsmap PRIVATE figure_support.cpp)
 install(TARGETS lsmap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_subdirectory(experiments)
