@@ -25,7 +25,7 @@ namespace {
 struct LsmeshArgs {
   std::string mesh, constraints, out, laplacian = "combinatorial", sampling = "fps", report,
                                       progress = "auto", memory_cap;
-  double alpha = 1e6;
+  double alpha = kDefaultAlpha;
   std::uint64_t seed = 1;
   int threads = 0;
 };
@@ -206,7 +206,7 @@ const Register reg{Command{
       app.add_option("--sampling", a->sampling, "fps (farthest point, default) or random")
           ->check(CLI::IsMember({"fps", "random"}));
       app.add_option("--seed", a->seed, "Seed of --sampling random");
-      app.add_option("--alpha", a->alpha, "Constraint weight (default 1e6)");
+      app.add_option("--alpha", a->alpha, "Constraint weight")->capture_default_str();
       app.add_option("--report", a->report, "Write a JSON report here");
       app.add_option("--threads", a->threads, "Threads (default: all cores)");
       add_progress_option(app, a->progress);

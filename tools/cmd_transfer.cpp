@@ -169,7 +169,7 @@ int run_transfer(const TransferArgs& a) {
     throw_input_error(report_path, "", std::string("invalid JSON: ") + e.what());
   }
   std::string p1 = a.m1, p2 = a.m2, lap = "combinatorial";
-  double alpha = 1e6;
+  double alpha = kDefaultAlpha;
   try {
     if (p1.empty())
       p1 = input_path(report.at("inputs").at("m1").at("path").get<std::string>(), dir);

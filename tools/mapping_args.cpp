@@ -35,7 +35,7 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
   app.add_option("--distance-ratio", a.distance_ratio,
                  "Batches: a pair waits if it is this many times farther than the round's "
                  "closest pair (or than half an edge) (paper: unused, fast 2; 0 = off)");
-  app.add_option("--alpha", a.alpha, "Constraint weight (default 1e6)");
+  app.add_option("--alpha", a.alpha, "Constraint weight")->capture_default_str();
   app.add_option("--component-policy", a.policy,
                  "A component without landmarks: require (error, default) or pin (kept in "
                  "place)")

@@ -20,7 +20,7 @@ struct MappingArgs {
   std::string mode = "fast", laplacian = "combinatorial", distance = "laplace", policy = "require";
   int refine = -1;
   Index batch = 0, block = 0;
-  double alpha = 1e6, separation = 1.0, distance_ratio = -1;
+  double alpha = kDefaultAlpha, separation = 1.0, distance_ratio = -1;
 
   /// MapOptions with these fields set (names parsed; UsageError for a bad one).
   /// The fields a command owns (iterations, metrics, progress...) keep their defaults.

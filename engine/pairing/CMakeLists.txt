@@ -1,4 +1,4 @@
 lsmap_add_module(pairing
-  SOURCES src/batch_selection.cpp src/symmetric_sorting.cpp
+  SOURCES src/batch_selection.cpp src/mapping_side.cpp src/symmetric_sorting.cpp
   PUBLIC_DEPS lsmap::lsmesh lsmap::spatial
   PRIVATE_DEPS TBB::tbb)

@@ -22,7 +22,7 @@ struct Round {
       : V1(on_a_line(x1)), V2(on_a_line(x2)), c1(x1.size(), 0), c2(x2.size(), 0) {}
   BatchSelection select(std::vector<Proposal> p, const BatchRules& rules) const {
     std::sort(p.begin(), p.end(), closer);
-    return select_batch(p, V1, V2, c1, c2, rules);
+    return select_batch(p, {{BatchSide{&V1, &c1}, BatchSide{&V2, &c2}}}, rules);
   }
 };
 
@@ -40,15 +40,16 @@ TEST(BatchSelection, BatchOfOneTakesTheClosestFreePairAndDropsCloserTakenOnes) {
   BatchRules rules;
   rules.batch = 1;
   rules.distance_ratio = 2;  // unused with a batch of one
-  rules.min_gap1_sq = rules.min_gap2_sq = 1e6;
-  const BatchSelection s = r.select({{0.3, 1, 2, 2}, {0.1, 1, 1, 1}, {0.2, 2, 3, 3}}, rules);
+  rules.min_gap_sq = Sides<Scalar>{{1e6, 1e6}};
+  const BatchSelection s =
+      r.select({{0.3, Side::m1, 2, 2}, {0.1, Side::m1, 1, 1}, {0.2, Side::m2, 3, 3}}, rules);
   ASSERT_EQ(s.chosen.size(), 1u);
   EXPECT_EQ(s.chosen[0].v1, 3);  // side 2: candidate 3 on M2, partner 3 on M1
   EXPECT_EQ(s.chosen[0].v2, 3);
   EXPECT_EQ(s.dropped, 1);  // (0.1) had a taken partner; (0.3) waits
   ASSERT_EQ(s.consumed.size(), 2u);
-  EXPECT_EQ(s.consumed[0], std::make_pair(1, Index{1}));
-  EXPECT_EQ(s.consumed[1], std::make_pair(2, Index{3}));
+  EXPECT_EQ(s.consumed[0], std::make_pair(Side::m1, Index{1}));
+  EXPECT_EQ(s.consumed[1], std::make_pair(Side::m2, Index{3}));
 }
 
 TEST(BatchSelection, DistanceRatioKeepsOnlyPairsNearTheRoundsBest) {
@@ -56,9 +57,12 @@ TEST(BatchSelection, DistanceRatioKeepsOnlyPairsNearTheRoundsBest) {
   BatchRules rules;
   rules.batch = 16;
   rules.distance_ratio = 2;
-  rules.floor1 = rules.floor2 = 0.1;
-  const std::vector<Proposal> p = {
-      {1.0, 1, 0, 0}, {1.9, 1, 1, 1}, {2.1, 1, 2, 2}, {2.0, 1, 3, 3}, {5.0, 1, 4, 4}};
+  rules.floor = Sides<Scalar>{{0.1, 0.1}};
+  const std::vector<Proposal> p = {{1.0, Side::m1, 0, 0},
+                                   {1.9, Side::m1, 1, 1},
+                                   {2.1, Side::m1, 2, 2},
+                                   {2.0, Side::m1, 3, 3},
+                                   {5.0, Side::m1, 4, 4}};
   EXPECT_EQ(chosen_v1(r.select(p, rules)), (std::vector<Index>{0, 1, 3}));
   // Without the ratio every far-apart free pair joins.
   rules.distance_ratio = 0;
@@ -66,8 +70,9 @@ TEST(BatchSelection, DistanceRatioKeepsOnlyPairsNearTheRoundsBest) {
   // The floor: when the best pair is much closer than half an edge, pairs
   // within twice the floor still join.
   rules.distance_ratio = 2;
-  rules.floor1 = 1.5;
-  const std::vector<Proposal> q = {{0.01, 1, 0, 0}, {2.9, 1, 1, 1}, {3.1, 1, 2, 2}};
+  rules.floor[Side::m1] = 1.5;
+  const std::vector<Proposal> q = {
+      {0.01, Side::m1, 0, 0}, {2.9, Side::m1, 1, 1}, {3.1, Side::m1, 2, 2}};
   EXPECT_EQ(chosen_v1(r.select(q, rules)), (std::vector<Index>{0, 1}));
 }
 
@@ -76,10 +81,11 @@ TEST(BatchSelection, EachSideHasItsOwnFloor) {
   BatchRules rules;
   rules.batch = 16;
   rules.distance_ratio = 2;
-  rules.floor1 = 0.1;  // side 1 measured on a fine M2
-  rules.floor2 = 3.0;  // side 2 measured on a coarse M1
-  const BatchSelection s =
-      r.select({{0.1, 1, 0, 0}, {0.5, 1, 1, 1}, {5.0, 2, 2, 2}, {7.0, 2, 1, 1}}, rules);
+  rules.floor[Side::m1] = 0.1;  // side 1 measured on a fine M2
+  rules.floor[Side::m2] = 3.0;  // side 2 measured on a coarse M1
+  const BatchSelection s = r.select(
+      {{0.1, Side::m1, 0, 0}, {0.5, Side::m1, 1, 1}, {5.0, Side::m2, 2, 2}, {7.0, Side::m2, 1, 1}},
+      rules);
   // Side 1's limit is 2 x 0.1, side 2's 2 x 3.0: (0.5, side 1) waits, (5.0, side 2) joins;
   // (7.0) lies past both limits, and the round stops there.
   EXPECT_EQ(chosen_v1(s), (std::vector<Index>{0, 2}));
@@ -92,11 +98,15 @@ TEST(BatchSelection, GapsApplyOnBothMeshesAndDeferredPairsBlockTooDeferred) {
   Round r({0, 1, 50, 100, 200}, {0, 50, 100, 101, 300});
   BatchRules rules;
   rules.batch = 16;
-  rules.min_gap1_sq = rules.min_gap2_sq = 4.0;  // gap 2 on each mesh
+  rules.min_gap_sq = Sides<Scalar>{{4.0, 4.0}};  // gap 2 on each mesh
   // (0,0) joins; (1,1) is within the gap on M1; (2,2) joins; (3,3) is within
   // the gap of (2,2) on M2; (4,4) is far from all.
-  const BatchSelection s = r.select(
-      {{0.1, 1, 0, 0}, {0.2, 1, 1, 1}, {0.3, 1, 2, 2}, {0.4, 1, 3, 3}, {0.5, 1, 4, 4}}, rules);
+  const BatchSelection s = r.select({{0.1, Side::m1, 0, 0},
+                                     {0.2, Side::m1, 1, 1},
+                                     {0.3, Side::m1, 2, 2},
+                                     {0.4, Side::m1, 3, 3},
+                                     {0.5, Side::m1, 4, 4}},
+                                    rules);
   EXPECT_EQ(chosen_v1(s), (std::vector<Index>{0, 2, 4}));
 }
 
@@ -104,13 +114,14 @@ TEST(BatchSelection, AWaitingPairBlocksItsSurroundingsToo) {
   Round r({0, 10, 11}, {0, 10, 50});
   BatchRules rules;
   rules.batch = 16;
-  rules.min_gap1_sq = rules.min_gap2_sq = 4.0;
+  rules.min_gap_sq = Sides<Scalar>{{4.0, 4.0}};
   // (1 -> 0) waits: M2 vertex 0 is claimed by the first pair. (2 -> 2) is far
   // from the first pair on both meshes but 1 from the waiting one on M1:
   // one-at-a-time sorting would take (1 -> ...) before it, so it waits too.
-  const std::vector<Proposal> p = {{0.1, 1, 0, 0}, {0.2, 1, 1, 0}, {0.3, 1, 2, 2}};
+  const std::vector<Proposal> p = {
+      {0.1, Side::m1, 0, 0}, {0.2, Side::m1, 1, 0}, {0.3, Side::m1, 2, 2}};
   EXPECT_EQ(chosen_v1(r.select(p, rules)), (std::vector<Index>{0}));
-  rules.min_gap1_sq = rules.min_gap2_sq = 0;
+  rules.min_gap_sq = Sides<Scalar>{{0, 0}};
   EXPECT_EQ(chosen_v1(r.select(p, rules)), (std::vector<Index>{0, 2}));
 }
 
@@ -119,8 +130,9 @@ TEST(BatchSelection, BatchCapAndClaimedVertices) {
   BatchRules rules;
   rules.batch = 2;
   // Side-2 candidate 2 wants M1 vertex 0, claimed by the first pair: it waits.
-  const BatchSelection s =
-      r.select({{0.1, 1, 0, 0}, {0.2, 2, 2, 0}, {0.3, 1, 3, 3}, {0.4, 1, 1, 1}}, rules);
+  const BatchSelection s = r.select(
+      {{0.1, Side::m1, 0, 0}, {0.2, Side::m2, 2, 0}, {0.3, Side::m1, 3, 3}, {0.4, Side::m1, 1, 1}},
+      rules);
   EXPECT_EQ(chosen_v1(s), (std::vector<Index>{0, 3}));  // then capped at 2
   EXPECT_EQ(s.dropped, 0);
   EXPECT_EQ(s.consumed.size(), 2u);

@@ -12,37 +12,33 @@
 namespace lsmap {
 namespace {
 
+// Both sides of a mapping with vertex landmarks at the same indices on both meshes.
 struct Fixture {
   Mesh m1, m2;
-  std::unique_ptr<LeastSquaresMesh> s1, s2;
-  std::unique_ptr<PointIndex> i1, i2;
-  Points x1, x2, t1, t2;
-  std::vector<char> c1, c2;
+  MappingSides sides;
 
   Fixture(Mesh a, Mesh b, const std::vector<Index>& landmarks)
       : m1(std::move(a)), m2(std::move(b)) {
-    s1 = std::make_unique<LeastSquaresMesh>(m1);
-    s2 = std::make_unique<LeastSquaresMesh>(m2);
-    i1 = std::make_unique<PointIndex>(m1.vertices());
-    i2 = std::make_unique<PointIndex>(m2.vertices());
+    sides[Side::m1] = make_mapping_side(m1, {});
+    sides[Side::m2] = make_mapping_side(m2, {});
     std::vector<MeshPoint> p;
-    t1.resize(static_cast<Index>(landmarks.size()), 3);
-    t2.resize(static_cast<Index>(landmarks.size()), 3);
-    c1.assign(static_cast<size_t>(m1.num_vertices()), 0);
-    c2.assign(static_cast<size_t>(m2.num_vertices()), 0);
-    for (size_t j = 0; j < landmarks.size(); ++j) {
-      p.push_back(MeshPoint::at_vertex(landmarks[j]));
-      t1.row(static_cast<Index>(j)) = m2.vertices().row(landmarks[j]);
-      t2.row(static_cast<Index>(j)) = m1.vertices().row(landmarks[j]);
-      c1[static_cast<size_t>(landmarks[j])] = c2[static_cast<size_t>(landmarks[j])] = 1;
+    for (const Index v : landmarks) p.push_back(MeshPoint::at_vertex(v));
+    for (Side s : kSides) {
+      MappingSide& x = sides[s];
+      const Mesh& there = s == Side::m1 ? m2 : m1;
+      x.targets.resize(static_cast<Index>(landmarks.size()), 3);
+      for (size_t j = 0; j < landmarks.size(); ++j) {
+        x.targets.row(static_cast<Index>(j)) = there.vertices().row(landmarks[j]);
+        x.constrained[static_cast<size_t>(landmarks[j])] = 1;
+      }
+      x.system->set_constraints(p);
+      x.mapped = x.system->solve(x.targets);
     }
-    s1->set_constraints(p);
-    s2->set_constraints(p);
-    x1 = s1->solve(t1);
-    x2 = s2->solve(t2);
   }
-  MappingSide side1() { return {&m1, s1.get(), &x1, i1.get(), &c1}; }
-  MappingSide side2() { return {&m2, s2.get(), &x2, i2.get(), &c2}; }
+  const Points& x1() const { return sides[Side::m1].mapped; }
+  const Points& x2() const { return sides[Side::m2].mapped; }
+  const LeastSquaresMesh& s1() const { return *sides[Side::m1].system; }
+  const Points& t1() const { return sides[Side::m1].targets; }
 };
 
 }  // namespace
@@ -54,13 +50,12 @@ TEST(SymmetricSorting, PairsEveryCandidateOnceAndKeepsSystemsInStep) {
   std::vector<VertexPair> pairs;
   SortingOptions opt;
   opt.batch = 1;
-  const SortingStats st =
-      symmetric_sorting(fx.side1(), fx.side2(), c1, c2, fx.t1, fx.t2, pairs, opt);
+  const SortingStats st = symmetric_sorting(fx.sides, {{c1, c2}}, pairs, opt);
   EXPECT_EQ(st.added, static_cast<Index>(pairs.size()));
   EXPECT_EQ(st.added + st.dropped, static_cast<Index>(c1.size() + c2.size()));
   EXPECT_EQ(st.rounds, st.added);  // batch 1: one re-solve per pair
-  EXPECT_EQ(fx.s1->num_constraints(), 12 + st.added);
-  EXPECT_EQ(fx.t1.rows(), fx.s1->num_constraints());
+  EXPECT_EQ(fx.s1().num_constraints(), 12 + st.added);
+  EXPECT_EQ(fx.t1().rows(), fx.s1().num_constraints());
   // No vertex is constrained twice on either mesh.
   std::set<Index> seen1, seen2;
   for (const auto& p : pairs) {
@@ -70,8 +65,8 @@ TEST(SymmetricSorting, PairsEveryCandidateOnceAndKeepsSystemsInStep) {
   // After the final re-solve each new constraint holds: M1' at v1 is M2's vertex v2.
   const double diag = fx.m2.bbox_diagonal();
   for (const auto& p : pairs) {
-    EXPECT_LT((fx.x1.row(p.v1) - fx.m2.vertices().row(p.v2)).norm(), 1e-6 * diag);
-    EXPECT_LT((fx.x2.row(p.v2) - fx.m1.vertices().row(p.v1)).norm(), 1e-6 * diag);
+    EXPECT_LT((fx.x1().row(p.v1) - fx.m2.vertices().row(p.v2)).norm(), 1e-6 * diag);
+    EXPECT_LT((fx.x2().row(p.v2) - fx.m1.vertices().row(p.v1)).norm(), 1e-6 * diag);
   }
 }
 
@@ -83,7 +78,7 @@ TEST(SymmetricSorting, IdenticalMeshesPairIdentically) {
   std::vector<VertexPair> pairs;
   SortingOptions opt;
   opt.batch = 4;
-  symmetric_sorting(fx.side1(), fx.side2(), c1, c2, fx.t1, fx.t2, pairs, opt);
+  symmetric_sorting(fx.sides, {{c1, c2}}, pairs, opt);
   ASSERT_FALSE(pairs.empty());
   for (const auto& p : pairs) EXPECT_EQ(p.v1, p.v2);
 }
@@ -97,8 +92,8 @@ TEST(SymmetricSorting, BatchedAndSingleAgreeOnSmallSets) {
   SortingOptions one, many;
   one.batch = 1;
   many.batch = 8;
-  symmetric_sorting(f1.side1(), f1.side2(), c1, c2, f1.t1, f1.t2, p1, one);
-  symmetric_sorting(f2.side1(), f2.side2(), c1, c2, f2.t1, f2.t2, p2, many);
+  symmetric_sorting(f1.sides, {{c1, c2}}, p1, one);
+  symmetric_sorting(f2.sides, {{c1, c2}}, p2, many);
   // Candidates far apart barely influence each other: nearly the same pairs
   // come out (the order of additions may drop or move a pair or two).
   std::set<std::pair<Index, Index>> s1, s2, common;
@@ -122,14 +117,13 @@ TEST(SymmetricSorting, FastModeRulesBatchAndStillPairEveryCandidate) {
   SortingOptions opt;
   opt.batch = 256;
   opt.distance_ratio = 2;
-  const SortingStats st =
-      symmetric_sorting(fx.side1(), fx.side2(), c1, c2, fx.t1, fx.t2, pairs, opt);
+  const SortingStats st = symmetric_sorting(fx.sides, {{c1, c2}}, pairs, opt);
   EXPECT_EQ(st.added + st.dropped, static_cast<Index>(c1.size() + c2.size()));
   EXPECT_GE(st.added, 20);
   EXPECT_LT(st.rounds, st.added / 2);
   const double diag = fx.m2.bbox_diagonal();
   for (const auto& p : pairs) {
-    EXPECT_LT((fx.x1.row(p.v1) - fx.m2.vertices().row(p.v2)).norm(), 1e-6 * diag);
+    EXPECT_LT((fx.x1().row(p.v1) - fx.m2.vertices().row(p.v2)).norm(), 1e-6 * diag);
   }
 }
 

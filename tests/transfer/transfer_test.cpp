@@ -75,7 +75,7 @@ TEST(BasisTransfer, ConstantFieldTransfersExactlyBlockedAndWhole) {
     o.block_columns = 7;  // several blocks, a ragged last one
     o.materialize_bytes = bytes;
     BasisTransfer t(s.s1, s.s2, o);
-    EXPECT_EQ(t.materialized(0), bytes > 0);
+    EXPECT_EQ(t.materialized(Side::m1), bytes > 0);
     const Matrix one12 = Matrix::Constant(p.m1.num_vertices(), 2, 1.0);
     const Matrix g = t.transfer_1_to_2(one12 * 3.5);
     ASSERT_EQ(g.rows(), p.m2.num_vertices());
@@ -93,8 +93,8 @@ TEST(BasisTransfer, BlockedGramMatchesTheExplicitBasis) {
   blocked.materialize_bytes = 0;
   blocked.block_columns = 16;
   BasisTransfer tb(s.s1, s.s2, blocked), tw(s.s1, s.s2, whole);
-  const Matrix& gb = tb.gram(0);
-  const Matrix& gw = tw.gram(0);
+  const Matrix& gb = tb.gram(Side::m1);
+  const Matrix& gw = tw.gram(Side::m1);
   EXPECT_LT((gb - gw).norm() / gw.norm(), 1e-8);
   const Matrix f = p.m1.vertices().col(2);
   const Matrix a = tb.transfer_1_to_2(f), b = tw.transfer_1_to_2(f);

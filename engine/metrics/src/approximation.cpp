@@ -13,6 +13,14 @@ ApproximationError approximation_error(const Mesh& mapped, const Mesh& target, b
   if (target.num_faces() == 0) {
     throw_input_error(target.source(), "", "approximation error: the target mesh has no faces");
   }
+  return approximation_error(mapped, target, SurfaceIndex(target), per_vertex);
+}
+
+ApproximationError approximation_error(const Mesh& mapped, const Mesh& target,
+                                       const SurfaceIndex& index, bool per_vertex) {
+  if (target.num_faces() == 0) {
+    throw_input_error(target.source(), "", "approximation error: the target mesh has no faces");
+  }
   const Scalar diagonal = target.bbox_diagonal();
   if (!(diagonal > 0)) {
     throw_input_error(target.source(), "",
@@ -34,7 +42,6 @@ ApproximationError approximation_error(const Mesh& mapped, const Mesh& target, b
     }
   }
 
-  const SurfaceIndex index(target);
   const std::vector<SurfacePoint> closest = index.closest_points(mapped.vertices());
 
   if (per_vertex) {

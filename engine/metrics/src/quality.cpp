@@ -109,6 +109,13 @@ Scalar flipped_share(const Mesh& mapped, const Mesh& target) {
   if (target.num_faces() == 0) {
     throw_input_error(target.source(), "", "flipped share: the target mesh has no faces");
   }
+  return flipped_share(mapped, target, SurfaceIndex(target));
+}
+
+Scalar flipped_share(const Mesh& mapped, const Mesh& target, const SurfaceIndex& index) {
+  if (target.num_faces() == 0) {
+    throw_input_error(target.source(), "", "flipped share: the target mesh has no faces");
+  }
   const Index n = mapped.num_faces();
   if (n == 0) {
     return 0;
@@ -119,7 +126,6 @@ Scalar flipped_share(const Mesh& mapped, const Mesh& target) {
   for (Index i = 0; i < n; ++i) {
     centroids.row(i) = (v.row(f(i, 0)) + v.row(f(i, 1)) + v.row(f(i, 2))) / 3;
   }
-  const SurfaceIndex index(target);
   const std::vector<SurfacePoint> closest = index.closest_points(centroids);
   // Meshes wound in opposite directions (one facing inwards) are compared with
   // the target's normals reversed, so a global winding difference is not

@@ -1,14 +1,18 @@
 #include "lsmap/pipeline/surface_mapper.h"
 
-#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
 
 #include "lsmap/core/error.h"
+#include "lsmap/core/parallel.h"
 #include "lsmap/core/threads.h"
 #include "lsmap/core/timer.h"
+#include "lsmap/enrich/voronoi.h"
 #include "lsmap/mesh/topology.h"
+#include "lsmap/pairing/mapping_side.h"
+#include "lsmap/pairing/symmetric_sorting.h"
+#include "lsmap/pipeline/mapped_metrics.h"
 
 namespace lsmap {
 
@@ -34,17 +38,6 @@ MapOptions MapOptions::resolved() const {
 
 namespace {
 
-// Runs two independent tasks in parallel (fast mode) or in sequence (paper mode).
-template <class A, class B>
-void both(bool parallel, A&& a, B&& b) {
-  if (parallel) {
-    tbb::parallel_invoke(a, b);
-  } else {
-    a();
-    b();
-  }
-}
-
 // Fast mode runs both meshes' CHOLMOD calls side by side: each gets half the
 // cores for its BLAS, so the two never oversubscribe the machine (on 2 cores,
 // 1 BLAS thread each). Paper mode runs in sequence with all of them.
@@ -53,42 +46,24 @@ int blas_share(bool parallel) {
   return parallel ? std::max(1, cores / 2) : cores;
 }
 
+// The landmark's point on side `s`'s mesh (src on M1, dst on M2).
+const MeshPoint& point_on(const LandmarkPair& p, Side s) { return s == Side::m1 ? p.src : p.dst; }
+
 }  // namespace
 
 struct SurfaceMapper::Impl {
-  struct Side {
-    const Mesh* mesh = nullptr;
-    std::unique_ptr<LeastSquaresMesh> system;
-    std::unique_ptr<PointIndex> vertex_index;
-    Points mapped;
-    Points targets;
-    std::vector<char> constrained;
-    Index pinned = 0;
-  };
-
   MapOptions options;
-  Side side[2];
+  MappingSides sides;
   Landmarks landmarks;
   std::vector<VertexPair> added;
   std::vector<Index> per_iteration;
   std::vector<SortingStats> sorting;
-  std::array<Index, 2> last_candidates{0, 0};
+  Sides<Index> last_candidates{{0, 0}};
   PhaseTimes times;
   Timer lifetime;
   int iterations = 0;
 
   bool parallel() const { return options.mode == MapMode::fast; }
-
-  MappingSide view(int s) {
-    Side& x = side[s];
-    return MappingSide{x.mesh, x.system.get(), &x.mapped, x.vertex_index.get(), &x.constrained};
-  }
-
-  void mark(Side& x, const MeshPoint& p) {
-    for (int c = 0; c < (p.is_vertex() ? 1 : 3); ++c) {
-      if (p.weights[c] != 0) x.constrained[static_cast<size_t>(p.vertices[c])] = 1;
-    }
-  }
 };
 
 SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& landmarks,
@@ -99,7 +74,7 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
   s.options = options.resolved();
   s.landmarks = landmarks;
   if (landmarks.empty()) throw InputError("landmarks: none given; expected at least one pair");
-  const Mesh* meshes[2] = {&m1, &m2};
+  const Sides<const Mesh*> meshes{{&m1, &m2}};
   for (const Mesh* m : meshes) {
     if (m->num_faces() == 0) {
       throw_input_error(m->source(), "", "mesh has no faces; expected a triangle mesh");
@@ -117,34 +92,25 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
 
   Timer t;
   report_progress(s.options.progress, "setup", 0, 2);
-  auto setup = [&](int i) {
-    Impl::Side& x = s.side[i];
-    x.mesh = meshes[i];
-    x.system = std::make_unique<LeastSquaresMesh>(*x.mesh, ls);
-    x.vertex_index = std::make_unique<PointIndex>(x.mesh->vertices());
-    x.constrained.assign(static_cast<size_t>(x.mesh->num_vertices()), 0);
-  };
-  both(
-      s.parallel(), [&] { setup(0); }, [&] { setup(1); });
+  for_both_sides(s.parallel(), [&](Side i) { s.sides[i] = make_mapping_side(*meshes[i], ls); });
   s.times.setup += t.seconds();
 
-  // Landmark constraints: side 0 at src, aimed at dst on M2; side 1 the reverse.
-  auto constrain = [&](int i) {
-    Impl::Side& x = s.side[i];
-    const Mesh& other = *meshes[1 - i];
+  // Landmark constraints: M1 at src, aimed at dst on M2; M2 the reverse.
+  auto constrain = [&](Side i) {
+    MappingSide& x = s.sides[i];
+    const Mesh& there = *meshes[other(i)];
     std::vector<MeshPoint> points;
     std::vector<Vec3> targets;
     for (const LandmarkPair& p : landmarks) {
-      const MeshPoint& here = i == 0 ? p.src : p.dst;
-      const MeshPoint& there = i == 0 ? p.dst : p.src;
+      const MeshPoint& here = point_on(p, i);
       points.push_back(here);
-      targets.push_back(there.position(other.vertices()));
-      s.mark(x, here);
+      targets.push_back(point_on(p, other(i)).position(there.vertices()));
+      x.mark_constrained(here);
     }
     // Pinned vertices (unreferenced ones, and components the caller keeps in place).
     std::vector<Index> pins = unreferenced_vertices(*x.mesh);
-    pins.insert(pins.end(), pin_vertices[static_cast<size_t>(i)].begin(),
-                pin_vertices[static_cast<size_t>(i)].end());
+    const std::vector<Index>& kept = pin_vertices[side_index(i)];
+    pins.insert(pins.end(), kept.begin(), kept.end());
     std::sort(pins.begin(), pins.end());
     pins.erase(std::unique(pins.begin(), pins.end()), pins.end());
     for (Index v : pins) {
@@ -159,16 +125,16 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
       x.targets.row(static_cast<Index>(j)) = targets[j].transpose();
     Timer tf;
     x.system->set_constraints(std::move(points));
-    s.times.factorize[static_cast<size_t>(i)] = tf.seconds();
+    s.times.factorize[side_index(i)] = tf.seconds();
   };
   report_progress(s.options.progress, "factorize", 0, 2);
-  both(
-      s.parallel(), [&] { constrain(0); }, [&] { constrain(1); });
+  for_both_sides(s.parallel(), constrain);
 
   t.reset();
-  both(
-      s.parallel(), [&] { s.side[0].mapped = s.side[0].system->solve(s.side[0].targets); },
-      [&] { s.side[1].mapped = s.side[1].system->solve(s.side[1].targets); });
+  for_both_sides(s.parallel(), [&](Side i) {
+    MappingSide& x = s.sides[i];
+    x.mapped = x.system->solve(x.targets);
+  });
   s.times.solve += t.seconds();
   s.per_iteration.push_back(static_cast<Index>(landmarks.size()));
 }
@@ -188,23 +154,19 @@ void SurfaceMapper::iterate() {
   if (s.parallel() && s.iterations > 0) {
     // The updates of the last iteration left simplicial factors; the field
     // solves below are much faster on fresh supernodal ones.
-    both(
-        true, [&] { s.side[0].system->refactorize(); }, [&] { s.side[1].system->refactorize(); });
+    for_both_sides(true, [&](Side i) { s.sides[i].system->refactorize(); });
     s.times.refactorize += t.seconds();
     t.reset();
   }
   report_progress(s.options.progress, "enrich", s.iterations, s.options.iterations);
-  std::vector<Index> candidates[2];
-  auto enrich = [&](int i) {
-    const Impl::Side& x = s.side[i];
+  Sides<std::vector<Index>> candidates;
+  for_both_sides(s.parallel(), [&](Side i) {
+    const MappingSide& x = s.sides[i];
     const VoronoiDiagram d = voronoi_diagram(*x.system, vo);
     candidates[i] = enrichment_candidates(d, x.system->constraints(), x.mesh->num_vertices());
-  };
-  both(
-      s.parallel(), [&] { enrich(0); }, [&] { enrich(1); });
+  });
   s.times.enrich += t.seconds();
-  s.last_candidates = {static_cast<Index>(candidates[0].size()),
-                       static_cast<Index>(candidates[1].size())};
+  for (Side i : kSides) s.last_candidates[i] = static_cast<Index>(candidates[i].size());
 
   t.reset();
   SortingOptions so;
@@ -213,21 +175,16 @@ void SurfaceMapper::iterate() {
   so.separation = s.options.separation;
   so.distance_ratio = s.options.distance_ratio;
   so.progress = s.options.progress;
-  s.sorting.push_back(symmetric_sorting(s.view(0), s.view(1), candidates[0], candidates[1],
-                                        s.side[0].targets, s.side[1].targets, s.added, so));
+  s.sorting.push_back(symmetric_sorting(s.sides, candidates, s.added, so));
   s.times.pair += t.seconds();
 
   // Final solve of the iteration, refined against the true matrices (updates drift).
   if (s.options.refine_steps > 0) {
     t.reset();
-    both(
-        s.parallel(),
-        [&] {
-          s.side[0].mapped = s.side[0].system->solve(s.side[0].targets, s.options.refine_steps);
-        },
-        [&] {
-          s.side[1].mapped = s.side[1].system->solve(s.side[1].targets, s.options.refine_steps);
-        });
+    for_both_sides(s.parallel(), [&](Side i) {
+      MappingSide& x = s.sides[i];
+      x.mapped = x.system->solve(x.targets, s.options.refine_steps);
+    });
     s.times.solve += t.seconds();
   }
   ++s.iterations;
@@ -235,37 +192,30 @@ void SurfaceMapper::iterate() {
 }
 
 int SurfaceMapper::iterations() const { return impl_->iterations; }
-const Points& SurfaceMapper::m1_as_m2() const { return impl_->side[0].mapped; }
-const Points& SurfaceMapper::m2_as_m1() const { return impl_->side[1].mapped; }
+const Points& SurfaceMapper::m1_as_m2() const { return impl_->sides[Side::m1].mapped; }
+const Points& SurfaceMapper::m2_as_m1() const { return impl_->sides[Side::m2].mapped; }
 
 MapResult SurfaceMapper::result(bool with_metrics) const {
   const Impl& s = *impl_;
   MapResult r;
-  r.m1_as_m2 = s.side[0].mapped;
-  r.m2_as_m1 = s.side[1].mapped;
+  r.m1_as_m2 = s.sides[Side::m1].mapped;
+  r.m2_as_m1 = s.sides[Side::m2].mapped;
   r.correspondences = s.landmarks;
   for (const VertexPair& p : s.added) {
     r.correspondences.push_back({"", MeshPoint::at_vertex(p.v1), MeshPoint::at_vertex(p.v2)});
   }
   r.initial_constraints = static_cast<Index>(s.landmarks.size());
   r.constraints_per_iteration = s.per_iteration;
-  r.pinned = {s.side[0].pinned, s.side[1].pinned};
-  r.candidates_per_side = s.last_candidates;
+  r.pinned = {s.sides[Side::m1].pinned, s.sides[Side::m2].pinned};
+  r.candidates_per_side = s.last_candidates.items;
   r.sorting = s.sorting;
   r.timings = s.times;
   if (with_metrics) {
     Timer t;
-    const Mesh& m1 = *s.side[0].mesh;
-    const Mesh& m2 = *s.side[1].mesh;
-    const Mesh m1p = m1.with_vertices(r.m1_as_m2), m2p = m2.with_vertices(r.m2_as_m1);
-    auto measure = [](const Mesh& mapped, const Mesh& target, MappedMetrics& out) {
-      out.error = approximation_error(mapped, target);
-      out.quality = triangle_quality(mapped);
-      out.flipped_share = flipped_share(mapped, target);
-    };
-    both(
-        s.parallel(), [&] { measure(m1p, m2, r.m1_as_m2_metrics); },
-        [&] { measure(m2p, m1, r.m2_as_m1_metrics); });
+    Sides<MappedMetrics> m;
+    for_both_sides(s.parallel(), [&](Side i) { m[i] = mapped_metrics(s.sides, i); });
+    r.m1_as_m2_metrics = m[Side::m1];
+    r.m2_as_m1_metrics = m[Side::m2];
     r.timings.metrics = t.seconds();
   }
   r.timings.total = s.lifetime.seconds();

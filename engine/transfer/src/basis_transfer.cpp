@@ -11,7 +11,7 @@
 
 namespace lsmap {
 
-struct BasisTransfer::Side {
+struct BasisTransfer::Basis {
   const LeastSquaresMesh* system = nullptr;
   bool materialize = false;
   bool ready = false;
@@ -73,14 +73,14 @@ BasisTransfer::BasisTransfer(const LeastSquaresMesh& m1, const LeastSquaresMesh&
                      " constraints; expected the same non-zero count of corresponding pairs");
   }
   if (options_.block_columns < 1) options_.block_columns = 64;
-  const LeastSquaresMesh* systems[2] = {&m1, &m2};
-  for (int s = 0; s < 2; ++s) {
-    sides_[s] = std::make_unique<Side>();
-    sides_[s]->system = systems[s];
+  const Sides<const LeastSquaresMesh*> systems{{&m1, &m2}};
+  for (Side s : kSides) {
+    bases_[s] = std::make_unique<Basis>();
+    bases_[s]->system = systems[s];
     const double n = static_cast<double>(systems[s]->mesh().num_vertices());
     const double k = static_cast<double>(systems[s]->num_constraints());
     const double block = static_cast<double>(options_.block_columns);
-    sides_[s]->materialize =
+    bases_[s]->materialize =
         8.0 * n * k <= static_cast<double>(options_.materialize_bytes) &&
         (options_.memory_limit_bytes == 0 ||
          dense_bytes(n, k, block, true) <= static_cast<double>(options_.memory_limit_bytes));
@@ -91,13 +91,13 @@ BasisTransfer::~BasisTransfer() = default;
 BasisTransfer::BasisTransfer(BasisTransfer&&) noexcept = default;
 BasisTransfer& BasisTransfer::operator=(BasisTransfer&&) noexcept = default;
 
-Index BasisTransfer::num_constraints() const { return sides_[0]->system->num_constraints(); }
-Scalar BasisTransfer::ridge_1() const { return sides_[0]->ridge; }
-Scalar BasisTransfer::ridge_2() const { return sides_[1]->ridge; }
-bool BasisTransfer::materialized(int s) const { return sides_[s == 0 ? 0 : 1]->materialize; }
+Index BasisTransfer::num_constraints() const { return bases_[Side::m1]->system->num_constraints(); }
+Scalar BasisTransfer::ridge_1() const { return bases_[Side::m1]->ridge; }
+Scalar BasisTransfer::ridge_2() const { return bases_[Side::m2]->ridge; }
+bool BasisTransfer::materialized(Side s) const { return bases_[s]->materialize; }
 
-BasisTransfer::Side& BasisTransfer::side(int s) {
-  Side& sd = *sides_[s == 0 ? 0 : 1];
+BasisTransfer::Basis& BasisTransfer::basis(Side s) {
+  Basis& sd = *bases_[s];
   if (sd.ready) return sd;
   const LeastSquaresMesh& sys = *sd.system;
   const Index k = sys.num_constraints();
@@ -158,11 +158,11 @@ BasisTransfer::Side& BasisTransfer::side(int s) {
   return sd;
 }
 
-const Matrix& BasisTransfer::gram(int s) { return side(s).gram; }
+const Matrix& BasisTransfer::gram(Side s) { return basis(s).gram; }
 
-Matrix BasisTransfer::project(int s, const Matrix& f) {
-  Side& sd = side(s);
-  check_field(*sd.system, f, s == 0 ? "the field on M1" : "the field on M2");
+Matrix BasisTransfer::project(Side s, const Matrix& f) {
+  Basis& sd = basis(s);
+  check_field(*sd.system, f, s == Side::m1 ? "the field on M1" : "the field on M2");
   const Matrix rhs =
       sd.materialize
           ? Matrix(sd.basis.transpose() * f)
@@ -170,16 +170,20 @@ Matrix BasisTransfer::project(int s, const Matrix& f) {
   return sd.llt.solve(rhs);
 }
 
-Matrix BasisTransfer::synthesize(int s, const Matrix& x) {
-  Side& sd = *sides_[s];
+Matrix BasisTransfer::synthesize(Side s, const Matrix& x) {
+  Basis& sd = *bases_[s];
   if (sd.materialize && sd.ready) return sd.basis * x;
   return sd.system->solve(x, options_.refine_steps);
 }
 
-Matrix BasisTransfer::coefficients_1(const Matrix& f) { return project(0, f); }
-Matrix BasisTransfer::coefficients_2(const Matrix& f) { return project(1, f); }
-Matrix BasisTransfer::transfer_1_to_2(const Matrix& f) { return synthesize(1, project(0, f)); }
-Matrix BasisTransfer::transfer_2_to_1(const Matrix& f) { return synthesize(0, project(1, f)); }
+Matrix BasisTransfer::coefficients_1(const Matrix& f) { return project(Side::m1, f); }
+Matrix BasisTransfer::coefficients_2(const Matrix& f) { return project(Side::m2, f); }
+Matrix BasisTransfer::transfer_1_to_2(const Matrix& f) {
+  return synthesize(Side::m2, project(Side::m1, f));
+}
+Matrix BasisTransfer::transfer_2_to_1(const Matrix& f) {
+  return synthesize(Side::m1, project(Side::m2, f));
+}
 
 Matrix basis_transfer(const LeastSquaresMesh& from, const LeastSquaresMesh& to, const Matrix& f,
                       const BasisTransferOptions& options) {

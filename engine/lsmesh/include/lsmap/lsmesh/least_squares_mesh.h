@@ -27,10 +27,14 @@
 
 namespace lsmap {
 
+/// The default constraint weight α (thesis §5.1): every option and flag that
+/// sets α starts from this one value.
+inline constexpr Scalar kDefaultAlpha = 1e6;
+
 /// Options of a least-squares mesh system.
 struct LsMeshOptions {
   LaplacianType laplacian = LaplacianType::combinatorial;  ///< the paper's default
-  Scalar alpha = 1e6;                                      ///< constraint weight α
+  Scalar alpha = kDefaultAlpha;                            ///< constraint weight α
   SolverOptions solver;                                    ///< CHOLMOD options
 };
 

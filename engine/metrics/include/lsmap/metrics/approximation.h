@@ -10,6 +10,8 @@
 
 namespace lsmap {
 
+class SurfaceIndex;  // lsmap/spatial/surface_index.h
+
 /// Summary of approximation_error(). All distances are relative to
 /// `normalizer` (the target's bounding box diagonal).
 struct ApproximationError {
@@ -37,5 +39,12 @@ struct ApproximationError {
 /// @throws InputError if `target` has no faces or a zero bounding box diagonal.
 ApproximationError approximation_error(const Mesh& mapped, const Mesh& target,
                                        bool per_vertex = false);
+
+/// approximation_error() through a prebuilt index of the target (a mapper
+/// keeps one per side), instead of building its BVH for this one call.
+/// `target_index` must index `target`.
+/// @throws InputError as approximation_error().
+ApproximationError approximation_error(const Mesh& mapped, const Mesh& target,
+                                       const SurfaceIndex& target_index, bool per_vertex = false);
 
 }  // namespace lsmap

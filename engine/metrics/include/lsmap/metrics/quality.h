@@ -6,6 +6,8 @@
 
 namespace lsmap {
 
+class SurfaceIndex;  // lsmap/spatial/surface_index.h
+
 /// Summary of triangle_quality() over the faces of a mesh.
 struct TriangleQuality {
   Scalar mean = 0;         ///< mean quality over all faces (0 for a mesh without faces)
@@ -45,5 +47,10 @@ TriangleQuality triangle_quality(const Mesh& mesh, bool per_face = false);
 /// enclosed signed volumes differ, e.g. one faces inwards), the target's
 /// normals are reversed first: a global winding difference is not a fold.
 Scalar flipped_share(const Mesh& mapped, const Mesh& target);
+
+/// flipped_share() through a prebuilt index of the target (a mapper keeps one
+/// per side). `target_index` must index `target`.
+/// @throws InputError as flipped_share().
+Scalar flipped_share(const Mesh& mapped, const Mesh& target, const SurfaceIndex& target_index);
 
 }  // namespace lsmap

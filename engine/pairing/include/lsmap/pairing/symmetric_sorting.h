@@ -30,21 +30,10 @@
 #include <vector>
 
 #include "lsmap/core/progress.h"
-#include "lsmap/lsmesh/least_squares_mesh.h"
 #include "lsmap/pairing/batch_selection.h"
-#include "lsmap/spatial/point_index.h"
+#include "lsmap/pairing/mapping_side.h"
 
 namespace lsmap {
-
-/// One side of the mapping: a mesh, its least-squares system and its current
-/// least-squares approximation of the other mesh (M1' for side 1).
-struct MappingSide {
-  const Mesh* mesh = nullptr;
-  LeastSquaresMesh* system = nullptr;
-  Points* mapped = nullptr;                  ///< current M' positions (n x 3), updated in place
-  const PointIndex* vertices = nullptr;      ///< nearest-vertex index over mesh->vertices()
-  std::vector<char>* constrained = nullptr;  ///< per vertex: already constrained
-};
 
 /// Options of the sorting loop.
 struct SortingOptions {
@@ -77,13 +66,15 @@ struct SortingStats {
   double query_seconds = 0;  ///< time in nearest-vertex queries and selection
 };
 
-/// Targets of a side's constraints must be kept by the caller; this function
-/// appends to `targets1`/`targets2` (one row per constraint of each system)
-/// and to `pairs` as it adds pairs, and re-solves `mapped` after each round.
-SortingStats symmetric_sorting(MappingSide side1, MappingSide side2,
-                               const std::vector<Index>& candidates1,
-                               const std::vector<Index>& candidates2, Points& targets1,
-                               Points& targets2, std::vector<VertexPair>& pairs,
-                               const SortingOptions& options = {});
+/// Sorts `candidates` (per side: vertices of that side's mesh) into both
+/// sides' systems. Each added pair becomes a constraint of both systems (its
+/// target row appended to each side's `targets`, its vertices marked in
+/// `constrained`) and is appended to `pairs`; each side's `mapped` is re-solved
+/// after every round. Uses each side's `mesh`, `system`, `vertices` (nearest-
+/// vertex index), `targets`, `mapped` and `constrained`, which must be set
+/// (see MappingSide's invariant).
+/// @throws NumericalError from the factor updates or solves (CholeskySolver).
+SortingStats symmetric_sorting(MappingSides& sides, const Sides<std::vector<Index>>& candidates,
+                               std::vector<VertexPair>& pairs, const SortingOptions& options = {});
 
 }  // namespace lsmap

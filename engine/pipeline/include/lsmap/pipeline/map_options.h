@@ -1,19 +1,15 @@
 #pragma once
 /// @file map_options.h
-/// Options and results of the inter-surface mapping (thesis §5.3).
+/// Options of the inter-surface mapping (thesis §5.3). The results are in
+/// map_result.h.
 
-#include <array>
 #include <cstddef>
 #include <string>
-#include <vector>
 
 #include "lsmap/core/progress.h"
-#include "lsmap/enrich/voronoi.h"
-#include "lsmap/laplacian/laplacian.h"
-#include "lsmap/mesh/mesh_point.h"
-#include "lsmap/metrics/approximation.h"
-#include "lsmap/metrics/quality.h"
-#include "lsmap/pairing/symmetric_sorting.h"
+#include "lsmap/enrich/voronoi.h"             // DistanceKind
+#include "lsmap/laplacian/laplacian.h"        // LaplacianType
+#include "lsmap/lsmesh/least_squares_mesh.h"  // kDefaultAlpha
 
 namespace lsmap {
 
@@ -33,7 +29,7 @@ struct MapOptions {
   int iterations = 3;                                      ///< enrichment iterations
   LaplacianType laplacian = LaplacianType::combinatorial;  ///< §6.2: the paper's choice
   DistanceKind distance = DistanceKind::laplace;           ///< §6.2: the paper's choice
-  Scalar alpha = 1e6;                                      ///< constraint weight
+  Scalar alpha = kDefaultAlpha;                            ///< constraint weight
   Index batch = 0;          ///< pairs per re-solve (at most): paper 1, fast 256
   Index block_columns = 0;  ///< field RHS per solve: paper 1, fast 32
   int refine_steps = -1;    ///< refinement per re-solve: paper 0, fast 1 for the final solve
@@ -52,41 +48,8 @@ struct MapOptions {
   ProgressCallback progress;
 
   /// These options with every mode default filled in.
+  /// @throws UsageError if iterations < 0.
   MapOptions resolved() const;
-};
-
-/// Approximation and triangle quality of one mapped mesh (DESIGN §4).
-struct MappedMetrics {
-  ApproximationError error;
-  TriangleQuality quality;
-  Scalar flipped_share = 0;
-};
-
-/// Wall seconds per phase.
-struct PhaseTimes {
-  std::array<double, 2> factorize{0, 0};  ///< analyze + factorize of M1's and M2's system
-  double setup = 0;                       ///< Laplacians, LᵀL, spatial indices
-  double refactorize = 0;                 ///< fast mode: fresh factors at each iteration's start
-  double enrich = 0;  ///< Voronoi diagrams (field solves, classification, nodes)
-  double pair = 0;    ///< symmetric sorting: queries, updates, re-solves
-  double solve = 0;   ///< initial and final solves of M1', M2'
-  double metrics = 0;
-  double total = 0;
-};
-
-/// Everything a mapping produces.
-struct MapResult {
-  Points m1_as_m2;            ///< M1' : M1's connectivity, M2's shape
-  Points m2_as_m1;            ///< M2'
-  Landmarks correspondences;  ///< the final constraint pairs: the landmarks, then the added pairs
-  Index initial_constraints = 0;
-  std::vector<Index> constraints_per_iteration;    ///< pairs in the systems after each iteration
-  std::vector<Index> pinned;                       ///< per mesh: vertices pinned in place (sizes)
-  std::array<Index, 2> candidates_per_side{0, 0};  ///< candidates of the last iteration
-  std::vector<SortingStats> sorting;               ///< one per iteration
-  PhaseTimes timings;
-  MappedMetrics m1_as_m2_metrics;  ///< M1' against M2 (if compute_metrics)
-  MappedMetrics m2_as_m1_metrics;  ///< M2' against M1
 };
 
 }  // namespace lsmap

@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "lsmap/pipeline/map_options.h"
-#include "lsmap/spatial/point_index.h"
+#include "lsmap/pipeline/map_result.h"
 
 namespace lsmap {
 

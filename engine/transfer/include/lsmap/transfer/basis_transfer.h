@@ -33,6 +33,7 @@
 #include <cstddef>
 #include <memory>
 
+#include "lsmap/core/side.h"
 #include "lsmap/lsmesh/least_squares_mesh.h"
 
 namespace lsmap {
@@ -82,22 +83,22 @@ class BasisTransfer {
   /// Coefficients of f (n2 rows) in B2.
   Matrix coefficients_2(const Matrix& f);
 
-  /// The Gram matrix BᵢᵀBᵢ (k x k) of mesh side 0 (M1) or 1 (M2); computes it if needed.
-  const Matrix& gram(int side);
+  /// The Gram matrix BᵢᵀBᵢ (k x k) of M1's (Side::m1) or M2's basis; computes it if needed.
+  const Matrix& gram(Side side);
   /// Ridge added to the Gram matrix of M1 / M2 (0 when none was needed or not yet built).
   Scalar ridge_1() const;
   Scalar ridge_2() const;
   /// Number of constraints k (columns of the bases).
   Index num_constraints() const;
-  /// Whether side 0 / 1 keeps its basis whole (materialize_bytes) rather than blocked.
-  bool materialized(int side) const;
+  /// Whether M1's / M2's basis is kept whole (materialize_bytes) rather than blocked.
+  bool materialized(Side side) const;
 
  private:
-  struct Side;
-  Side& side(int s);
-  Matrix project(int s, const Matrix& f);
-  Matrix synthesize(int s, const Matrix& x);
-  std::unique_ptr<Side> sides_[2];
+  struct Basis;  // one mesh's system, Gram matrix and its factorization
+  Basis& basis(Side s);
+  Matrix project(Side s, const Matrix& f);
+  Matrix synthesize(Side s, const Matrix& x);
+  Sides<std::unique_ptr<Basis>> bases_;
   BasisTransferOptions options_;
 };
 
