@@ -1,0 +1,79 @@
+#pragma once
+/// @file correspondences.h
+/// The data term of register_surface(): for every vertex of the moving mesh, its closest point
+/// on the target's triangles (Embree, through SurfaceIndex), kept only where it is plausible.
+
+#include <cstdint>
+#include <vector>
+
+#include "lsmap/mesh/mesh.h"
+#include "lsmap/spatial/surface_index.h"
+
+namespace lsmap {
+
+/// Unit area-weighted vertex normals of the mesh (faces, positions); zero for a vertex whose
+/// faces are all degenerate or that no face references.
+Points vertex_normals(const Points& positions, const Triangles& faces);
+
+/// Six times the signed volume enclosed by the faces (positive for a closed mesh whose normals
+/// point outwards); the centroid is subtracted first to limit cancellation.
+Scalar signed_volume6(const Points& positions, const Triangles& faces);
+
+/// What a registration needs to know about its target, computed once.
+struct TargetSurface {
+  /// @param flip_normals  reverse the target's normals (the source is wound the other way).
+  TargetSurface(const Mesh& mesh, const SurfaceIndex& index, bool flip_normals);
+  const Mesh* mesh;
+  const SurfaceIndex* index;
+  Points normals;  ///< unit vertex normals, oriented like the source
+  /// Per face, bit c set when side c (corner c -> c+1) lies on a boundary (or non-manifold) edge.
+  std::vector<std::uint8_t> boundary_sides;
+  Scalar mean_edge_length = 0;  ///< over the target's unique edges
+};
+
+/// When a closest-point pair is rejected.
+struct CorrespondenceOptions {
+  /// Rejected when the moving vertex's normal and the target's interpolated normal at the
+  /// closest point are more than this many degrees apart (a vertex facing the wrong way is on
+  /// the wrong side of a thin part, or its region is twisted; pulling it in locks that in).
+  Scalar max_normal_angle_degrees = 60;
+  /// Rejected when the distance exceeds this multiple of the median distance of the pairs that
+  /// passed the normal test (0: no distance test).
+  Scalar outlier_factor = 3;
+  /// ... but never below this many mean edge lengths of the target, so a
+  /// nearly converged map (median ~ 0) does not reject everything.
+  Scalar min_outlier_distance_edges = 1;
+  /// Rejected when the closest point lies on the target's boundary (a hole's rim: the true
+  /// partner is missing, not there).
+  bool reject_boundary = true;
+};
+
+/// The pairs of one iteration.
+struct Correspondences {
+  Points targets;  ///< per vertex: its closest point (accepted) or its own position
+  std::vector<std::uint8_t> accepted;  ///< per vertex: 1 if the pair is used
+  Index rejected_normal = 0;           ///< pairs rejected by the normal test
+  Index rejected_distance = 0;         ///< ... by the distance test
+  Index rejected_boundary = 0;         ///< ... on the target's boundary
+  Scalar median_distance = 0;          ///< median distance of the pairs that passed the normal test
+  Scalar mean_accepted_distance = 0;   ///< mean distance of the accepted pairs
+};
+
+/// Per-vertex flags of find_correspondences().
+enum CorrespondenceFlag : std::uint8_t {
+  kSkipVertex = 1,        ///< leave the vertex out (not accepted, its own position as target)
+  kMayHitBoundary = 2,    ///< the vertex lies on the source's boundary: a hit on the target's
+                          ///< boundary is its partner's rim, not a hole (no boundary rejection)
+};
+
+/// Closest points of every row of `positions` on the target (in parallel when `parallel`),
+/// then the tests of `options`. `normals` are the moving mesh's unit vertex normals; a vertex
+/// with a zero normal is not tested for its angle. `flags` (optional: empty or one entry per
+/// vertex) holds CorrespondenceFlag bits.
+/// @throws InputError if normals / flags do not have one row per position.
+Correspondences find_correspondences(const TargetSurface& target, const Points& positions,
+                                     const Points& normals, const CorrespondenceOptions& options,
+                                     const std::vector<std::uint8_t>& flags = {},
+                                     bool parallel = true);
+
+}  // namespace lsmap

@@ -1,0 +1,162 @@
+#include "lsmap/register/correspondences.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "lsmap/core/error.h"
+#include "lsmap/mesh/topology.h"
+
+namespace lsmap {
+
+Points vertex_normals(const Points& V, const Triangles& F) {
+  Points N = Points::Zero(V.rows(), 3);
+  for (Index f = 0; f < F.rows(); ++f) {
+    const Vec3 a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const Vec3 n = (b - a).cross(c - a);  // twice the area, times the unit normal
+    for (int k = 0; k < 3; ++k) N.row(F(f, k)) += n.transpose();
+  }
+  for (Index i = 0; i < N.rows(); ++i) {
+    const Scalar len = N.row(i).norm();
+    if (len > 0) N.row(i) /= len;
+  }
+  return N;
+}
+
+Scalar signed_volume6(const Points& V, const Triangles& F) {
+  const Vec3 c = V.colwise().mean().transpose();
+  Scalar s = 0;
+  for (Index f = 0; f < F.rows(); ++f) {
+    const Vec3 a = V.row(F(f, 0)).transpose() - c, b = V.row(F(f, 1)).transpose() - c,
+               d = V.row(F(f, 2)).transpose() - c;
+    s += a.dot(b.cross(d));
+  }
+  return s;
+}
+
+TargetSurface::TargetSurface(const Mesh& m, const SurfaceIndex& i, bool flip_normals)
+    : mesh(&m), index(&i) {
+  normals = vertex_normals(m.vertices(), m.faces());
+  if (flip_normals) normals *= -1;
+  const EdgeTopology topo = edges(m);
+  Scalar total = 0;
+  for (Index e = 0; e < topo.num_edges(); ++e)
+    total += (m.vertex(topo.endpoints(e, 0)) - m.vertex(topo.endpoints(e, 1))).norm();
+  mean_edge_length = topo.num_edges() > 0 ? total / topo.num_edges() : 0;
+  boundary_sides.assign(static_cast<std::size_t>(m.num_faces()), 0);
+  for (Index f = 0; f < m.num_faces(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const Index e = topo.face_edges(f, c);
+      if (e >= 0 && topo.face_count[e] != 2)
+        boundary_sides[static_cast<std::size_t>(f)] |= static_cast<std::uint8_t>(1u << c);
+    }
+}
+
+namespace {
+
+// True if the point with these barycentric weights on face f lies on a boundary side of it.
+bool on_boundary(const TargetSurface& t, Index f, const Vec3& w) {
+  const std::uint8_t sides = t.boundary_sides[static_cast<std::size_t>(f)];
+  if (sides == 0) return false;
+  constexpr Scalar eps = 1e-9;
+  // Side c joins corners c and c+1: the point is on it when the third corner's weight is 0.
+  for (int c = 0; c < 3; ++c)
+    if ((sides >> c & 1u) && w[(c + 2) % 3] <= eps) return true;
+  return false;
+}
+
+}  // namespace
+
+Correspondences find_correspondences(const TargetSurface& target, const Points& P,
+                                     const Points& normals, const CorrespondenceOptions& options,
+                                     const std::vector<std::uint8_t>& flags, bool parallel) {
+  const Index n = static_cast<Index>(P.rows());
+  if (normals.rows() != n || (!flags.empty() && static_cast<Index>(flags.size()) != n))
+    throw_input_error(
+        "find_correspondences", "",
+        "expected one normal (and flag) per position (" + std::to_string(n) + ")");
+  std::vector<SurfacePoint> hits;
+  if (parallel) {
+    hits = target.index->closest_points(P);
+  } else {
+    hits.resize(static_cast<std::size_t>(n));
+    for (Index i = 0; i < n; ++i)
+      hits[static_cast<std::size_t>(i)] = target.index->closest_point(P.row(i).transpose());
+  }
+  Correspondences out;
+  out.targets = P;
+  out.accepted.assign(static_cast<std::size_t>(n), 0);
+  const Scalar min_cos = std::cos(options.max_normal_angle_degrees * M_PI / 180);
+  const Triangles& TF = target.mesh->faces();
+  // 0 skipped / not found, 1 passed the normal test, 2 rejected by it, 3 on the boundary.
+  std::vector<std::uint8_t> state(static_cast<std::size_t>(n), 0);
+  auto classify = [&](Index i) {
+    const std::size_t s = static_cast<std::size_t>(i);
+    const SurfacePoint& h = hits[s];
+    const std::uint8_t flag = flags.empty() ? 0 : flags[s];
+    if (!h.found() || (flag & kSkipVertex)) return;
+    if (options.reject_boundary && !(flag & kMayHitBoundary) &&
+        on_boundary(target, h.face, h.weights)) {
+      state[s] = 3;
+      return;
+    }
+    const Vec3 ni = normals.row(i).transpose();
+    if (ni.squaredNorm() > 0) {
+      Vec3 nt = Vec3::Zero();
+      for (int c = 0; c < 3; ++c)
+        nt += h.weights[c] * target.normals.row(TF(h.face, c)).transpose();
+      const Scalar len = nt.norm();
+      if (len > 0 && ni.dot(nt) < min_cos * len) {
+        state[s] = 2;
+        return;
+      }
+    }
+    state[s] = 1;
+  };
+  if (parallel) {
+    tbb::parallel_for(tbb::blocked_range<Index>(0, n, 2048),
+                      [&](const tbb::blocked_range<Index>& r) {
+                        for (Index i = r.begin(); i < r.end(); ++i) classify(i);
+                      });
+  } else {
+    for (Index i = 0; i < n; ++i) classify(i);
+  }
+  std::vector<Scalar> d;
+  d.reserve(static_cast<std::size_t>(n));
+  for (Index i = 0; i < n; ++i)
+    if (state[static_cast<std::size_t>(i)] == 1)
+      d.push_back(hits[static_cast<std::size_t>(i)].distance);
+  if (!d.empty()) {
+    auto mid = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
+    std::nth_element(d.begin(), mid, d.end());
+    out.median_distance = *mid;
+  }
+  Scalar limit = std::numeric_limits<Scalar>::infinity();
+  if (options.outlier_factor > 0) {
+    limit = std::max(options.outlier_factor * out.median_distance,
+                     options.min_outlier_distance_edges * target.mean_edge_length);
+  }
+  Scalar sum = 0;
+  Index used = 0;
+  for (Index i = 0; i < n; ++i) {
+    const std::size_t s = static_cast<std::size_t>(i);
+    if (state[s] == 2) ++out.rejected_normal;
+    if (state[s] == 3) ++out.rejected_boundary;
+    if (state[s] != 1) continue;
+    if (hits[s].distance > limit) {
+      ++out.rejected_distance;
+      continue;
+    }
+    out.accepted[s] = 1;
+    out.targets.row(i) = hits[s].point.transpose();
+    sum += hits[s].distance;
+    ++used;
+  }
+  out.mean_accepted_distance = used > 0 ? sum / used : 0;
+  return out;
+}
+
+}  // namespace lsmap

@@ -1,0 +1,202 @@
+#include "lsmap/register/folds.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <string>
+
+#include "lsmap/core/error.h"
+#include "lsmap/register/similarity.h"
+#include "lsmap/solve/cholesky.h"
+
+namespace lsmap {
+
+namespace {
+
+Vec3 face_normal(const Points& V, const Triangles& F, Index f) {
+  const Vec3 a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+  return (b - a).cross(c - a);
+}
+
+}  // namespace
+
+FoldReport find_folds(const Mesh& source, const EdgeTopology& topo, const Points& P) {
+  if (P.rows() != source.num_vertices())
+    throw_input_error(source.source(), "",
+                      "find_folds: expected one position per vertex (" +
+                          std::to_string(source.num_vertices()) + "), got " +
+                          std::to_string(P.rows()));
+  const Triangles& F = source.faces();
+  const Points& X = source.vertices();
+  FoldReport out;
+  std::vector<std::uint8_t> folded(static_cast<std::size_t>(F.rows()), 0);
+  for (Index e = 0; e < topo.num_edges(); ++e) {
+    if (topo.face_count[e] != 2) continue;
+    const IndexRange fs = topo.edge_faces.row(e);
+    const Index f = fs[0], g = fs[1];
+    if (f == g) continue;
+    if (face_normal(P, F, f).dot(face_normal(P, F, g)) < 0 &&
+        face_normal(X, F, f).dot(face_normal(X, F, g)) > 0) {
+      out.fold_edges.push_back(e);
+      folded[static_cast<std::size_t>(f)] = folded[static_cast<std::size_t>(g)] = 1;
+    }
+  }
+  for (Index f = 0; f < F.rows(); ++f)
+    if (folded[static_cast<std::size_t>(f)]) out.folded_faces.push_back(f);
+  return out;
+}
+
+FoldRepairResult repair_folds(const Mesh& source, const EdgeTopology& topo, const ArapModel& model,
+                              Points& P, const std::vector<std::uint8_t>& locked,
+                              const FoldRepairOptions& options) {
+  const Index n = source.num_vertices();
+  if (P.rows() != n || model.rest.rows() != n ||
+      (!locked.empty() && static_cast<Index>(locked.size()) != n))
+    throw_input_error(source.source(), "",
+                      "repair_folds: expected positions, rest shape and locks for " +
+                          std::to_string(n) + " vertices");
+  FoldRepairResult result;
+  FoldReport folds = find_folds(source, topo, P);
+  result.folds_before = result.folds_after = static_cast<Index>(folds.folded_faces.size());
+  if (folds.folded_faces.empty()) return result;
+
+  const SparseMatrix& W = model.W;
+  const Triangles& F = source.faces();
+  std::vector<Eigen::Matrix3d> R(static_cast<std::size_t>(n), Eigen::Matrix3d::Identity());
+  std::vector<Index> local(static_cast<std::size_t>(n), -1);  // vertex -> region row, or -1
+  std::vector<std::uint8_t> moved(static_cast<std::size_t>(n), 0);
+
+  for (int round = 0; round < options.max_rounds && !folds.folded_faces.empty(); ++round) {
+    // The region: folded faces' vertices, grown ring by ring through the edges.
+    std::vector<std::uint8_t> in(static_cast<std::size_t>(n), 0);
+    std::vector<Index> front;
+    for (Index f : folds.folded_faces)
+      for (int c = 0; c < 3; ++c)
+        if (!in[static_cast<std::size_t>(F(f, c))])
+          in[static_cast<std::size_t>(F(f, c))] = 1, front.push_back(F(f, c));
+    std::vector<Index> region = front;
+    const int rings = options.rings + round * options.ring_growth;
+    for (int r = 0; r < rings; ++r) {
+      std::vector<Index> next;
+      for (Index i : front)
+        for (SparseMatrix::InnerIterator it(W, i); it; ++it)
+          if (!in[static_cast<std::size_t>(it.row())])
+            in[static_cast<std::size_t>(it.row())] = 1, next.push_back(it.row());
+      region.insert(region.end(), next.begin(), next.end());
+      front.swap(next);
+    }
+    std::vector<Index> free;
+    for (Index i : region)
+      if (locked.empty() || !locked[static_cast<std::size_t>(i)]) free.push_back(i);
+    if (free.empty()) break;
+    if (static_cast<Scalar>(free.size()) > options.max_region_share * n) break;
+    std::sort(free.begin(), free.end());
+    const Index m = static_cast<Index>(free.size());
+    for (Index k = 0; k < m; ++k)
+      local[static_cast<std::size_t>(free[static_cast<std::size_t>(k)])] = k;
+    // The ring just outside the free vertices: fixed, but their rotations enter the rhs.
+    std::vector<Index> rim;
+    for (Index i : free)
+      for (SparseMatrix::InnerIterator it(W, i); it; ++it) {
+        const Index j = it.row();
+        if (local[static_cast<std::size_t>(j)] < 0 && in[static_cast<std::size_t>(j)] != 2) {
+          in[static_cast<std::size_t>(j)] = 2;
+          rim.push_back(j);
+        }
+      }
+
+    // W restricted to the free vertices: symmetric positive definite as long as every free
+    // component touches the rim (a whole free component would be singular: add a tiny tie).
+    std::vector<Triplet> t;
+    for (Index i : free)
+      for (SparseMatrix::InnerIterator it(W, i); it; ++it) {
+        const Index j = local[static_cast<std::size_t>(it.row())];
+        if (j >= 0) t.emplace_back(j, local[static_cast<std::size_t>(i)], it.value());
+      }
+    const Scalar tie = 1e-8 * model.mean_weight;
+    for (Index k = 0; k < m; ++k) t.emplace_back(k, k, tie);
+    SparseMatrix A(m, m);
+    A.setFromTriplets(t.begin(), t.end());
+    CholeskySolver solver;
+    solver.compute(A);
+
+    if (round > 0) {
+      // Restart each connected part of the region from its rest shape, rigidly fitted to its rim.
+      std::vector<Index> part(static_cast<std::size_t>(m), -1);
+      for (Index s = 0; s < m; ++s) {
+        if (part[static_cast<std::size_t>(s)] >= 0) continue;
+        std::vector<Index> members{s}, rim_of;
+        part[static_cast<std::size_t>(s)] = s;
+        for (std::size_t q = 0; q < members.size(); ++q) {
+          const Index gi = free[static_cast<std::size_t>(members[q])];
+          for (SparseMatrix::InnerIterator it(W, gi); it; ++it) {
+            const Index lj = local[static_cast<std::size_t>(it.row())];
+            if (lj >= 0 && part[static_cast<std::size_t>(lj)] < 0) {
+              part[static_cast<std::size_t>(lj)] = s;
+              members.push_back(lj);
+            } else if (lj < 0 && it.row() != gi) {
+              rim_of.push_back(it.row());
+            }
+          }
+        }
+        std::sort(rim_of.begin(), rim_of.end());
+        rim_of.erase(std::unique(rim_of.begin(), rim_of.end()), rim_of.end());
+        Points from(static_cast<Index>(rim_of.size()), 3), to(static_cast<Index>(rim_of.size()), 3);
+        for (std::size_t k = 0; k < rim_of.size(); ++k) {
+          from.row(static_cast<Index>(k)) = model.rest.row(rim_of[k]);
+          to.row(static_cast<Index>(k)) = P.row(rim_of[k]);
+        }
+        try {
+          const Similarity T = fit_similarity(from, to, /*with_scale=*/false);
+          for (Index lk : members) {
+            const Index gk = free[static_cast<std::size_t>(lk)];
+            P.row(gk) = T.apply(Vec3(model.rest.row(gk).transpose())).transpose();
+          }
+        } catch (const InputError&) {
+          // Fewer than 3 or collinear rim vertices: keep the current positions.
+        }
+      }
+    }
+
+    std::vector<Index> active = free;  // vertices whose rotations change
+    active.insert(active.end(), rim.begin(), rim.end());
+    const Index na = static_cast<Index>(active.size());
+    Matrix rhs(m, 3), x(m, 3);
+    for (int it = 0; it < options.iterations; ++it) {
+      auto fit = [&](Index a) {
+        const Index i = active[static_cast<std::size_t>(a)];
+        R[static_cast<std::size_t>(i)] = fit_rotation(model, P, i);
+      };
+      if (options.parallel && na > 4096) {
+        tbb::parallel_for(tbb::blocked_range<Index>(0, na, 1024),
+                          [&](const tbb::blocked_range<Index>& r) {
+                            for (Index a = r.begin(); a < r.end(); ++a) fit(a);
+                          });
+      } else {
+        for (Index a = 0; a < na; ++a) fit(a);
+      }
+      for (Index k = 0; k < m; ++k) {
+        const Index i = free[static_cast<std::size_t>(k)];
+        Vec3 b = arap_rhs_at(model, R, i) + tie * P.row(i).transpose();
+        for (SparseMatrix::InnerIterator e(W, i); e; ++e)
+          if (local[static_cast<std::size_t>(e.row())] < 0)
+            b -= e.value() * P.row(e.row()).transpose();
+        rhs.row(k) = b.transpose();
+      }
+      solver.solve(rhs, x);
+      for (Index k = 0; k < m; ++k) P.row(free[static_cast<std::size_t>(k)]) = x.row(k);
+    }
+    for (Index i : free) {
+      moved[static_cast<std::size_t>(i)] = 1;
+      local[static_cast<std::size_t>(i)] = -1;
+    }
+    ++result.rounds;
+    folds = find_folds(source, topo, P);
+    result.folds_after = static_cast<Index>(folds.folded_faces.size());
+  }
+  for (std::uint8_t m : moved) result.vertices_moved += m;
+  return result;
+}
+
+}  // namespace lsmap

@@ -1,0 +1,42 @@
+#pragma once
+// Procedural meshes and deformations for the registration tests (no files needed).
+#include <cmath>
+
+#include "lsmap/mesh/mesh.h"
+
+namespace lsmap::test {
+
+/// A flat nx x ny vertex grid over [0, lx] x [0, ly] in the plane z = 0, cells split along
+/// alternating diagonals (so no direction is favoured), counter-clockwise seen from +z.
+inline Mesh grid(int nx, int ny, Scalar lx, Scalar ly) {
+  Points V(nx * ny, 3);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) V.row(j * nx + i) << lx * i / (nx - 1), ly * j / (ny - 1), 0;
+  Triangles F(2 * (nx - 1) * (ny - 1), 3);
+  Index f = 0;
+  for (int j = 0; j + 1 < ny; ++j)
+    for (int i = 0; i + 1 < nx; ++i) {
+      const Index a = j * nx + i, b = a + 1, c = a + nx, d = c + 1;
+      if ((i + j) % 2 == 0) {
+        F.row(f++) << a, b, d;
+        F.row(f++) << a, d, c;
+      } else {
+        F.row(f++) << a, b, c;
+        F.row(f++) << b, d, c;
+      }
+    }
+  return Mesh(V, F, {}, {}, "grid");
+}
+
+/// The isometric bend of a flat mesh in z = 0 about an axis parallel to y: (x, y, 0) ->
+/// (rho sin(x / rho), y, rho (1 - cos(x / rho))). Lengths along the surface are kept exactly.
+inline Points bend(const Points& flat, Scalar rho) {
+  Points B(flat.rows(), 3);
+  for (Index i = 0; i < flat.rows(); ++i) {
+    const Scalar x = flat(i, 0);
+    B.row(i) << rho * std::sin(x / rho), flat(i, 1), rho * (1 - std::cos(x / rho));
+  }
+  return B;
+}
+
+}  // namespace lsmap::test

@@ -1,0 +1,112 @@
+// register_surface: recovering an isometric bend from a smooth least-squares start, hard
+// landmarks, fold repair inside the registration, and input errors.
+#include "lsmap/register/registration.h"
+
+#include <gtest/gtest.h>
+
+#include "lsmap/core/error.h"
+#include "lsmap/lsmesh/least_squares_mesh.h"
+#include "procedural.h"
+
+namespace lsmap {
+namespace {
+
+struct BentStrip {
+  // Source: a flat 4 x 1 strip (spacing 0.1). Target: the strip bent through 180 degrees, on a
+  // finer, different grid (spacing 0.067). Truth: vertex i of the source belongs at bend(x_i).
+  Mesh source = test::grid(41, 11, 4, 1);
+  Mesh target_flat = test::grid(61, 16, 4, 1);
+  Scalar rho = 4 / M_PI;
+  Mesh target = target_flat.with_vertices(test::bend(target_flat.vertices(), rho));
+  Points truth = test::bend(source.vertices(), rho);
+  std::vector<MeshPoint> fixed;
+  Points fixed_targets;
+
+  BentStrip() {
+    // Landmarks: both long edges at x = 0, 1, 2, 3, 4.
+    for (int i = 0; i <= 40; i += 10)
+      for (int j : {0, 10}) fixed.push_back(MeshPoint::at_vertex(j * 41 + i));
+    fixed_targets.resize(static_cast<Index>(fixed.size()), 3);
+    for (std::size_t k = 0; k < fixed.size(); ++k)
+      fixed_targets.row(static_cast<Index>(k)) = truth.row(fixed[k].vertices[0]);
+  }
+  // The smooth start a least-squares mesh gives from the landmarks alone (as the pipeline's M').
+  Points ls_start() const { return least_squares_mesh(source, fixed, fixed_targets); }
+  Scalar mean_error(const Points& P) const { return (P - truth).rowwise().norm().mean(); }
+  Scalar max_error(const Points& P) const { return (P - truth).rowwise().norm().maxCoeff(); }
+};
+
+TEST(Registration, RecoversAnIsometricBendFromASmoothStart) {
+  const BentStrip s;
+  const SurfaceIndex index(s.target);
+  Points P = s.ls_start();
+  const Scalar start_mean = s.mean_error(P);
+  const RegistrationStats stats =
+      register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, P);
+  const Scalar mean = s.mean_error(P), max = s.max_error(P);
+  std::cout << "bent strip: start mean " << start_mean << ", registered mean " << mean << " max "
+            << max << ", folds " << stats.folds_before << " -> " << stats.folds_after << ", "
+            << stats.seconds << " s\n";
+  EXPECT_GT(start_mean, 0.03);  // the start is far off (a third of a grid spacing)
+  EXPECT_LT(mean, 0.005);       // 5 % of the grid spacing
+  EXPECT_LT(mean, start_mean / 10);
+  EXPECT_LT(max, 0.01);  // measured 0.0012
+  EXPECT_EQ(stats.iterations, kDefaultRegistrationIterations);
+  EXPECT_EQ(static_cast<int>(stats.iteration_seconds.size()), stats.iterations);
+  EXPECT_EQ(stats.folds_after, 0);
+  EXPECT_GT(stats.accepted_share, 0.9);
+}
+
+TEST(Registration, ReproducesHardLandmarksExactlyIncludingPointsOnFaces) {
+  BentStrip s;
+  // Add a landmark inside a face, with its true image as target.
+  const Index f = 123;
+  const Vec3 w(0.2, 0.3, 0.5);
+  const MeshPoint on = MeshPoint::on_face(s.source, f, w);
+  s.fixed.push_back(on);
+  s.fixed_targets.conservativeResize(s.fixed_targets.rows() + 1, 3);
+  s.fixed_targets.row(s.fixed_targets.rows() - 1) = on.position(s.truth).transpose();
+  const SurfaceIndex index(s.target);
+  Points P = s.ls_start();
+  RegistrationOptions o;
+  o.iterations = 8;
+  register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, P, o);
+  for (std::size_t k = 0; k < s.fixed.size(); ++k)
+    EXPECT_LT(
+        (s.fixed[k].position(P) - s.fixed_targets.row(static_cast<Index>(k)).transpose()).norm(),
+        1e-13)
+        << "landmark " << k;
+}
+
+TEST(Registration, SerialAndParallelGiveTheSameResult) {
+  const BentStrip s;
+  const SurfaceIndex index(s.target);
+  Points a = s.ls_start(), b = a;
+  RegistrationOptions o;
+  o.iterations = 6;
+  register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, a, o);
+  o.parallel = false;
+  register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, b, o);
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(Registration, RejectsBadInput) {
+  const BentStrip s;
+  const SurfaceIndex index(s.target);
+  Points P = s.ls_start();
+  Points wrong = P.topRows(10);
+  EXPECT_THROW(register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, wrong),
+               InputError);
+  Points two = s.fixed_targets.topRows(2);
+  EXPECT_THROW(register_surface(s.source, s.target, index, s.fixed, two, P), InputError);
+  std::vector<MeshPoint> out_of_range{MeshPoint::at_vertex(100000)};
+  EXPECT_THROW(register_surface(s.source, s.target, index, out_of_range, Points::Zero(1, 3), P),
+               InputError);
+  Points nan = P;
+  nan(3, 1) = std::numeric_limits<Scalar>::quiet_NaN();
+  EXPECT_THROW(register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, nan),
+               InputError);
+}
+
+}  // namespace
+}  // namespace lsmap
