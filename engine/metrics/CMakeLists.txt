@@ -5,5 +5,6 @@ lsmap_add_module(metrics
     src/geodesic.cpp
     src/ground_truth.cpp
     src/transfer_error.cpp
-  PUBLIC_DEPS lsmap::mesh
-  PRIVATE_DEPS lsmap::spatial TBB::tbb)
+    src/map_metrics.cpp
+  PUBLIC_DEPS lsmap::mesh lsmap::spatial
+  PRIVATE_DEPS TBB::tbb)

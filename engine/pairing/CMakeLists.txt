@@ -1,4 +1,4 @@
 lsmap_add_module(pairing
-  SOURCES src/batch_selection.cpp src/symmetric_sorting.cpp
+  SOURCES src/batch_selection.cpp src/pair_guard.cpp src/symmetric_sorting.cpp
   PUBLIC_DEPS lsmap::lsmesh lsmap::spatial
-  PRIVATE_DEPS TBB::tbb)
+  PRIVATE_DEPS lsmap::metrics TBB::tbb)

@@ -134,3 +134,49 @@ TEST(SymmetricSorting, FastModeRulesBatchAndStillPairEveryCandidate) {
 }
 
 }  // namespace lsmap
+
+namespace lsmap {
+namespace {
+// Landmarks (v, v + shift) on a torus grid: shift = nu / 2 rings turns it half
+// way round its axis, an isometry of the torus.
+Landmarks shifted_landmarks(const std::vector<Index>& vertices, Index shift, Index n) {
+  Landmarks out;
+  for (Index v : vertices) {
+    out.push_back({"", MeshPoint::at_vertex(v), MeshPoint::at_vertex((v + shift) % n)});
+  }
+  return out;
+}
+}  // namespace
+
+TEST(SymmetricSorting, GuardDropsThePairsItRejects) {
+  // M1 = M2 with identity landmarks in the systems: every candidate proposes
+  // itself. A guard built from landmarks that say "half a turn round the ring"
+  // contradicts every such pair; one built from the identity accepts them all.
+  const int nu = 36, nv = 14;
+  const Mesh m = test::torus(nu, nv, 1.0, 0.3);
+  const std::vector<Index> lm = farthest_point_sampling(m, 40);
+  const std::vector<Index> c1 = {3, 77, 150, 300}, c2 = {5, 200, 401};
+  for (const Index shift : {Index(0), Index(nu / 2 * nv)}) {
+    Fixture fx(m, m, lm);
+    const PairGuard guard(
+        m, m, shifted_landmarks(farthest_point_sampling(m, 20), shift, m.num_vertices()));
+    std::vector<VertexPair> pairs;
+    SortingOptions opt;
+    opt.batch = 4;
+    opt.guard = &guard;
+    const SortingStats st =
+        symmetric_sorting(fx.side1(), fx.side2(), c1, c2, fx.t1, fx.t2, pairs, opt);
+    EXPECT_EQ(st.added + st.dropped + st.rejected, static_cast<Index>(c1.size() + c2.size()));
+    if (shift == 0) {
+      EXPECT_EQ(st.rejected, 0);
+      EXPECT_EQ(st.added, 7);
+    } else {
+      EXPECT_EQ(st.rejected, 7);
+      EXPECT_TRUE(pairs.empty());
+      EXPECT_EQ(fx.s1->num_constraints(), 40);
+    }
+    for (const auto& p : pairs) EXPECT_TRUE(guard.accepts(p.v1, p.v2));
+  }
+}
+
+}  // namespace lsmap

@@ -90,9 +90,18 @@ SortingStats symmetric_sorting(MappingSide side1, MappingSide side2,
       break;
     }
     std::sort(proposals.begin(), proposals.end(), closer);
-    const BatchSelection selection =
+    BatchSelection selection =
         select_batch(proposals, side1.mesh->vertices(), side2.mesh->vertices(), *side1.constrained,
                      *side2.constrained, rules);
+    if (options.guard != nullptr) {
+      // A chosen pair is already consumed: a rejected one is simply not added.
+      auto& chosen = selection.chosen;
+      const auto kept = std::remove_if(chosen.begin(), chosen.end(), [&](const VertexPair& c) {
+        return !options.guard->accepts(c.v1, c.v2);
+      });
+      stats.rejected += static_cast<Index>(chosen.end() - kept);
+      chosen.erase(kept, chosen.end());
+    }
     stats.dropped += selection.dropped;
     for (const auto& [side, v] : selection.consumed) {
       auto& rem = side == 1 ? remaining1 : remaining2;
@@ -137,8 +146,8 @@ SortingStats symmetric_sorting(MappingSide side1, MappingSide side2,
     stats.solve_seconds += ts.seconds();
     stats.added += static_cast<Index>(chosen.size());
     ++stats.rounds;
-    report_progress(options.progress, "pair", static_cast<double>(stats.added + stats.dropped),
-                    total);
+    report_progress(options.progress, "pair",
+                    static_cast<double>(stats.added + stats.dropped + stats.rejected), total);
   }
   return stats;
 }

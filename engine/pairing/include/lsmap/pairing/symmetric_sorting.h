@@ -32,6 +32,7 @@
 #include "lsmap/core/progress.h"
 #include "lsmap/lsmesh/least_squares_mesh.h"
 #include "lsmap/pairing/batch_selection.h"
+#include "lsmap/pairing/pair_guard.h"
 #include "lsmap/spatial/point_index.h"
 
 namespace lsmap {
@@ -65,6 +66,11 @@ struct SortingOptions {
   /// other surface: one-at-a-time sorting would re-solve first, which usually
   /// brings it closer and changes its partner, so it waits. 0 disables it.
   Scalar distance_ratio = 0;
+  /// Enrichment guard (null: accept all): a pair about to be taken that the
+  /// guard rejects (its landmark distances disagree, see pair_guard.h) is not
+  /// added; its candidate is dropped (counted in SortingStats::rejected). The
+  /// guard must be built over the same two meshes as side1 and side2.
+  const PairGuard* guard = nullptr;
   ProgressCallback progress;
 };
 
@@ -72,6 +78,7 @@ struct SortingOptions {
 struct SortingStats {
   Index added = 0;           ///< pairs added to both systems
   Index dropped = 0;         ///< candidates dropped (already constrained)
+  Index rejected = 0;        ///< candidates dropped by SortingOptions::guard
   Index rounds = 0;          ///< update + re-solve rounds
   double solve_seconds = 0;  ///< time in updates and re-solves
   double query_seconds = 0;  ///< time in nearest-vertex queries and selection
