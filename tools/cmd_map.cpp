@@ -31,6 +31,62 @@ struct MapArgs {
   bool no_metrics = false, pictures = false;
 };
 
+// The dense map as CSV: a header line, then `vertex,face,w0,w1,w2` per vertex
+// of the source mesh (0-based; weights in the face's corner order, shortest
+// round-trip digits).
+std::string dense_map_csv(const std::vector<MeshPoint>& map) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "vertex,face,w0,w1,w2\n";
+  for (size_t v = 0; v < map.size(); ++v) {
+    const MeshPoint& p = map[v];
+    os << v << "," << p.face << "," << p.weights[0] << "," << p.weights[1] << "," << p.weights[2]
+       << "\n";
+  }
+  return os.str();
+}
+
+nlohmann::json similarity_json(const Similarity& s, bool fitted) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) {
+    rows.push_back({s.rotation(i, 0), s.rotation(i, 1), s.rotation(i, 2)});
+  }
+  return {{"fitted", fitted},
+          {"scale", s.scale},
+          {"rotation", rows},
+          {"translation", {s.translation[0], s.translation[1], s.translation[2]}}};
+}
+
+nlohmann::json registration_json(const SideRegistration& side) {
+  const RegistrationStats& st = side.stats;
+  return {{"accepted", side.accepted},
+          {"error_mean_before", side.error_before},
+          {"error_mean_after", side.error_after},
+          {"flipped_before", side.flipped_before},
+          {"flipped_after", side.flipped_after},
+          {"iterations", st.iterations},
+          {"stages", st.stages},
+          {"iteration_s", st.iteration_seconds},
+          {"setup_s", st.setup_seconds},
+          {"fold_repair_s", st.fold_repair_seconds},
+          {"seconds", st.seconds},
+          {"folds_before", st.folds_before},
+          {"folds_after", st.folds_after},
+          {"fold_repair_rounds", st.fold_repair_rounds},
+          {"mean_distance", st.mean_distance},
+          {"accepted_share", st.accepted_share}};
+}
+
+// metrics_json() (approximation, quality, flips) plus the map-level metrics.
+nlohmann::json mapped_json(const MappedMetrics& m) {
+  nlohmann::json j = metrics_json(m.error, m.quality, m.flipped_share);
+  j["coverage"] = m.coverage;
+  j["area_distortion"] = {
+      {"p1", m.area_distortion.p1}, {"p50", m.area_distortion.p50}, {"p99", m.area_distortion.p99}};
+  j["round_trip"] = m.round_trip;
+  return j;
+}
+
 nlohmann::json point_json(const MeshPoint& p) {
   if (p.is_vertex()) return {{"vertex", p.vertices[0]}};
   return {{"face", p.face}, {"w", {p.weights[0], p.weights[1], p.weights[2]}}};
@@ -74,6 +130,7 @@ int run_map(const MapArgs& a) {
   for (size_t i = 0; i < r.sorting.size(); ++i) {
     iterations.push_back({{"added", r.sorting[i].added},
                           {"dropped", r.sorting[i].dropped},
+                          {"rejected", r.sorting[i].rejected},
                           {"rounds", r.sorting[i].rounds},
                           {"solve_s", r.sorting[i].solve_seconds},
                           {"query_s", r.sorting[i].query_seconds}});
@@ -97,6 +154,8 @@ int run_map(const MapArgs& a) {
         {"separation", used.separation},
         {"distance_ratio", used.distance_ratio},
         {"group_separation", used.group_separation},
+        {"register", to_string(used.register_mode)},
+        {"guard_tolerance", used.guard_tolerance},
         {"component_policy", a.mapping.policy}}},
       {"constraints",
        {{"initial", r.initial_constraints},
@@ -113,17 +172,24 @@ int run_map(const MapArgs& a) {
         {"enrich", r.timings.enrich},
         {"pair", r.timings.pair},
         {"solve", r.timings.solve},
+        {"register", r.timings.registration},
         {"transfer", 0.0},
         {"metrics", r.timings.metrics},
         {"map", r.timings.total}}},
+      {"alignment", similarity_json(r.alignment, r.aligned)},
       {"notes", lm.notes}};
-  if (opt.compute_metrics) {
-    report["metrics"] = {
-        {"m1_as_m2", metrics_json(r.m1_as_m2_metrics.error, r.m1_as_m2_metrics.quality,
-                                  r.m1_as_m2_metrics.flipped_share)},
-        {"m2_as_m1", metrics_json(r.m2_as_m1_metrics.error, r.m2_as_m1_metrics.quality,
-                                  r.m2_as_m1_metrics.flipped_share)}};
+  if (r.registered) {
+    report["registration"] = {{"m1_as_m2", registration_json(r.registration[0])},
+                              {"m2_as_m1", registration_json(r.registration[1])}};
   }
+  if (opt.compute_metrics) {
+    report["metrics"] = {{"m1_as_m2", mapped_json(r.m1_as_m2_metrics)},
+                         {"m2_as_m1", mapped_json(r.m2_as_m1_metrics)}};
+  }
+  const std::vector<std::string> warnings = quality_warnings(r, opt.compute_metrics);
+  for (const std::string& w : warnings) std::cerr << "lsmap map: warning: " << w << "\n";
+  if (!report.contains("warnings")) report["warnings"] = nlohmann::json::array();
+  for (const std::string& w : warnings) report["warnings"].push_back(w);
 
   std::vector<unsigned char> figure;
   if (a.pictures) {
@@ -145,6 +211,8 @@ int run_map(const MapArgs& a) {
   write_mesh(stage.path_for(dir + "m2_as_m1." + a.format), m2.with_vertices(r.m2_as_m1));
   write_text(stage.path_for(dir + "correspondences.csv"), csv.str());
   write_text(stage.path_for(dir + "correspondences.json"), corr_json.dump(1) + "\n");
+  write_text(stage.path_for(dir + "m1_to_m2.csv"), dense_map_csv(r.m1_to_m2));
+  write_text(stage.path_for(dir + "m2_to_m1.csv"), dense_map_csv(r.m2_to_m1));
   if (a.pictures) {
     write_file_atomically(stage.path_for(dir + "figure_6_2.png"), [&](std::ostream& os) {
       os.write(reinterpret_cast<const char*>(figure.data()),
@@ -164,6 +232,17 @@ int run_map(const MapArgs& a) {
               << "/" << r.m2_as_m1_metrics.error.max;
   }
   std::cout << " -> " << a.out << "\n";
+  if (opt.compute_metrics) {
+    // The map-level metrics of both directions, on a line of their own.
+    auto line = [](const char* name, const MappedMetrics& m) {
+      std::cout << "  " << name << ": flipped " << 100 * m.flipped_share << " %, coverage "
+                << 100 * m.coverage << " %, area ratio p1/p50/p99 " << m.area_distortion.p1 << "/"
+                << m.area_distortion.p50 << "/" << m.area_distortion.p99 << ", round trip "
+                << m.round_trip << "\n";
+    };
+    line("M1'->M2", r.m1_as_m2_metrics);
+    line("M2'->M1", r.m2_as_m1_metrics);
+  }
   return 0;
 }
 
@@ -180,7 +259,7 @@ const Register reg{Command{
           ->expected(1, 2);
       app.add_option("--out,-o", a->out,
                      "Output folder: m1_as_m2.*, m2_as_m1.*, correspondences.csv/.json, "
-                     "report.json")
+                     "m1_to_m2.csv, m2_to_m1.csv (dense maps), report.json")
           ->required();
       add_mapping_options(app, a->mapping);
       app.add_option("--iterations", a->iterations, "Enrichment iterations (default 3)")

@@ -58,6 +58,7 @@ int run_pick(const PickArgs& a) {
   const ThreadLimit limit(a.threads);
   pick::PickOptions opt;
   opt.map = a.mapping.map_options();
+  opt.map.dense_maps = false;  // Bake shows M1', M2'; it writes no dense map
   opt.map.compute_metrics = false;
   opt.policy = parse_component_policy(a.mapping.policy);
   opt.save_stem = a.save;

@@ -15,6 +15,8 @@ MapOptions MappingArgs::map_options() const {
   opt.refine_steps = refine;
   opt.separation = separation;
   opt.distance_ratio = distance_ratio;
+  if (!registration.empty()) opt.register_mode = parse_register_mode(registration);
+  opt.guard_tolerance = guard_tolerance;
   return opt;
 }
 
@@ -36,6 +38,15 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
                  "Batches: a pair waits if it is this many times farther than the round's "
                  "closest pair (or than half an edge) (paper: unused, fast 2; 0 = off)");
   app.add_option("--alpha", a.alpha, "Constraint weight")->capture_default_str();
+  app.add_option("--register", a.registration,
+                 "Registration after the iterations: arap (fast default: M1' and M2' moved onto "
+                 "the other surface, keeping their shape, landmarks hard) or none (paper "
+                 "default: the least-squares maps)")
+      ->check(CLI::IsMember({"none", "arap"}));
+  app.add_option("--guard-tolerance", a.guard_tolerance,
+                 "Enrichment guard: reject a pair whose geodesic distances to the landmarks "
+                 "disagree between M1 and M2 by more than this, in sqrt(area) units (fast 0.1, "
+                 "paper 0 = off)");
   app.add_option("--component-policy", a.policy,
                  "A component without landmarks: require (error, default) or pin (kept in "
                  "place)")

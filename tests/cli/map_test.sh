@@ -27,7 +27,7 @@ json_get() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(
 # A successful map writes every output, with the DESIGN report keys.
 out="$tmp/map"
 expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$out" --threads 2 --progress none
-for f in m1_as_m2.obj m2_as_m1.obj correspondences.csv correspondences.json report.json; do
+for f in m1_as_m2.obj m2_as_m1.obj correspondences.csv correspondences.json m1_to_m2.csv m2_to_m1.csv report.json; do
   [[ -s "$out/$f" ]] || fail "map did not write $f"
 done
 for key in '["mode"]' '["threads"]' '["inputs"]["m1"]["vertices"]' '["inputs"]["landmarks"]' \
@@ -35,7 +35,11 @@ for key in '["mode"]' '["threads"]' '["inputs"]["m1"]["vertices"]' '["inputs"]["
   '["timings_s"]["total"]' '["timings_s"]["factorize"]' '["timings_s"]["enrich"]' '["timings_s"]["pair"]' \
   '["timings_s"]["solve"]' '["timings_s"]["transfer"]' '["timings_s"]["load"]' \
   '["metrics"]["m1_as_m2"]["error_mean"]' '["metrics"]["m2_as_m1"]["flipped_share"]' \
-  '["metrics"]["m1_as_m2"]["quality_min"]'; do
+  '["metrics"]["m1_as_m2"]["quality_min"]' '["timings_s"]["register"]' '["options"]["register"]' \
+  '["alignment"]["scale"]' '["alignment"]["rotation"]' '["alignment"]["translation"]' \
+  '["registration"]["m1_as_m2"]["iteration_s"]' '["metrics"]["m1_as_m2"]["coverage"]' \
+  '["metrics"]["m2_as_m1"]["area_distortion"]["p99"]' '["metrics"]["m1_as_m2"]["round_trip"]' \
+  '["warnings"]'; do
   json_get "$out/report.json" "$key" >/dev/null 2>&1 || fail "report.json lacks $key"
 done
 [[ $(json_get "$out/report.json" '["inputs"]["m1"]["vertices"]') == 1000 ]] || fail "report: wrong vertex count"
@@ -49,6 +53,44 @@ assert m["m1_as_m2"]["error_mean"] < 0.01 and m["m2_as_m1"]["error_mean"] < 0.01
 pi = r["constraints"]["per_iteration"]
 assert pi == sorted(pi) and pi[-1] > pi[0] and pi[-1] == r["constraints"]["total"]
 PY
+# Fast mode registers by default; the tori share their grid, so the landmarks' similarity is
+# close to the identity; the warnings are a list of strings.
+python3 - "$out/report.json" <<'PY' || fail "report: registration, alignment or warnings wrong"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["options"]["register"] == "arap", r["options"]["register"]
+st = r["registration"]["m1_as_m2"]
+assert st["iterations"] > 0 and len(st["iteration_s"]) == st["iterations"]
+a = r["alignment"]
+assert a["fitted"] and len(a["rotation"]) == 3 and all(len(row) == 3 for row in a["rotation"])
+assert isinstance(r["warnings"], list) and all(isinstance(w, str) for w in r["warnings"])
+for d in ("m1_as_m2", "m2_as_m1"):
+    m = r["metrics"][d]
+    assert 0.9 < m["coverage"] <= 1.0, m["coverage"]
+    q = m["area_distortion"]; assert 0 < q["p1"] <= q["p50"] <= q["p99"], q
+PY
+# The dense maps: a header, then vertex,face,w0,w1,w2 for every vertex (1000 on each torus).
+for f in m1_to_m2.csv m2_to_m1.csv; do
+  python3 - "$out/$f" <<'PY' || fail "$f: malformed dense map"
+import sys
+lines = open(sys.argv[1]).read().splitlines()
+assert lines[0] == "vertex,face,w0,w1,w2", lines[0]
+rows = [l.split(",") for l in lines[1:]]
+assert len(rows) == 1000, len(rows)
+for k, r in enumerate(rows):
+    assert int(r[0]) == k and 0 <= int(r[1]) < 2000
+    w = [float(x) for x in r[2:]]
+    assert abs(sum(w) - 1) < 1e-9 and min(w) >= -1e-12, r
+PY
+done
+# --register none: no registration in the report; paper mode's default is none.
+expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/noreg" --threads 1 --progress none --register none --iterations 1
+[[ $(json_get "$tmp/noreg/report.json" '["options"]["register"]') == none ]] || fail "--register none not honoured"
+json_get "$tmp/noreg/report.json" '["registration"]' >/dev/null 2>&1 && fail "--register none ran a registration"
+expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/paper" --threads 1 --progress none --mode paper --iterations 1
+[[ $(json_get "$tmp/paper/report.json" '["options"]["register"]') == none ]] || fail "paper mode registered"
+expect_exit 2 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --register icp
+
 # correspondences.csv: the landmarks first, then one line per added pair.
 pairs=$(grep -vc '^#' "$out/correspondences.csv")
 [[ $pairs == $(json_get "$out/report.json" '["constraints"]["total"]') ]] || fail "correspondences.csv has $pairs pairs"

@@ -22,9 +22,12 @@ Landmarks grid_landmarks() {
   return l;
 }
 
+// The thesis' pipeline (enrichment iterations, least-squares maps): the
+// registration stage after it has its own tests (registration_stage_test.cpp).
 MapOptions options(MapMode mode) {
   MapOptions o;
   o.mode = mode;
+  o.register_mode = RegisterMode::none;
   return o;
 }
 

@@ -278,6 +278,9 @@ nlohmann::json PickSession::bake(const nlohmann::json& request) {
   }
   try {
     mapper_->iterate();
+    // The registration stage (fast mode's default, --register): the next Bake's
+    // iterate() re-solves the least-squares maps and this registers them again.
+    if (options_.map.resolved().register_mode == RegisterMode::arap) mapper_->register_sides();
   } catch (...) {
     mapper_.reset();  // a failed iteration may leave the systems half updated
     mapper_key_.clear();

@@ -3,6 +3,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <cstdio>
 
 #include "lsmap/core/error.h"
 #include "lsmap/core/parallel.h"
@@ -10,9 +11,14 @@
 #include "lsmap/core/timer.h"
 #include "lsmap/enrich/voronoi.h"
 #include "lsmap/mesh/topology.h"
+#include "lsmap/metrics/approximation.h"
+#include "lsmap/metrics/quality.h"
 #include "lsmap/pairing/mapping_side.h"
+#include "lsmap/pairing/pair_guard.h"
 #include "lsmap/pairing/symmetric_sorting.h"
 #include "lsmap/pipeline/mapped_metrics.h"
+#include "lsmap/register/registration.h"
+#include "lsmap/register/similarity.h"
 
 namespace lsmap {
 
@@ -24,6 +30,23 @@ MapMode parse_map_mode(const std::string& name) {
 
 std::string to_string(MapMode mode) { return mode == MapMode::paper ? "paper" : "fast"; }
 
+RegisterMode parse_register_mode(const std::string& name) {
+  if (name == "none") return RegisterMode::none;
+  if (name == "arap") return RegisterMode::arap;
+  throw UsageError("unknown registration '" + name + "'; expected none or arap");
+}
+
+std::string to_string(RegisterMode mode) {
+  switch (mode) {
+    case RegisterMode::none:
+      return "none";
+    case RegisterMode::arap:
+      return "arap";
+    default:
+      return "by_mode";
+  }
+}
+
 MapOptions MapOptions::resolved() const {
   MapOptions o = *this;
   const bool paper = mode == MapMode::paper;
@@ -32,6 +55,10 @@ MapOptions MapOptions::resolved() const {
   if (o.refine_steps < 0) o.refine_steps = paper ? 0 : 1;
   if (o.group_separation < 0) o.group_separation = paper ? 0 : 4;
   if (o.distance_ratio < 0) o.distance_ratio = paper ? 0 : 2;
+  if (o.register_mode == RegisterMode::by_mode) {
+    o.register_mode = paper ? RegisterMode::none : RegisterMode::arap;
+  }
+  if (o.guard_tolerance < 0) o.guard_tolerance = paper ? 0 : kDefaultGuardTolerance;
   if (o.iterations < 0) throw UsageError("iterations must be >= 0");
   return o;
 }
@@ -49,6 +76,24 @@ int blas_share(bool parallel) {
 // The landmark's point on side `s`'s mesh (src on M1, dst on M2).
 const MeshPoint& point_on(const LandmarkPair& p, Side s) { return s == Side::m1 ? p.src : p.dst; }
 
+// The similarity taking M1's landmark positions to M2's (issue 12: the
+// pre-alignment), or nothing when the landmarks do not determine one (fewer
+// than 3, or collinear: fit_similarity says so with an InputError).
+bool fit_alignment(const Mesh& m1, const Mesh& m2, const Landmarks& landmarks, Similarity& out) {
+  if (landmarks.size() < 3) return false;
+  Points from(static_cast<Index>(landmarks.size()), 3), to(from.rows(), 3);
+  for (size_t i = 0; i < landmarks.size(); ++i) {
+    from.row(static_cast<Index>(i)) = landmarks[i].src.position(m1.vertices()).transpose();
+    to.row(static_cast<Index>(i)) = landmarks[i].dst.position(m2.vertices()).transpose();
+  }
+  try {
+    out = fit_similarity(from, to);
+  } catch (const InputError&) {
+    return false;  // collinear or coincident landmarks: no alignment, not a failed map
+  }
+  return true;
+}
+
 }  // namespace
 
 struct SurfaceMapper::Impl {
@@ -59,6 +104,14 @@ struct SurfaceMapper::Impl {
   std::vector<Index> per_iteration;
   std::vector<SortingStats> sorting;
   Sides<Index> last_candidates{{0, 0}};
+  Similarity alignment;
+  bool aligned = false;
+  std::unique_ptr<PairGuard> guard;  // null when options.guard_tolerance is 0
+  // Per side: the constraints that stay hard in the registration (the
+  // landmarks, then the pinned vertices: the first rows of the system).
+  Sides<Index> hard_constraints{{0, 0}};
+  bool registered = false;
+  Sides<SideRegistration> registration;
   PhaseTimes times;
   Timer lifetime;
   int iterations = 0;
@@ -84,6 +137,7 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
                         "all vertices coincide (zero bounding box); expected a surface");
     }
   }
+  s.aligned = fit_alignment(m1, m2, landmarks, s.alignment);
   const ScopedBlasThreads blas(blas_share(s.parallel()));
   LsMeshOptions ls;
   ls.laplacian = s.options.laplacian;
@@ -93,6 +147,12 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
   Timer t;
   report_progress(s.options.progress, "setup", 0, 2);
   for_both_sides(s.parallel(), [&](Side i) { s.sides[i] = make_mapping_side(*meshes[i], ls); });
+  if (s.options.guard_tolerance > 0) {
+    PairGuardOptions go;
+    go.tolerance = s.options.guard_tolerance;
+    go.parallel = s.parallel();
+    s.guard = std::make_unique<PairGuard>(m1, m2, landmarks, go);
+  }
   s.times.setup += t.seconds();
 
   // Landmark constraints: M1 at src, aimed at dst on M2; M2 the reverse.
@@ -120,6 +180,7 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
       x.constrained[static_cast<size_t>(v)] = 1;
       ++x.pinned;
     }
+    s.hard_constraints[i] = static_cast<Index>(points.size());
     x.targets.resize(static_cast<Index>(targets.size()), 3);
     for (size_t j = 0; j < targets.size(); ++j)
       x.targets.row(static_cast<Index>(j)) = targets[j].transpose();
@@ -174,6 +235,7 @@ void SurfaceMapper::iterate() {
   so.parallel = s.parallel();
   so.separation = s.options.separation;
   so.distance_ratio = s.options.distance_ratio;
+  so.guard = s.guard.get();
   so.progress = s.options.progress;
   s.sorting.push_back(symmetric_sorting(s.sides, candidates, s.added, so));
   s.times.pair += t.seconds();
@@ -189,6 +251,43 @@ void SurfaceMapper::iterate() {
   }
   ++s.iterations;
   s.per_iteration.push_back(static_cast<Index>(s.landmarks.size() + s.added.size()));
+}
+
+void SurfaceMapper::register_sides() {
+  Impl& s = *impl_;
+  report_progress(s.options.progress, "register", 0, 2);
+  RegistrationOptions ro = s.options.registration;
+  ro.parallel = s.parallel();
+  ro.memory_limit_bytes = s.options.memory_limit_bytes;
+  ro.progress = s.options.progress;
+  const ScopedBlasThreads blas(blas_share(s.parallel()));
+  Timer t;
+  for_both_sides(s.parallel(), [&](Side i) {
+    MappingSide& x = s.sides[i];
+    const MappingSide& there = s.sides[other(i)];
+    const Index hard = s.hard_constraints[i];
+    const std::vector<MeshPoint>& all = x.system->constraints();
+    const std::vector<MeshPoint> fixed(all.begin(), all.begin() + hard);
+    const Points fixed_targets = x.targets.topRows(hard);
+    SideRegistration& out = s.registration[i];
+    Points moved = x.mapped;
+    out.stats =
+        register_surface(*x.mesh, *there.mesh, *there.surface, fixed, fixed_targets, moved, ro);
+    // Keep the registered M' only if it still lies on the other surface and
+    // folds no more than before (SideRegistration).
+    auto measure = [&](const Points& p, Scalar& error, Scalar& flipped) {
+      const Mesh m = x.mesh->with_vertices(p);
+      error = approximation_error(m, *there.mesh, *there.surface).mean;
+      flipped = flipped_share(m, *there.mesh, *there.surface);
+    };
+    measure(x.mapped, out.error_before, out.flipped_before);
+    measure(moved, out.error_after, out.flipped_after);
+    out.accepted = out.flipped_after <= out.flipped_before &&
+                   out.error_after <= std::max(out.error_before, kMaxRegisteredApproximationError);
+    if (out.accepted) x.mapped = std::move(moved);
+  });
+  s.times.registration += t.seconds();
+  s.registered = true;
 }
 
 int SurfaceMapper::iterations() const { return impl_->iterations; }
@@ -210,10 +309,22 @@ MapResult SurfaceMapper::result(bool with_metrics) const {
   r.candidates_per_side = s.last_candidates.items;
   r.sorting = s.sorting;
   r.timings = s.times;
-  if (with_metrics) {
+  r.alignment = s.alignment;
+  r.aligned = s.aligned;
+  r.registered = s.registered;
+  r.registration = s.registration.items;
+  if (with_metrics || s.options.dense_maps) {
     Timer t;
+    Sides<std::vector<MeshPoint>> dense;
     Sides<MappedMetrics> m;
-    for_both_sides(s.parallel(), [&](Side i) { m[i] = mapped_metrics(s.sides, i); });
+    for_both_sides(s.parallel(), [&](Side i) {
+      dense[i] = side_dense_map(s.sides, i);
+      if (with_metrics) m[i] = mapped_metrics(s.sides, i, dense[i]);
+    });
+    if (s.options.dense_maps) {
+      r.m1_to_m2 = std::move(dense[Side::m1]);
+      r.m2_to_m1 = std::move(dense[Side::m2]);
+    }
     r.m1_as_m2_metrics = m[Side::m1];
     r.m2_as_m1_metrics = m[Side::m2];
     r.timings.metrics = t.seconds();
@@ -227,7 +338,33 @@ MapResult map_surfaces(const Mesh& m1, const Mesh& m2, const Landmarks& landmark
                        const std::array<std::vector<Index>, 2>& pin_vertices) {
   SurfaceMapper mapper(m1, m2, landmarks, options, pin_vertices);
   for (int i = 0; i < options.iterations; ++i) mapper.iterate();
+  if (options.resolved().register_mode == RegisterMode::arap) mapper.register_sides();
   return mapper.result(options.compute_metrics);
+}
+
+std::vector<std::string> quality_warnings(const MapResult& r, bool with_metrics) {
+  std::vector<std::string> out;
+  if (!with_metrics) return out;
+  auto percent = [](Scalar x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f %%", 100 * x);
+    return std::string(buf);
+  };
+  const std::pair<const char*, const MappedMetrics*> sides[] = {
+      {"M1' (M1 on M2)", &r.m1_as_m2_metrics}, {"M2' (M2 on M1)", &r.m2_as_m1_metrics}};
+  for (const auto& [name, m] : sides) {
+    if (m->flipped_share > kWarnFlippedShare) {
+      out.push_back(std::string(name) + ": " + percent(m->flipped_share) +
+                    " of the faces are flipped against the target's normal (more than " +
+                    percent(kWarnFlippedShare) + "): the map folds");
+    }
+    if (m->coverage < kWarnCoverage) {
+      out.push_back(std::string(name) + " covers " + percent(m->coverage) +
+                    " of the target's area (less than " + percent(kWarnCoverage) +
+                    "): part of the target has no preimage");
+    }
+  }
+  return out;
 }
 
 Points morph_frame(const Points& a, const Points& b, Scalar t) { return (1 - t) * a + t * b; }

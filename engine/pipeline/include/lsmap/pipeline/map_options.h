@@ -10,6 +10,7 @@
 #include "lsmap/enrich/voronoi.h"             // DistanceKind
 #include "lsmap/laplacian/laplacian.h"        // LaplacianType
 #include "lsmap/lsmesh/least_squares_mesh.h"  // kDefaultAlpha
+#include "lsmap/register/registration.h"      // RegistrationOptions
 
 namespace lsmap {
 
@@ -21,6 +22,21 @@ enum class MapMode { paper, fast };
 /// "paper" or "fast"; UsageError otherwise.
 MapMode parse_map_mode(const std::string& name);
 std::string to_string(MapMode mode);
+
+/// The registration stage after the enrichment iterations (issue 12):
+/// `none` keeps the least-squares M1', M2' (the thesis as written); `arap`
+/// moves each onto the other mesh with register_surface() (ARAP shape term,
+/// closest points on the triangles, the user's landmarks hard, fold repair).
+/// `by_mode`: arap in fast mode, none in paper mode.
+enum class RegisterMode { by_mode, none, arap };
+
+/// "none" or "arap"; UsageError otherwise.
+RegisterMode parse_register_mode(const std::string& name);
+/// "none", "arap" (or "by_mode").
+std::string to_string(RegisterMode mode);
+
+/// The enrichment guard's tolerance in fast mode (PairGuardOptions::tolerance).
+inline constexpr Scalar kDefaultGuardTolerance = 0.1;
 
 /// Options of map_surfaces() and SurfaceMapper. Zero / negative fields mean
 /// "the mode's default" (see resolved()).
@@ -41,7 +57,20 @@ struct MapOptions {
   /// Laplace Voronoi: sites this many constraint spacings apart share one solve
   /// (VoronoiOptions::group_separation): paper 0 (one solve per site), fast 4.
   Scalar group_separation = -1;
+  /// Registration after the iterations: by_mode = arap in fast mode, none in paper mode.
+  RegisterMode register_mode = RegisterMode::by_mode;
+  /// register_surface()'s knobs (iterations, stages, weights...); the mapper
+  /// sets its `parallel`, `memory_limit_bytes` and `progress` from these options.
+  RegistrationOptions registration;
+  /// Enrichment guard (PairGuard): a proposed pair whose geodesic distances
+  /// to the landmarks disagree between M1 and M2 by more than this (in
+  /// sqrt(area) units) is not added. 0 = off; negative: the mode's default
+  /// (fast kDefaultGuardTolerance, paper 0).
+  Scalar guard_tolerance = -1;
   bool compute_metrics = true;  ///< fill MapResult::metrics
+  /// Fill MapResult::m1_to_m2 / m2_to_m1 (one closest-point query per vertex);
+  /// the map-level metrics need them and compute them anyway.
+  bool dense_maps = true;
   /// Memory cap in bytes for each mesh's Cholesky factor (0: none); past it
   /// the factorization throws ResourceError (SolverOptions::memory_limit_bytes).
   std::size_t memory_limit_bytes = 0;
@@ -49,6 +78,7 @@ struct MapOptions {
 
   /// These options with every mode default filled in.
   /// @throws UsageError if iterations < 0.
+  /// After it, register_mode is none or arap and guard_tolerance >= 0.
   MapOptions resolved() const;
 };
 

@@ -4,31 +4,63 @@
 /// correspondences, statistics, timings and metrics.
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include "lsmap/mesh/mesh_point.h"
 #include "lsmap/metrics/approximation.h"
+#include "lsmap/metrics/map_metrics.h"  // AreaDistortion
 #include "lsmap/metrics/quality.h"
 #include "lsmap/pairing/symmetric_sorting.h"  // SortingStats
+#include "lsmap/register/registration.h"      // RegistrationStats
+#include "lsmap/register/similarity.h"
 
 namespace lsmap {
 
-/// Approximation and triangle quality of one mapped mesh (DESIGN §4).
+/// Approximation, triangle quality and map-level metrics of one mapped mesh
+/// (DESIGN §4, issue 12; definitions in lsmap/metrics/map_metrics.h). For M1':
+/// coverage of M2, area distortion of M1 -> M1', and the round trip M1 -> M2
+/// -> M1 through M2'.
 struct MappedMetrics {
   ApproximationError error;
   TriangleQuality quality;
   Scalar flipped_share = 0;
+  Scalar coverage = 0;             ///< share of the other mesh's area hit by the image
+  AreaDistortion area_distortion;  ///< quantiles of the per-face area ratio
+  Scalar round_trip = 0;           ///< mean |phi21(phi12(v)) - v| / sqrt(area)
 };
+
+/// The registration of one side and whether the pipeline kept it. A
+/// registered M' replaces the least-squares one only if it still approximates
+/// the other surface (mean approximation error at most
+/// kMaxRegisteredApproximationError of the diagonal, or no worse than before)
+/// and has no larger flipped share than before: the stage exists to unfold
+/// the map, and on pairs far from isometric (the thesis' thick and thin tori)
+/// the shape term can hold M' off the surface and fold it instead.
+struct SideRegistration {
+  RegistrationStats stats;
+  bool accepted = false;                         ///< the registered positions were kept
+  Scalar error_before = 0, error_after = 0;      ///< approximation error mean (diagonals)
+  Scalar flipped_before = 0, flipped_after = 0;  ///< flipped share
+};
+
+/// The approximation bound of SideRegistration: half the thesis' 1 % mean bound.
+inline constexpr Scalar kMaxRegisteredApproximationError = 0.005;
+
+/// The thresholds of quality_warnings().
+inline constexpr Scalar kWarnFlippedShare = 0.05;
+inline constexpr Scalar kWarnCoverage = 0.90;
 
 /// Wall seconds per phase.
 struct PhaseTimes {
   std::array<double, 2> factorize{0, 0};  ///< analyze + factorize of M1's and M2's system
   double setup = 0;                       ///< Laplacians, LᵀL, spatial indices
   double refactorize = 0;                 ///< fast mode: fresh factors at each iteration's start
-  double enrich = 0;  ///< Voronoi diagrams (field solves, classification, nodes)
-  double pair = 0;    ///< symmetric sorting: queries, updates, re-solves
-  double solve = 0;   ///< initial and final solves of M1', M2'
-  double metrics = 0;
+  double enrich = 0;        ///< Voronoi diagrams (field solves, classification, nodes)
+  double pair = 0;          ///< symmetric sorting: queries, updates, re-solves
+  double solve = 0;         ///< initial and final solves of M1', M2'
+  double registration = 0;  ///< the registration stage, both sides (wall)
+  double metrics = 0;       ///< metrics and dense maps
   double total = 0;
 };
 
@@ -45,6 +77,26 @@ struct MapResult {
   PhaseTimes timings;
   MappedMetrics m1_as_m2_metrics;  ///< M1' against M2 (if compute_metrics)
   MappedMetrics m2_as_m1_metrics;  ///< M2' against M1
+  /// The similarity taking M1 into M2's frame, fitted to the landmarks
+  /// (fit_similarity: M1's landmark positions -> M2's), before anything else.
+  /// Identity when `aligned` is false.
+  Similarity alignment;
+  /// Whether `alignment` was fitted: false with fewer than 3 landmarks or
+  /// collinear ones (a similarity is then not determined).
+  bool aligned = false;
+  /// The dense maps (if MapOptions::dense_maps or metrics): per vertex of M1,
+  /// its closest point on M2 to its position in M1' (face + barycentric
+  /// weights), and per vertex of M2 its point on M1 through M2'.
+  std::vector<MeshPoint> m1_to_m2, m2_to_m1;
+  bool registered = false;  ///< the registration stage ran
+  /// Per side (M1' onto M2, M2' onto M1): what the registration did and
+  /// whether its positions were kept (if registered).
+  std::array<SideRegistration, 2> registration;
 };
+
+/// Warnings about a bad map, one line each, for the report and stderr:
+/// flipped share above kWarnFlippedShare or coverage below kWarnCoverage, in
+/// either direction. Empty without metrics.
+std::vector<std::string> quality_warnings(const MapResult& result, bool with_metrics);
 
 }  // namespace lsmap

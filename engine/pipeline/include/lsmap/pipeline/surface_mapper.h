@@ -31,6 +31,15 @@ class SurfaceMapper {
   /// the candidates into both systems, re-solve of M1' and M2'.
   void iterate();
 
+  /// The registration stage (issue 12): moves M1' onto M2 and M2' onto M1
+  /// with register_surface(), the landmarks (and pinned vertices) hard, the
+  /// two sides in parallel in fast mode, whatever options.register_mode says
+  /// (map_surfaces() calls it only for arap). Call it after the last
+  /// iterate(): a further iterate() re-solves M1', M2' from the least-squares
+  /// systems, which the registration leaves unchanged.
+  /// @throws ResourceError / NumericalError from register_surface().
+  void register_sides();
+
   /// Iterations done so far.
   int iterations() const;
   /// The current result (positions, correspondences, statistics). Metrics are
@@ -46,7 +55,8 @@ class SurfaceMapper {
 };
 
 /// One-call mapping: construct a SurfaceMapper, run options.iterations
-/// iterations, and return the result (with metrics if options.compute_metrics).
+/// iterations, the registration stage if the resolved register_mode is arap,
+/// and return the result (with metrics if options.compute_metrics).
 MapResult map_surfaces(const Mesh& m1, const Mesh& m2, const Landmarks& landmarks,
                        const MapOptions& options = {},
                        const std::array<std::vector<Index>, 2>& pin_vertices = {});

@@ -1,0 +1,214 @@
+// The pipeline's quality stages (issue 12): the similarity pre-alignment, the
+// registration stage after the enrichment iterations, the dense maps and the
+// map-level metrics, end to end.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "generated_meshes.h"
+#include "lsmap/io/mesh_io.h"
+#include "lsmap/lsmesh/sampling.h"
+#include "lsmap/metrics/ground_truth.h"
+#include "lsmap/pipeline/surface_mapper.h"
+#include "test_data.h"
+
+namespace lsmap {
+namespace {
+
+// Identity landmarks (vertex v on both meshes) at k farthest points of `m`.
+Landmarks identity_landmarks(const Mesh& m, Index k) {
+  Landmarks l;
+  for (Index v : farthest_point_sampling(m, k)) {
+    l.push_back({"", MeshPoint::at_vertex(v), MeshPoint::at_vertex(v)});
+  }
+  return l;
+}
+
+MapOptions options(MapMode mode, int iterations, RegisterMode reg) {
+  MapOptions o;
+  o.mode = mode;
+  o.iterations = iterations;
+  o.register_mode = reg;
+  return o;
+}
+
+Scalar gt_mean(const Mesh& m1, const Mesh& m2, const MapResult& r) {
+  return ground_truth_map_error(m1.with_vertices(r.m1_as_m2), m2, GroundTruth::identity()).mean;
+}
+
+// Every row is a point on a face of `target` with barycentric weights that sum to 1.
+void expect_valid_dense_map(const std::vector<MeshPoint>& map, Index rows, const Mesh& target) {
+  ASSERT_EQ(static_cast<Index>(map.size()), rows);
+  for (const MeshPoint& p : map) {
+    ASSERT_GE(p.face, 0);
+    ASSERT_LT(p.face, target.num_faces());
+    EXPECT_NEAR(p.weights.sum(), 1.0, 1e-12);
+    EXPECT_GE(p.weights.minCoeff(), -1e-12);
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(p.vertices[c], target.faces()(p.face, c));
+  }
+}
+
+}  // namespace
+
+TEST(RegistrationStage, ModesResolveItsDefaults) {
+  EXPECT_EQ(options(MapMode::fast, 3, RegisterMode::by_mode).resolved().register_mode,
+            RegisterMode::arap);
+  EXPECT_EQ(options(MapMode::paper, 3, RegisterMode::by_mode).resolved().register_mode,
+            RegisterMode::none);
+  EXPECT_EQ(options(MapMode::paper, 3, RegisterMode::arap).resolved().register_mode,
+            RegisterMode::arap);
+  EXPECT_EQ(parse_register_mode("none"), RegisterMode::none);
+  EXPECT_EQ(parse_register_mode("arap"), RegisterMode::arap);
+  EXPECT_THROW(parse_register_mode("icp"), UsageError);
+  EXPECT_EQ(MapOptions{}.resolved().guard_tolerance, kDefaultGuardTolerance);
+  EXPECT_EQ(options(MapMode::paper, 3, RegisterMode::by_mode).resolved().guard_tolerance, 0);
+}
+
+TEST(RegistrationStage, PreAlignmentRecoversARotatedScaledCopy) {
+  const Mesh m1 = test::torus(30, 12, 1.0, 0.3, 0.1);
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(2.5, Vec3(1, 2, -0.5).normalized()).toRotationMatrix();
+  const Scalar scale = 3.7;
+  const Vec3 t(10, -4, 0.25);
+  Points moved = (scale * (m1.vertices() * R.transpose())).rowwise() + t.transpose();
+  const Mesh m2 = m1.with_vertices(moved);
+  const MapResult r = map_surfaces(m1, m2, identity_landmarks(m1, 12),
+                                   options(MapMode::fast, 0, RegisterMode::none));
+  ASSERT_TRUE(r.aligned);
+  EXPECT_NEAR(r.alignment.scale, scale, 1e-10);
+  EXPECT_LT((r.alignment.rotation - R).norm(), 1e-10);
+  EXPECT_LT((r.alignment.translation - t).norm(), 1e-9);
+  EXPECT_LT((r.alignment.apply(m1.vertices()) - m2.vertices()).norm(), 1e-8 * m2.bbox_diagonal());
+
+  // Two landmarks do not determine a similarity: the mapping still runs.
+  Landmarks two = identity_landmarks(m1, 2);
+  const MapResult r2 = map_surfaces(m1, m2, two, options(MapMode::fast, 0, RegisterMode::none));
+  EXPECT_FALSE(r2.aligned);
+  EXPECT_EQ(r2.alignment.scale, 1);
+}
+
+TEST(RegistrationStage, DenseMapsHoldOnePointOnTheOtherMeshPerVertex) {
+  const Mesh a = test::torus(40, 25, 1.0, 0.5), b = test::torus(36, 20, 1.0, 0.3);
+  Landmarks lm;  // corresponding grid positions on both tori
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      lm.push_back({"", MeshPoint::at_vertex((i * 10) * 25 + j * 6),
+                    MeshPoint::at_vertex((i * 9) * 20 + j * 5)});
+    }
+  }
+  const MapResult r = map_surfaces(a, b, lm, options(MapMode::fast, 1, RegisterMode::arap));
+  expect_valid_dense_map(r.m1_to_m2, a.num_vertices(), b);
+  expect_valid_dense_map(r.m2_to_m1, b.num_vertices(), a);
+  // The map's point is the closest point to M1': within the approximation error.
+  Scalar worst = 0;
+  for (Index v = 0; v < a.num_vertices(); ++v) {
+    const Vec3 on_b = r.m1_to_m2[static_cast<size_t>(v)].position(b.vertices());
+    worst = std::max(worst, (on_b - r.m1_as_m2.row(v).transpose()).norm() / b.bbox_diagonal());
+  }
+  EXPECT_NEAR(worst, r.m1_as_m2_metrics.error.max, 1e-9);
+  // Map-level metrics are filled in and plausible for a torus onto a torus.
+  for (const MappedMetrics* m : {&r.m1_as_m2_metrics, &r.m2_as_m1_metrics}) {
+    EXPECT_GT(m->coverage, 0.9);
+    EXPECT_LE(m->coverage, 1.0);
+    EXPECT_GT(m->area_distortion.p50, 0);
+    EXPECT_LE(m->area_distortion.p1, m->area_distortion.p50);
+    EXPECT_LE(m->area_distortion.p50, m->area_distortion.p99);
+    EXPECT_GT(m->round_trip, 0);
+    EXPECT_LT(m->round_trip, 0.05);
+  }
+  EXPECT_TRUE(r.registered);
+  MapOptions no_dense = options(MapMode::fast, 1, RegisterMode::none);
+  no_dense.dense_maps = false;
+  no_dense.compute_metrics = false;
+  EXPECT_TRUE(map_surfaces(a, b, lm, no_dense).m1_to_m2.empty());
+}
+
+TEST(RegistrationStage, PaperModeHasNoRegistrationPhase) {
+  const Mesh a = test::torus(30, 12), b = test::torus(30, 12, 1.1, 0.3);
+  const Landmarks lm = identity_landmarks(a, 16);
+  const MapResult paper = map_surfaces(a, b, lm, options(MapMode::paper, 1, RegisterMode::by_mode));
+  const MapResult none = map_surfaces(a, b, lm, options(MapMode::paper, 1, RegisterMode::none));
+  EXPECT_FALSE(paper.registered);
+  EXPECT_EQ(paper.timings.registration, 0);
+  EXPECT_EQ(paper.registration[0].stats.iterations, 0);
+  EXPECT_EQ(paper.m1_as_m2, none.m1_as_m2);  // bit for bit: the thesis as written
+  EXPECT_EQ(paper.m2_as_m1, none.m2_as_m1);
+}
+
+TEST(RegistrationStage, KeepsARegisteredSideOnlyIfItStaysOnTheSurfaceAndFoldsNoMore) {
+  // The thesis' thick and thin tori (E2's radii 0.5 and 0.2): far from
+  // isometric, so the shape term may hold M' off the surface. Whatever the
+  // registration does, the map kept is no worse on either measure.
+  const int nu = 40, nv = 25;
+  const Mesh a = test::torus(nu, nv, 1.0, 0.5), b = test::torus(nu, nv, 1.0, 0.2);
+  Landmarks lm;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      const Index v = (i * nu / 4) * nv + (j * nv / 4 + i) % nv;
+      lm.push_back({"", MeshPoint::at_vertex(v), MeshPoint::at_vertex(v)});
+    }
+  }
+  const MapResult none = map_surfaces(a, b, lm, options(MapMode::fast, 3, RegisterMode::none));
+  const MapResult reg = map_surfaces(a, b, lm, options(MapMode::fast, 3, RegisterMode::arap));
+  ASSERT_TRUE(reg.registered);
+  const MappedMetrics* before[] = {&none.m1_as_m2_metrics, &none.m2_as_m1_metrics};
+  const MappedMetrics* after[] = {&reg.m1_as_m2_metrics, &reg.m2_as_m1_metrics};
+  const Points* lsq[] = {&none.m1_as_m2, &none.m2_as_m1};
+  const Points* kept[] = {&reg.m1_as_m2, &reg.m2_as_m1};
+  for (int s = 0; s < 2; ++s) {
+    const SideRegistration& side = reg.registration[static_cast<size_t>(s)];
+    EXPECT_EQ(side.flipped_before, before[s]->flipped_share);
+    EXPECT_NEAR(side.error_before, before[s]->error.mean, 1e-15);
+    EXPECT_LE(after[s]->flipped_share, before[s]->flipped_share);
+    EXPECT_LE(after[s]->error.mean,
+              std::max(before[s]->error.mean, kMaxRegisteredApproximationError) + 1e-15);
+    if (side.accepted) {
+      EXPECT_LE(side.flipped_after, side.flipped_before);
+    } else {
+      // The least-squares map (to round-off: the two runs are multi-threaded).
+      EXPECT_LT((*kept[s] - *lsq[s]).cwiseAbs().maxCoeff(), 1e-9);
+    }
+    std::printf("side %d: accepted %d, error %.5f -> %.5f, flipped %.4f -> %.4f\n", s + 1,
+                side.accepted, side.error_before, side.error_after, side.flipped_before,
+                side.flipped_after);
+  }
+}
+
+// End to end on a shared ground-truth pair: Sumner's horse reference and its
+// first pose (8431 vertices, identity ground truth), 30 landmarks at
+// farthest points with their exact images.
+TEST(RegistrationStage, RegistrationBeatsLandmarksOnlyAndUnfoldsOnAGroundTruthPair) {
+  const Mesh m1 =
+      read_mesh(test::shared_data("gt-correspondence/sumner-deftransfer/horse/horse_ref.obj"));
+  const Mesh m2 =
+      read_mesh(test::shared_data("gt-correspondence/sumner-deftransfer/horse/horse-01.obj"));
+  const Landmarks lm = identity_landmarks(m1, 30);
+  const MapResult lo = map_surfaces(m1, m2, lm, options(MapMode::fast, 0, RegisterMode::none));
+  const MapResult en = map_surfaces(m1, m2, lm, options(MapMode::fast, 3, RegisterMode::none));
+  const MapResult reg = map_surfaces(m1, m2, lm, options(MapMode::fast, 3, RegisterMode::by_mode));
+  ASSERT_TRUE(reg.registered);
+  const Scalar e_lo = gt_mean(m1, m2, lo), e_en = gt_mean(m1, m2, en), e_reg = gt_mean(m1, m2, reg);
+  std::printf(
+      "GT mean LO %.4f, EN %.4f, EN+register %.4f; flipped EN %.4f, reg %.4f; "
+      "coverage EN %.3f, reg %.3f; register %.2f s\n",
+      e_lo, e_en, e_reg, en.m1_as_m2_metrics.flipped_share, reg.m1_as_m2_metrics.flipped_share,
+      en.m1_as_m2_metrics.coverage, reg.m1_as_m2_metrics.coverage, reg.timings.registration);
+  EXPECT_LT(e_reg, e_lo);
+  EXPECT_LT(reg.m1_as_m2_metrics.flipped_share, en.m1_as_m2_metrics.flipped_share);
+  EXPECT_LT(reg.m2_as_m1_metrics.flipped_share, en.m2_as_m1_metrics.flipped_share);
+  // The landmarks stay hard.
+  for (const LandmarkPair& p : lm) {
+    const Index v = p.src.vertices[0];
+    EXPECT_LT((reg.m1_as_m2.row(v) - m2.vertices().row(p.dst.vertices[0])).norm(),
+              1e-6 * m2.bbox_diagonal());
+  }
+  // Identity pose pair: the pre-alignment is close to a rigid motion.
+  ASSERT_TRUE(reg.aligned);
+  EXPECT_NEAR(reg.alignment.scale, 1.0, 0.1);
+  for (const SideRegistration& side : reg.registration) {
+    EXPECT_TRUE(side.accepted);
+    EXPECT_EQ(side.stats.iteration_seconds.size(), static_cast<size_t>(side.stats.iterations));
+  }
+}
+
+}  // namespace lsmap
