@@ -17,9 +17,15 @@ MappedMetrics mapped_metrics(const MappingSides& sides, Side s,
   out.error = approximation_error(mapped, *there.mesh, *there.surface);
   out.quality = triangle_quality(mapped);
   out.flipped_share = flipped_share(mapped, *there.mesh, *there.surface);
-  out.coverage = coverage(mapped, *there.mesh, *there.surface);
-  out.area_distortion = area_distortion(*here.mesh, here.mapped);
-  out.round_trip = round_trip_error(*here.mesh, *there.mesh, dense, there.mapped);
+  // The map-level metrics are undefined for zero areas (a mesh or M'
+  // collapsed, e.g. one triangle mapped onto a torus): they stay 0 there
+  // instead of failing the map.
+  const bool here_area = here.mesh->area() > 0, there_area = there.mesh->area() > 0;
+  if (there_area) out.coverage = coverage(mapped, *there.mesh, *there.surface);
+  if (here_area && mapped.area() > 0) {
+    out.area_distortion = area_distortion(*here.mesh, here.mapped);
+  }
+  if (here_area) out.round_trip = round_trip_error(*here.mesh, *there.mesh, dense, there.mapped);
   return out;
 }
 

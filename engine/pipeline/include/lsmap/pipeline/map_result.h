@@ -44,8 +44,9 @@ struct SideRegistration {
   Scalar flipped_before = 0, flipped_after = 0;  ///< flipped share
 };
 
-/// The approximation bound of SideRegistration: half the thesis' 1 % mean bound.
-inline constexpr Scalar kMaxRegisteredApproximationError = 0.005;
+/// The approximation bound of SideRegistration: the 1 % mean bound that the
+/// thesis' maps meet (§6.2), so a kept registration is still an approximation.
+inline constexpr Scalar kMaxRegisteredApproximationError = 0.01;
 
 /// The thresholds of quality_warnings().
 inline constexpr Scalar kWarnFlippedShare = 0.05;

@@ -20,7 +20,8 @@ std::vector<MeshPoint> side_dense_map(const MappingSides& sides, Side s);
 /// distortion and round trip of side `s`'s M' (sides[s].mapped with
 /// sides[s].mesh's faces) against the other side's mesh, through the other
 /// side's `surface` index. `dense` is side_dense_map(sides, s) (the round
-/// trip goes through it and the other side's M').
+/// trip goes through it and the other side's M'). Coverage, area distortion
+/// and round trip stay 0 where an area they divide by is zero.
 /// @throws InputError if the other mesh has no faces or a zero bounding box.
 MappedMetrics mapped_metrics(const MappingSides& sides, Side s,
                              const std::vector<MeshPoint>& dense);
