@@ -74,6 +74,7 @@ int run_map(const MapArgs& a) {
   for (size_t i = 0; i < r.sorting.size(); ++i) {
     iterations.push_back({{"added", r.sorting[i].added},
                           {"dropped", r.sorting[i].dropped},
+                          {"rejected", r.sorting[i].rejected},
                           {"rounds", r.sorting[i].rounds},
                           {"solve_s", r.sorting[i].solve_seconds},
                           {"query_s", r.sorting[i].query_seconds}});
@@ -96,6 +97,7 @@ int run_map(const MapArgs& a) {
         {"refine_steps", used.refine_steps},
         {"separation", used.separation},
         {"distance_ratio", used.distance_ratio},
+        {"guard_tolerance", used.guard_tolerance},
         {"group_separation", used.group_separation},
         {"component_policy", a.mapping.policy}}},
       {"constraints",
@@ -115,6 +117,7 @@ int run_map(const MapArgs& a) {
         {"solve", r.timings.solve},
         {"transfer", 0.0},
         {"metrics", r.timings.metrics},
+        {"guard", r.timings.guard},
         {"map", r.timings.total}}},
       {"notes", lm.notes}};
   if (opt.compute_metrics) {

@@ -15,6 +15,7 @@ MapOptions MappingArgs::map_options() const {
   opt.refine_steps = refine;
   opt.separation = separation;
   opt.distance_ratio = distance_ratio;
+  opt.guard_tolerance = guard_tolerance;
   return opt;
 }
 
@@ -35,6 +36,10 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
   app.add_option("--distance-ratio", a.distance_ratio,
                  "Batches: a pair waits if it is this many times farther than the round's "
                  "closest pair (or than half an edge) (paper: unused, fast 2; 0 = off)");
+  app.add_option("--guard-tolerance", a.guard_tolerance,
+                 "Enrichment guard: skip a pair whose geodesic distances to the nearest "
+                 "landmarks disagree between the meshes by more than this, in sqrt(area) "
+                 "(paper 0 = off, fast 0.1; 0 = off)");
   app.add_option("--alpha", a.alpha, "Constraint weight")->capture_default_str();
   app.add_option("--component-policy", a.policy,
                  "A component without landmarks: require (error, default) or pin (kept in "

@@ -20,7 +20,7 @@ struct MappingArgs {
   std::string mode = "fast", laplacian = "combinatorial", distance = "laplace", policy = "require";
   int refine = -1;
   Index batch = 0, block = 0;
-  double alpha = kDefaultAlpha, separation = 1.0, distance_ratio = -1;
+  double alpha = kDefaultAlpha, separation = 1.0, distance_ratio = -1, guard_tolerance = -1;
 
   /// MapOptions with these fields set (names parsed; UsageError for a bad one).
   /// The fields a command owns (iterations, metrics, progress...) keep their defaults.
@@ -28,7 +28,8 @@ struct MappingArgs {
 };
 
 /// Adds --mode, --laplacian, --distance, --batch, --block, --refine,
-/// --separation, --distance-ratio, --alpha and --component-policy to a subcommand.
+/// --separation, --distance-ratio, --guard-tolerance, --alpha and --component-policy to a
+/// subcommand.
 void add_mapping_options(CLI::App& app, MappingArgs& args);
 
 }  // namespace lsmap::cli

@@ -11,6 +11,7 @@
 #include "lsmap/enrich/voronoi.h"
 #include "lsmap/mesh/topology.h"
 #include "lsmap/pairing/mapping_side.h"
+#include "lsmap/pairing/pair_guard.h"
 #include "lsmap/pairing/symmetric_sorting.h"
 #include "lsmap/pipeline/mapped_metrics.h"
 
@@ -32,6 +33,7 @@ MapOptions MapOptions::resolved() const {
   if (o.refine_steps < 0) o.refine_steps = paper ? 0 : 1;
   if (o.group_separation < 0) o.group_separation = paper ? 0 : 4;
   if (o.distance_ratio < 0) o.distance_ratio = paper ? 0 : 2;
+  if (o.guard_tolerance < 0) o.guard_tolerance = paper ? 0 : 0.1;
   if (o.iterations < 0) throw UsageError("iterations must be >= 0");
   return o;
 }
@@ -59,6 +61,7 @@ struct SurfaceMapper::Impl {
   std::vector<Index> per_iteration;
   std::vector<SortingStats> sorting;
   Sides<Index> last_candidates{{0, 0}};
+  std::unique_ptr<PairGuard> guard;  ///< null unless options.guard_tolerance > 0
   PhaseTimes times;
   Timer lifetime;
   int iterations = 0;
@@ -94,6 +97,14 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
   report_progress(s.options.progress, "setup", 0, 2);
   for_both_sides(s.parallel(), [&](Side i) { s.sides[i] = make_mapping_side(*meshes[i], ls); });
   s.times.setup += t.seconds();
+  if (s.options.guard_tolerance > 0 && s.options.iterations > 0) {
+    Timer tg;
+    PairGuardOptions guard;
+    guard.tolerance = s.options.guard_tolerance;
+    guard.parallel = s.parallel();
+    s.guard = std::make_unique<PairGuard>(m1, m2, landmarks, guard);
+    s.times.guard = tg.seconds();
+  }
 
   // Landmark constraints: M1 at src, aimed at dst on M2; M2 the reverse.
   auto constrain = [&](Side i) {
@@ -174,6 +185,7 @@ void SurfaceMapper::iterate() {
   so.parallel = s.parallel();
   so.separation = s.options.separation;
   so.distance_ratio = s.options.distance_ratio;
+  so.guard = s.guard.get();
   so.progress = s.options.progress;
   s.sorting.push_back(symmetric_sorting(s.sides, candidates, s.added, so));
   s.times.pair += t.seconds();

@@ -41,6 +41,11 @@ struct MapOptions {
   /// Laplace Voronoi: sites this many constraint spacings apart share one solve
   /// (VoronoiOptions::group_separation): paper 0 (one solve per site), fast 4.
   Scalar group_separation = -1;
+  /// Enrichment guard (lsmap/pairing/pair_guard.h): a proposed pair whose geodesic
+  /// distances to the nearest landmarks disagree between M1 and M2 by more than
+  /// this (in sqrt(area)) is not added. 0 = off; negative: the mode's default
+  /// (paper 0, the thesis as written; fast 0.1, docs/map-metrics.md).
+  Scalar guard_tolerance = -1;
   bool compute_metrics = true;  ///< fill MapResult::metrics
   /// Memory cap in bytes for each mesh's Cholesky factor (0: none); past it
   /// the factorization throws ResourceError (SolverOptions::memory_limit_bytes).

@@ -29,6 +29,7 @@ struct PhaseTimes {
   double pair = 0;    ///< symmetric sorting: queries, updates, re-solves
   double solve = 0;   ///< initial and final solves of M1', M2'
   double metrics = 0;
+  double guard = 0;  ///< the enrichment guard's landmark distances (in the constructor)
   double total = 0;
 };
 
