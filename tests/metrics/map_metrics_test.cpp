@@ -108,10 +108,27 @@ TEST(Coverage, MapOntoOneCapCoversTheCapOnly) {
   EXPECT_NEAR(coverage(sphere.with_vertices(squeezed), sphere, index), 0.25, 0.02);
 }
 
-TEST(Coverage, RejectsAnIndexOfAnotherMesh) {
+TEST(Coverage, RejectsAnIndexOfAnotherMeshAndABadDensity) {
   const Mesh a = icosphere(1), b = icosphere(2);
   const SurfaceIndex index_a(a);
   EXPECT_THROW(coverage(a, b, index_a), InputError);
+  EXPECT_THROW(coverage(a, a, index_a, 0.0), UsageError);
+}
+
+TEST(Coverage, DenserSamplingOnlyFindsMore) {
+  // The estimate is monotone in practice and converges: a coarse sphere onto
+  // a fine one, each density at least the previous one's figure minus noise.
+  const Mesh coarse = icosphere(3), fine = icosphere(4);
+  Points wobbly = coarse.vertices();
+  for (Index v = 0; v < wobbly.rows(); ++v) wobbly.row(v) *= 1 + 0.05 * std::sin(7 * wobbly(v, 0));
+  const Mesh mapped = coarse.with_vertices(wobbly);
+  const SurfaceIndex index(fine);
+  const double c1 = coverage(mapped, fine, index, 1), c2 = coverage(mapped, fine, index, 2),
+               c8 = coverage(mapped, fine, index, 8);
+  EXPECT_LE(c1, c2 + 1e-3);
+  EXPECT_LE(c2, c8 + 1e-3);
+  EXPECT_GT(c2, 0.98);
+  EXPECT_NEAR(c2, c8, 0.01);
 }
 
 TEST(AreaDistortion, IdentityAndSimilaritiesAreOne) {

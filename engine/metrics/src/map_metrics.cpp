@@ -23,10 +23,8 @@ Scalar face_area(const Points& V, const Triangles& F, Index f) {
                        V.row(F(f, 2)).transpose());
 }
 
-// Samples per target face under a mapped face, and the cap on the subdivision
-// of one mapped face (32 x 32 = 1024 samples): a sliver stretched across the
-// target is counted by at most that many samples, not by a runaway loop.
-constexpr Scalar kSamplesPerTargetFace = 4;
+// The cap on the subdivision of one mapped face (32 x 32 = 1024 samples): a sliver stretched across
+// the target is counted by at most that many samples, not by a runaway loop.
 constexpr Index kMaxSubdivision = 32;
 
 // Calls visit(u, v) for the centroids of the n x n regular subdivision of the
@@ -74,7 +72,8 @@ std::vector<MeshPoint> dense_map(const Points& mapped, const SurfaceIndex& targe
   return out;
 }
 
-Scalar coverage(const Mesh& mapped, const Mesh& target, const SurfaceIndex& target_index) {
+Scalar coverage(const Mesh& mapped, const Mesh& target, const SurfaceIndex& target_index,
+                Scalar density) {
   if (target.num_faces() == 0) {
     throw_input_error(target.source(), "", "coverage: the target mesh has no faces");
   }
@@ -84,6 +83,10 @@ Scalar coverage(const Mesh& mapped, const Mesh& target, const SurfaceIndex& targ
                       "coverage: the surface index was built over a different mesh (" +
                           std::to_string(target_index.mesh().num_faces()) + " faces, expected " +
                           std::to_string(target.num_faces()) + ")");
+  }
+  if (!(density > 0) || !std::isfinite(density)) {
+    throw UsageError("coverage: the sample density must be positive, got " +
+                     std::to_string(density));
   }
   const Scalar target_area = target.area();
   if (!(target_area > 0)) {
@@ -106,15 +109,23 @@ Scalar coverage(const Mesh& mapped, const Mesh& target, const SurfaceIndex& targ
       const SurfacePoint under = target_index.closest_point((a + b + c) / 3.0);
       if (!under.found()) continue;
       const Scalar local = std::max(face_area(TV, TF, under.face), floor_area);
-      const Scalar ratio = kSamplesPerTargetFace * triangle_area(a, b, c) / local;
+      const Scalar ratio = density * triangle_area(a, b, c) / local;
       const Index n =
           std::clamp<Index>(static_cast<Index>(std::ceil(std::sqrt(ratio))), 1, kMaxSubdivision);
       if (n == 1) {
         hit[static_cast<std::size_t>(under.face)].store(1, std::memory_order_relaxed);
         continue;
       }
+      // Every sample s of f has |s - centroid| <= r, so its closest point is
+      // within under.distance + r: an exact bound that lets the BVH cull early.
+      const Vec3 centroid = (a + b + c) / 3.0;
+      const Scalar r =
+          std::max({(a - centroid).norm(), (b - centroid).norm(), (c - centroid).norm()});
+      const Scalar bound = (under.distance + r) * (1 + 1e-9) + 1e-12;
       subdivision_centroids(n, [&](Scalar u, Scalar v) {
-        const SurfacePoint s = target_index.closest_point(u * a + v * b + (1 - u - v) * c);
+        const Vec3 q = u * a + v * b + (1 - u - v) * c;
+        SurfacePoint s = target_index.closest_point(q, bound);
+        if (!s.found()) s = target_index.closest_point(q);
         if (s.found()) hit[static_cast<std::size_t>(s.face)].store(1, std::memory_order_relaxed);
       });
     }

@@ -27,18 +27,25 @@ std::vector<MeshPoint> dense_map(const Points& mapped, const SurfaceIndex& targe
 /// its area), each sample is projected to its closest point on `target`, and
 /// every target face that receives a sample counts as hit. coverage = area of
 /// the hit target faces / target.area(). The density follows the target's
-/// resolution where f lands: n_f = ceil(sqrt(4 · area(f) / a)), a being the
-/// area of the target face under f's centroid (at least 1/1000 of the mean
-/// target face area), capped at 32, so about four samples fall on each target
-/// face that f covers. An identity map (same mesh) gives exactly 1; a map whose
-/// image is half of the target gives 0.5.
+/// resolution where f lands: n_f = ceil(sqrt(density · area(f) / a)), a being
+/// the area of the target face closest to f's centroid (at least 1/1000 of
+/// the mean target face area), capped at 32, so about `density` samples fall
+/// on each target face that f covers. An identity map (same mesh) gives
+/// exactly 1; a map whose image is half of the target gives 0.5. The estimate
+/// grows slowly with the density (a face grazed by no sample is missed): on
+/// the E3 map (173k → 175k vertices) 0.924 at density 2, 0.927 at 4, 0.928 at 16.
 ///
-/// Cost: one closest-point query per sample, about 4 × (target faces covered)
-/// plus one per face of `mapped`, in parallel (TBB).
+/// Cost: one closest-point query per face of `mapped` and about `density` per
+/// target face covered (the samples' queries bounded by the centroid's
+/// distance plus the face's radius), in parallel (TBB); at E3 about five times
+/// the cost of dense_map().
 /// @param target_index  lsmap::spatial index over `target` (closest points).
+/// @param density       samples per covered target face (> 0).
 /// @throws InputError if `target` has no faces or zero area, or if
-///         `target_index` does not index `target`.
-Scalar coverage(const Mesh& mapped, const Mesh& target, const SurfaceIndex& target_index);
+///         `target_index` does not index a mesh of target's size.
+/// @throws UsageError if density is not positive and finite.
+Scalar coverage(const Mesh& mapped, const Mesh& target, const SurfaceIndex& target_index,
+                Scalar density = 2);
 
 /// Quantiles of area_distortion().
 struct AreaDistortion {
