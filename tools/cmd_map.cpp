@@ -153,9 +153,9 @@ int run_map(const MapArgs& a) {
         {"refine_steps", used.refine_steps},
         {"separation", used.separation},
         {"distance_ratio", used.distance_ratio},
+        {"guard_tolerance", used.guard_tolerance},
         {"group_separation", used.group_separation},
         {"register", to_string(used.register_mode)},
-        {"guard_tolerance", used.guard_tolerance},
         {"component_policy", a.mapping.policy}}},
       {"constraints",
        {{"initial", r.initial_constraints},
@@ -175,6 +175,7 @@ int run_map(const MapArgs& a) {
         {"register", r.timings.registration},
         {"transfer", 0.0},
         {"metrics", r.timings.metrics},
+        {"guard", r.timings.guard},
         {"map", r.timings.total}}},
       {"alignment", similarity_json(r.alignment, r.aligned)},
       {"notes", lm.notes}};

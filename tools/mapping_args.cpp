@@ -37,16 +37,16 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
   app.add_option("--distance-ratio", a.distance_ratio,
                  "Batches: a pair waits if it is this many times farther than the round's "
                  "closest pair (or than half an edge) (paper: unused, fast 2; 0 = off)");
+  app.add_option("--guard-tolerance", a.guard_tolerance,
+                 "Enrichment guard: skip a pair whose geodesic distances to the nearest "
+                 "landmarks disagree between the meshes by more than this, in sqrt(area) "
+                 "(paper 0 = off, fast 0.1; 0 = off)");
   app.add_option("--alpha", a.alpha, "Constraint weight")->capture_default_str();
   app.add_option("--register", a.registration,
                  "Registration after the iterations: arap (fast default: M1' and M2' moved onto "
                  "the other surface, keeping their shape, landmarks hard) or none (paper "
                  "default: the least-squares maps)")
       ->check(CLI::IsMember({"none", "arap"}));
-  app.add_option("--guard-tolerance", a.guard_tolerance,
-                 "Enrichment guard: reject a pair whose geodesic distances to the landmarks "
-                 "disagree between M1 and M2 by more than this, in sqrt(area) units (fast 0.1, "
-                 "paper 0 = off)");
   app.add_option("--component-policy", a.policy,
                  "A component without landmarks: require (error, default) or pin (kept in "
                  "place)")

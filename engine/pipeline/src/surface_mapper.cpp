@@ -147,13 +147,15 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
   Timer t;
   report_progress(s.options.progress, "setup", 0, 2);
   for_both_sides(s.parallel(), [&](Side i) { s.sides[i] = make_mapping_side(*meshes[i], ls); });
-  if (s.options.guard_tolerance > 0) {
-    PairGuardOptions go;
-    go.tolerance = s.options.guard_tolerance;
-    go.parallel = s.parallel();
-    s.guard = std::make_unique<PairGuard>(m1, m2, landmarks, go);
-  }
   s.times.setup += t.seconds();
+  if (s.options.guard_tolerance > 0 && s.options.iterations > 0) {
+    Timer tg;
+    PairGuardOptions guard;
+    guard.tolerance = s.options.guard_tolerance;
+    guard.parallel = s.parallel();
+    s.guard = std::make_unique<PairGuard>(m1, m2, landmarks, guard);
+    s.times.guard = tg.seconds();
+  }
 
   // Landmark constraints: M1 at src, aimed at dst on M2; M2 the reverse.
   auto constrain = [&](Side i) {

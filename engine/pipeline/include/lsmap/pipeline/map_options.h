@@ -65,7 +65,8 @@ struct MapOptions {
   /// Enrichment guard (PairGuard): a proposed pair whose geodesic distances
   /// to the landmarks disagree between M1 and M2 by more than this (in
   /// sqrt(area) units) is not added. 0 = off; negative: the mode's default
-  /// (fast kDefaultGuardTolerance, paper 0).
+  /// (fast kDefaultGuardTolerance, paper 0: the thesis as written;
+  /// docs/map-metrics.md).
   Scalar guard_tolerance = -1;
   bool compute_metrics = true;  ///< fill MapResult::metrics
   /// Fill MapResult::m1_to_m2 / m2_to_m1 (one closest-point query per vertex);

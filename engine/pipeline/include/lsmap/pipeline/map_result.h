@@ -62,6 +62,7 @@ struct PhaseTimes {
   double solve = 0;         ///< initial and final solves of M1', M2'
   double registration = 0;  ///< the registration stage, both sides (wall)
   double metrics = 0;       ///< metrics and dense maps
+  double guard = 0;         ///< the enrichment guard's landmark distances (in the constructor)
   double total = 0;
 };
 
