@@ -1,9 +1,11 @@
 // Kernel benchmarks on real meshes: Laplacian assembly, analyze, factorize,
 // multi-RHS solves, low-rank updates, field blocks, nearest-vertex queries,
-// Laplace Voronoi diagrams (one solve per site, blocked, grouped).
+// Laplace Voronoi diagrams (one solve per site, blocked, grouped), and the parts of one
+// registration iteration (closest points on triangles, ARAP rotations, one iteration whole).
 // Mesh argument: 0 = CGAL armadillo (26k vertices), 1 = the thesis' horse (48k).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <map>
 #include <memory>
 #include <string>
@@ -13,6 +15,7 @@
 #include "lsmap/io/mesh_io.h"
 #include "lsmap/lsmesh/least_squares_mesh.h"
 #include "lsmap/lsmesh/sampling.h"
+#include "lsmap/register/registration.h"
 #include "lsmap/spatial/point_index.h"
 
 namespace {
@@ -136,6 +139,71 @@ void BM_LaplaceVoronoi(benchmark::State& state) {
   label(state, sys.mesh());
 }
 
+// Registration: M' = the mesh with every vertex moved off the surface by 0.2 % of the diagonal
+// along a smooth wave (so closest points are not the vertices themselves).
+lsmap::Points registration_start(const lsmap::Mesh& m) {
+  const lsmap::Points N = lsmap::vertex_normals(m.vertices(), m.faces());
+  const double d = 2e-3 * m.bbox_diagonal();
+  lsmap::Points P = m.vertices();
+  for (lsmap::Index i = 0; i < P.rows(); ++i)
+    P.row(i) += d * std::sin(40 * P(i, 0) / m.bbox_diagonal()) * N.row(i);
+  return P;
+}
+
+// Closest points of every vertex of M' on the mesh: Arg(1) 0 = unbounded Embree queries (the
+// first iteration), 1 = bounded by the distance to the previous iteration's closest points (the
+// later ones; here the previous points are those of the same positions).
+void BM_RegisterClosestPoints(benchmark::State& state) {
+  const auto& m = bench_mesh(static_cast<int>(state.range(0)));
+  const lsmap::SurfaceIndex index(m);
+  const lsmap::TargetSurface target(m, index, false);
+  const lsmap::Points P = registration_start(m);
+  const lsmap::Points N = lsmap::vertex_normals(P, m.faces());
+  const lsmap::CorrespondenceOptions opt;
+  const lsmap::Correspondences previous = lsmap::find_correspondences(target, P, N, opt);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(lsmap::find_correspondences(target, P, N, opt, {}, true,
+                                                         state.range(1) ? &previous : nullptr));
+  state.SetItemsProcessed(state.iterations() * P.rows());
+  state.counters["bounded"] = static_cast<double>(state.range(1));
+  label(state, m);
+}
+
+void BM_RegisterRotations(benchmark::State& state) {
+  const auto& m = bench_mesh(static_cast<int>(state.range(0)));
+  const lsmap::ArapModel model = lsmap::make_arap_model(m);
+  const lsmap::Points P = registration_start(m);
+  for (auto _ : state) benchmark::DoNotOptimize(lsmap::fit_rotations(model, P));
+  state.SetItemsProcessed(state.iterations() * P.rows());
+  label(state, m);
+}
+
+// One registration iteration as register_surface() runs it (normals, closest points, rotations,
+// right-hand side, one 3-column solve), timed from RegistrationStats::iteration_seconds; setup
+// (operators, analyze, factorize) is reported as a counter, not timed.
+void BM_RegisterIteration(benchmark::State& state) {
+  const auto& m = bench_mesh(static_cast<int>(state.range(0)));
+  const lsmap::SurfaceIndex index(m);
+  const lsmap::Points start = registration_start(m);
+  const std::vector<lsmap::MeshPoint> fixed = constraints(m, 30);
+  lsmap::Points targets(static_cast<lsmap::Index>(fixed.size()), 3);
+  for (std::size_t k = 0; k < fixed.size(); ++k)
+    targets.row(static_cast<lsmap::Index>(k)) = m.vertices().row(fixed[k].vertices[0]);
+  lsmap::RegistrationOptions opt;
+  opt.iterations = 2;
+  opt.stages = 1;
+  opt.repair_folds = false;
+  double setup = 0;
+  for (auto _ : state) {
+    lsmap::Points P = start;
+    const lsmap::RegistrationStats s = lsmap::register_surface(m, m, index, fixed, targets, P, opt);
+    state.SetIterationTime(s.iteration_seconds.back());  // the second: bounded closest points
+    setup = s.setup_seconds;
+  }
+  state.counters["setup_s"] = setup;
+  label(state, m);
+}
+
 const lsmap::ThreadLimit kThreads(2);  // CI and this machine: 2 cores
 
 }  // namespace
@@ -154,5 +222,14 @@ BENCHMARK(BM_LaplaceVoronoi)
     ->ArgsProduct({{0}, {1, 32}, {0, 4}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2);
+
+BENCHMARK(BM_RegisterClosestPoints)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RegisterRotations)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RegisterIteration)
+    ->Arg(0)
+    ->Arg(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 BENCHMARK_MAIN();

@@ -24,7 +24,8 @@ std::vector<bool> referenced_vertices(const Mesh& mesh) {
   return used;
 }
 
-/// The ground-truth image of every vertex of m1 as `options` describes it.
+}  // namespace
+
 std::vector<Index> read_ground_truth(const GtLandmarkOptions& options, const Mesh& m1,
                                      const Mesh& m2) {
   if (options.gt == "identity") {
@@ -46,8 +47,6 @@ std::vector<Index> read_ground_truth(const GtLandmarkOptions& options, const Mes
   format.target_vertices = m2.num_vertices();
   return read_dense_map(in, options.gt, format);
 }
-
-}  // namespace
 
 std::vector<std::pair<Index, Index>> gt_landmark_pairs(const Mesh& m1, const Mesh& m2,
                                                        const std::vector<Index>& target_of,

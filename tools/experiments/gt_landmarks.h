@@ -41,6 +41,13 @@ std::vector<std::pair<Index, Index>> gt_landmark_pairs(const Mesh& m1, const Mes
                                                        const std::vector<Index>& target_of,
                                                        Index count);
 
+/// The ground-truth image of every vertex of m1 as `options` describes it (options.gt and
+/// gt_base; m1, m2 already read): the identity, or the dense map file read with read_dense_map().
+/// @throws InputError for an identity between meshes of different vertex counts, an unreadable
+///   or malformed map file.
+std::vector<Index> read_ground_truth(const GtLandmarkOptions& options, const Mesh& m1,
+                                     const Mesh& m2);
+
 /// Reads the meshes and the ground truth of `options`, picks the pairs with
 /// gt_landmark_pairs() and writes them as a CSV landmark file (a `#` header
 /// naming the inputs, then one 0-based `i,j` line per pair).

@@ -8,6 +8,7 @@
 #include "generators.h"
 #include "gt_landmarks.h"
 #include "lsmap/core/error.h"
+#include "register_eval.h"
 
 #ifndef LSMAP_DEFAULT_SHARED_DATA
 #define LSMAP_DEFAULT_SHARED_DATA "../shared/data"
@@ -48,6 +49,8 @@ int main(int argc, char** argv) {
   gt_sub->add_option("--out", gt.out, "Landmark CSV to write")->required();
   gt_sub->add_flag("--quiet", quiet, "Print nothing but errors");
   gt_sub->callback([&which] { which = "gt-landmarks"; });
+  RegisterEvalOptions reg;
+  add_register_eval(app, reg, which);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -68,6 +71,7 @@ int main(int argc, char** argv) {
       gt.verbose = !quiet;
       generate_gt_landmarks(gt);
     }
+    if (which == "register-eval") run_register_eval(reg);
     if (which == "all") {
       const std::filesystem::path root(options.out_dir);
       GeneratorOptions o = options;

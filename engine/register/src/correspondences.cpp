@@ -72,21 +72,34 @@ bool on_boundary(const TargetSurface& t, Index f, const Vec3& w) {
 
 Correspondences find_correspondences(const TargetSurface& target, const Points& P,
                                      const Points& normals, const CorrespondenceOptions& options,
-                                     const std::vector<std::uint8_t>& flags, bool parallel) {
+                                     const std::vector<std::uint8_t>& flags, bool parallel,
+                                     const Correspondences* previous) {
   const Index n = static_cast<Index>(P.rows());
   if (normals.rows() != n || (!flags.empty() && static_cast<Index>(flags.size()) != n))
-    throw_input_error(
-        "find_correspondences", "",
-        "expected one normal (and flag) per position (" + std::to_string(n) + ")");
-  std::vector<SurfacePoint> hits;
-  if (parallel) {
-    hits = target.index->closest_points(P);
-  } else {
-    hits.resize(static_cast<std::size_t>(n));
-    for (Index i = 0; i < n; ++i)
-      hits[static_cast<std::size_t>(i)] = target.index->closest_point(P.row(i).transpose());
-  }
+    throw_input_error("find_correspondences", "",
+                      "expected one normal (and flag) per position (" + std::to_string(n) + ")");
   Correspondences out;
+  std::vector<SurfacePoint>& hits = out.hits;
+  hits.resize(static_cast<std::size_t>(n));
+  const bool bounded = previous != nullptr && static_cast<Index>(previous->hits.size()) == n;
+  auto query = [&](Index i) {
+    const std::size_t s = static_cast<std::size_t>(i);
+    const Vec3 q = P.row(i).transpose();
+    Scalar radius = std::numeric_limits<Scalar>::infinity();
+    if (bounded && previous->hits[s].found())
+      radius = (q - previous->hits[s].point).norm() * (1 + 1e-9) + 1e-12 * target.mean_edge_length;
+    hits[s] = target.index->closest_point(q, radius);
+    // Round-off at the bound itself: fall back to the unbounded search.
+    if (!hits[s].found() && std::isfinite(radius)) hits[s] = target.index->closest_point(q);
+  };
+  if (parallel) {
+    tbb::parallel_for(tbb::blocked_range<Index>(0, n, 256),
+                      [&](const tbb::blocked_range<Index>& r) {
+                        for (Index i = r.begin(); i < r.end(); ++i) query(i);
+                      });
+  } else {
+    for (Index i = 0; i < n; ++i) query(i);
+  }
   out.targets = P;
   out.accepted.assign(static_cast<std::size_t>(n), 0);
   const Scalar min_cos = std::cos(options.max_normal_angle_degrees * M_PI / 180);

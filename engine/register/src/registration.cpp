@@ -54,6 +54,44 @@ void validate(const Mesh& source, const Mesh& target, const std::vector<MeshPoin
     }
 }
 
+// Greedy independent sets in the k-ring graph of W (index order), k = 0, 1, 2, ... until at most
+// `limit` vertices are taken (limit <= 0: all referenced vertices). Every connected component
+// keeps at least one vertex, and the taken ones are spread evenly over the surface.
+std::vector<std::uint8_t> data_vertices(const SparseMatrix& W,
+                                        const std::vector<std::uint8_t>& referenced, Index limit) {
+  const Index n = static_cast<Index>(W.rows());
+  std::vector<std::uint8_t> taken(referenced);
+  Index count = 0;
+  for (std::uint8_t r : referenced) count += r;
+  std::vector<int> mark(static_cast<std::size_t>(n), -1);
+  std::vector<Index> front, next;
+  for (int k = 1; limit > 0 && count > limit; ++k) {
+    std::fill(taken.begin(), taken.end(), 0);
+    std::fill(mark.begin(), mark.end(), -1);
+    count = 0;
+    for (Index i = 0; i < n; ++i) {
+      if (!referenced[static_cast<std::size_t>(i)] || mark[static_cast<std::size_t>(i)] >= 0)
+        continue;
+      taken[static_cast<std::size_t>(i)] = 1;
+      ++count;
+      // Exclude the k-ring of i.
+      mark[static_cast<std::size_t>(i)] = k;
+      front.assign(1, i);
+      for (int r = 0; r < k; ++r) {
+        next.clear();
+        for (Index v : front)
+          for (SparseMatrix::InnerIterator it(W, v); it; ++it)
+            if (mark[static_cast<std::size_t>(it.row())] < 0) {
+              mark[static_cast<std::size_t>(it.row())] = k;
+              next.push_back(it.row());
+            }
+        front.swap(next);
+      }
+    }
+  }
+  return taken;
+}
+
 }  // namespace
 
 RegistrationStats register_surface(const Mesh& source, const Mesh& target,
@@ -114,6 +152,17 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
       share[i] = 0;
     }
   }
+  // Data vertices: all of them, or a spatially even subsample on large meshes (closest points
+  // are most of an iteration's cost, and 50k points describe a surface well enough).
+  const std::vector<std::uint8_t> data = data_vertices(model.W, referenced, o.max_data_vertices);
+  Index data_count = 0;
+  for (Index i = 0; i < n; ++i) {
+    if (!data[static_cast<std::size_t>(i)]) share[i] = 0;
+    data_count += data[static_cast<std::size_t>(i)];
+  }
+  share /= std::max(share.sum(), 1e-300);
+  stats.data_vertices = data_count;
+
   SparseMatrix hard(n, n);
   hard.setFromTriplets(t.begin(), t.end());
   SparseMatrix base = model.W + hard;
@@ -129,10 +178,12 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
   const EdgeTopology topo = edges(source);
   std::vector<std::uint8_t> flags(static_cast<std::size_t>(n), 0);
   for (Index i = 0; i < n; ++i)
-    if (locked[static_cast<std::size_t>(i)]) flags[static_cast<std::size_t>(i)] = kSkipVertex;
+    if (locked[static_cast<std::size_t>(i)] || !data[static_cast<std::size_t>(i)])
+      flags[static_cast<std::size_t>(i)] = kSkipVertex;
   for (Index e = 0; e < topo.num_edges(); ++e)
     if (topo.face_count[e] != 2)
-      for (int c = 0; c < 2; ++c) flags[static_cast<std::size_t>(topo.endpoints(e, c))] |= kMayHitBoundary;
+      for (int c = 0; c < 2; ++c)
+        flags[static_cast<std::size_t>(topo.endpoints(e, c))] |= kMayHitBoundary;
 
   SolverOptions so;
   so.memory_limit_bytes = o.memory_limit_bytes;
@@ -158,16 +209,23 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
     stats.setup_seconds += ft.seconds();
     const int count = per_stage + (stage < extra ? 1 : 0);
     for (int k = 0; k < count; ++k) {
-      Timer it;
+      Timer it, part;
       const Points normals = vertex_normals(positions, F);
-      corr =
-          find_correspondences(surface, positions, normals, o.correspondences, flags, o.parallel);
+      corr = find_correspondences(surface, positions, normals, o.correspondences, flags, o.parallel,
+                                  done > 0 ? &corr : nullptr);
+      stats.closest_seconds += part.seconds();
+      part.reset();
       const std::vector<Eigen::Matrix3d> R = fit_rotations(model, positions, o.parallel);
+      stats.rotation_seconds += part.seconds();
+      part.reset();
       rhs = arap_rhs(model, R, o.parallel);
       rhs += hard_rhs;
       rhs += d.asDiagonal() * corr.targets;
+      stats.rhs_seconds += part.seconds();
+      part.reset();
       solver.solve(rhs, x);
       positions = x;
+      stats.solve_seconds += part.seconds();
       stats.iteration_seconds.push_back(it.seconds());
       ++done;
       report_progress(o.progress, "register", done, o.iterations);
@@ -177,7 +235,7 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
   stats.mean_distance = corr.mean_accepted_distance;
   Index accepted = 0;
   for (std::uint8_t a : corr.accepted) accepted += a;
-  stats.accepted_share = static_cast<Scalar>(accepted) / n;
+  stats.accepted_share = static_cast<Scalar>(accepted) / std::max<Index>(1, data_count);
   stats.rejected_normal = corr.rejected_normal;
   stats.rejected_distance = corr.rejected_distance;
   stats.rejected_boundary = corr.rejected_boundary;

@@ -50,7 +50,8 @@ struct CorrespondenceOptions {
 
 /// The pairs of one iteration.
 struct Correspondences {
-  Points targets;  ///< per vertex: its closest point (accepted) or its own position
+  std::vector<SurfacePoint> hits;  ///< per vertex: its closest point on the target (raw)
+  Points targets;                  ///< per vertex: its closest point (accepted) or its own position
   std::vector<std::uint8_t> accepted;  ///< per vertex: 1 if the pair is used
   Index rejected_normal = 0;           ///< pairs rejected by the normal test
   Index rejected_distance = 0;         ///< ... by the distance test
@@ -61,19 +62,24 @@ struct Correspondences {
 
 /// Per-vertex flags of find_correspondences().
 enum CorrespondenceFlag : std::uint8_t {
-  kSkipVertex = 1,        ///< leave the vertex out (not accepted, its own position as target)
-  kMayHitBoundary = 2,    ///< the vertex lies on the source's boundary: a hit on the target's
-                          ///< boundary is its partner's rim, not a hole (no boundary rejection)
+  kSkipVertex = 1,      ///< leave the vertex out (not accepted, its own position as target)
+  kMayHitBoundary = 2,  ///< the vertex lies on the source's boundary: a hit on the target's
+                        ///< boundary is its partner's rim, not a hole (no boundary rejection)
 };
 
 /// Closest points of every row of `positions` on the target (in parallel when `parallel`),
 /// then the tests of `options`. `normals` are the moving mesh's unit vertex normals; a vertex
 /// with a zero normal is not tested for its angle. `flags` (optional: empty or one entry per
-/// vertex) holds CorrespondenceFlag bits.
+/// vertex) holds CorrespondenceFlag bits. `previous` (optional) is the result of the last call
+/// for the same mesh: the distance from each vertex to its previous closest point bounds the
+/// search (that point is still on the target), which makes a query several times cheaper than
+/// an unbounded one once the mesh moves little between iterations. The result does not depend
+/// on whether `previous` is given (ties between equally close faces aside).
 /// @throws InputError if normals / flags do not have one row per position.
 Correspondences find_correspondences(const TargetSurface& target, const Points& positions,
                                      const Points& normals, const CorrespondenceOptions& options,
                                      const std::vector<std::uint8_t>& flags = {},
-                                     bool parallel = true);
+                                     bool parallel = true,
+                                     const Correspondences* previous = nullptr);
 
 }  // namespace lsmap

@@ -46,6 +46,10 @@ struct RegistrationOptions {
   /// Landmark weight alpha^2, relative to the mean diagonal of W (as the least-squares meshes'
   /// alpha = 1e6 against unitless Laplacians).
   Scalar constraint_weight = 1e12;
+  /// Meshes with more vertices than this get the data term on an even subsample of at most
+  /// this many (greedy independent sets of the k-ring graph); the others follow through the
+  /// shape term. 0: every vertex.
+  Index max_data_vertices = 50000;
   CorrespondenceOptions correspondences;
   ArapWeightOptions weights;
   FoldRepairOptions fold_repair;
@@ -72,12 +76,16 @@ struct RegistrationStats {
   double seconds = 0;  ///< total
   // Added by engineer B:
   int stages = 0;
+  Index data_vertices = 0;  ///< vertices with a data term
   int fold_repair_rounds = 0;
   Index fold_repair_vertices = 0;  ///< vertices the fold repair moved
   Scalar mean_distance = 0;        ///< mean accepted closest-point distance, last iteration
-  Scalar accepted_share = 0;       ///< share of vertices with an accepted pair, last iteration
+  Scalar accepted_share = 0;  ///< share of the data vertices with an accepted pair, last iteration
   Index rejected_normal = 0, rejected_distance = 0, rejected_boundary = 0;  ///< last iteration
   double factorize_seconds = 0;  ///< numeric factorizations (part of setup_seconds)
+  /// Parts of the iterations (sums over all): closest points with their tests and the normals,
+  /// local rotations, right-hand sides, solves.
+  double closest_seconds = 0, rotation_seconds = 0, rhs_seconds = 0, solve_seconds = 0;
 };
 
 /// Moves `positions` (one row per vertex of `source`: the current M', source's connectivity) onto

@@ -1,0 +1,237 @@
+// Tuning harness of the registration stage (see register_eval.h).
+#include "register_eval.h"
+
+#include <CLI/CLI.hpp>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "gt_landmarks.h"
+#include "lsmap/core/error.h"
+#include "lsmap/core/threads.h"
+#include "lsmap/core/timer.h"
+#include "lsmap/io/mesh_io.h"
+#include "lsmap/landmarks/landmark_file.h"
+#include "lsmap/metrics/ground_truth.h"
+#include "lsmap/metrics/quality.h"
+#include "lsmap/pipeline/surface_mapper.h"
+#include "lsmap/register/registration.h"
+
+namespace lsmap::experiments {
+namespace {
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+// The landmark pairs (vertex on M1, vertex on M2).
+std::vector<std::pair<Index, Index>> landmark_pairs(const RegisterEvalOptions& o, const Mesh& m1,
+                                                    const Mesh& m2,
+                                                    const std::vector<Index>& target_of) {
+  if (o.landmarks.empty()) return gt_landmark_pairs(m1, m2, target_of, o.count);
+  std::ifstream in(o.landmarks, std::ios::binary);
+  if (!in) throw_input_error(o.landmarks, "", "cannot open the landmark file");
+  std::vector<std::pair<Index, Index>> pairs;
+  for (const RawLandmark& r : read_landmarks_csv(in, o.landmarks)) {
+    if (r.src.kind != RawPoint::Kind::vertex || r.dst.kind != RawPoint::Kind::vertex)
+      throw_input_error(o.landmarks, r.element, "expected a vertex pair");
+    pairs.emplace_back(r.src.vertex, r.dst.vertex);
+  }
+  return pairs;
+}
+
+struct Start {
+  std::string name;
+  Points m1_as_m2, m2_as_m1;
+  double seconds = 0;
+};
+
+struct SideResult {
+  RegistrationStats stats;
+  Scalar flipped = 0;
+  Points positions;
+};
+
+}  // namespace
+
+CLI::App* add_register_eval(CLI::App& app, RegisterEvalOptions& o, std::string& which) {
+  CLI::App* sub = app.add_subcommand(
+      "register-eval", "Registration tuning: map a GT pair, register both sides, print GT error");
+  sub->add_option("--m1", o.m1, "Mesh A")->required();
+  sub->add_option("--m2", o.m2, "Mesh B")->required();
+  sub->add_option("--gt", o.gt, "identity, a dense map file, or none")->capture_default_str();
+  sub->add_option("--gt-base", o.gt_base, "Index base of the dense map")->capture_default_str();
+  sub->add_option("--landmarks", o.landmarks, "CSV landmarks (default: FPS from the GT)");
+  sub->add_option("--count", o.count, "FPS landmark count")->capture_default_str();
+  sub->add_option("--starts", o.starts, "lo and/or en, comma-separated")->capture_default_str();
+  sub->add_option("--map-iterations", o.map_iterations, "Enrichment iterations of the en start")
+      ->capture_default_str();
+  sub->add_option("--iterations", o.iterations, "Registration iterations (list; 0 = default)")
+      ->delimiter(',');
+  sub->add_option("--stages", o.stages, "Continuation stages (list; 0 = default)")->delimiter(',');
+  sub->add_option("--lambda-start", o.lambda_start, "First data weight (list; 0 = default)")
+      ->delimiter(',');
+  sub->add_option("--lambda-end", o.lambda_end, "Last data weight (list; 0 = default)")
+      ->delimiter(',');
+  sub->add_option("--angle", o.angle, "Normal rejection angle, degrees (list)")->delimiter(',');
+  sub->add_option("--outlier", o.outlier, "Distance rejection factor (list; 0 = off)")
+      ->delimiter(',');
+  sub->add_option("--repair", o.repair, "Fold repair 1/0")->capture_default_str();
+  sub->add_option("--threads", o.threads, "Threads")->capture_default_str();
+  sub->add_option("--repeat", o.repeat, "Runs per setting")->capture_default_str();
+  sub->add_option("--both-sides", o.both_sides, "Also register M2' onto M1 (1/0)")
+      ->capture_default_str();
+  sub->add_option("--out", o.out, "JSON lines file to append to");
+  sub->add_option("--name", o.name, "Pair name for the output");
+  sub->add_option("--max-evaluated", o.max_evaluated, "GT pairs evaluated (0: all)");
+  sub->callback([&which] { which = "register-eval"; });
+  return sub;
+}
+
+void run_register_eval(const RegisterEvalOptions& o) {
+  const ThreadLimit limit(o.threads);
+  const Mesh m1 = read_mesh(o.m1), m2 = read_mesh(o.m2);
+  const bool evaluate = o.gt != "none";
+  std::vector<Index> target_of;
+  GroundTruth truth = GroundTruth::identity();
+  GtLandmarkOptions g;
+  g.gt = o.gt;
+  g.gt_base = o.gt_base;
+  g.m2 = o.m2;
+  if (evaluate) {
+    target_of = read_ground_truth(g, m1, m2);
+    truth = o.gt == "identity" ? GroundTruth::identity() : GroundTruth::dense(target_of);
+  }
+  const auto pairs = landmark_pairs(o, m1, m2, target_of);
+  Landmarks landmarks;
+  for (const auto& [a, b] : pairs) {
+    LandmarkPair p;
+    p.src = MeshPoint::at_vertex(a);
+    p.dst = MeshPoint::at_vertex(b);
+    landmarks.push_back(p);
+  }
+  const std::string name = o.name.empty() ? o.m1 : o.name;
+  std::cout << "# " << name << ": " << m1.num_vertices() << " -> " << m2.num_vertices() << " v, "
+            << landmarks.size() << " landmarks, " << limit.threads() << " threads\n";
+
+  auto gt_error = [&](const Points& P) -> MapError {
+    if (!evaluate) return {};
+    MapErrorOptions eo;
+    eo.max_evaluated = o.max_evaluated;
+    return ground_truth_map_error(m1.with_vertices(P), m2, truth, eo);
+  };
+  std::vector<Start> starts;
+  for (const std::string& s : split(o.starts)) {
+    if (s != "lo" && s != "en") throw UsageError("--starts: expected lo or en, got " + s);
+    MapOptions mo;
+    mo.mode = MapMode::fast;
+    mo.iterations = s == "lo" ? 0 : o.map_iterations;
+    mo.compute_metrics = false;
+    Timer t;
+    const MapResult r = map_surfaces(m1, m2, landmarks, mo);
+    starts.push_back({s, r.m1_as_m2, r.m2_as_m1, t.seconds()});
+    const MapError e = gt_error(r.m1_as_m2);
+    std::cout << std::fixed << std::setprecision(4) << "start " << s << ": GT mean " << e.mean
+              << " median " << e.median << ", flipped "
+              << flipped_share(m1.with_vertices(r.m1_as_m2), m2) << " / "
+              << flipped_share(m2.with_vertices(r.m2_as_m1), m1) << ", map " << std::setprecision(2)
+              << starts.back().seconds << " s\n";
+  }
+  const SurfaceIndex index1(m1), index2(m2);
+  std::vector<MeshPoint> fixed1, fixed2;
+  Points targets1(static_cast<Index>(pairs.size()), 3),
+      targets2(static_cast<Index>(pairs.size()), 3);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    fixed1.push_back(MeshPoint::at_vertex(pairs[k].first));
+    fixed2.push_back(MeshPoint::at_vertex(pairs[k].second));
+    targets1.row(static_cast<Index>(k)) = m2.vertices().row(pairs[k].second);
+    targets2.row(static_cast<Index>(k)) = m1.vertices().row(pairs[k].first);
+  }
+  std::cout << "start it st l0 l1 angle outl | GT mean median | flip1 flip2 | folds1 b>a folds2 "
+               "b>a | reg1 s (per it) reg2 s\n";
+  for (const Start& s : starts)
+    for (int it : o.iterations)
+      for (int st : o.stages)
+        for (Scalar l0 : o.lambda_start)
+          for (Scalar l1 : o.lambda_end)
+            for (Scalar angle : o.angle)
+              for (Scalar outlier : o.outlier)
+                for (int rep = 0; rep < o.repeat; ++rep) {
+                  RegistrationOptions ro;
+                  ro.iterations = it;
+                  ro.stages = st;
+                  ro.data_weight_start = l0;
+                  ro.data_weight_end = l1;
+                  ro.correspondences.max_normal_angle_degrees = angle;
+                  ro.correspondences.outlier_factor = outlier;
+                  ro.repair_folds = o.repair != 0;
+                  const RegistrationOptions shown = ro.resolved();
+                  SideResult a, b;
+                  a.positions = s.m1_as_m2;
+                  a.stats = register_surface(m1, m2, index2, fixed1, targets1, a.positions, ro);
+                  a.flipped = flipped_share(m1.with_vertices(a.positions), m2);
+                  if (o.both_sides) {
+                    b.positions = s.m2_as_m1;
+                    b.stats = register_surface(m2, m1, index1, fixed2, targets2, b.positions, ro);
+                    b.flipped = flipped_share(m2.with_vertices(b.positions), m1);
+                  }
+                  const MapError e = gt_error(a.positions);
+                  double per_it = 0;
+                  for (double x : a.stats.iteration_seconds) per_it += x;
+                  per_it /= std::max<std::size_t>(1, a.stats.iteration_seconds.size());
+                  std::cout << std::fixed << s.name << " " << shown.iterations << " "
+                            << shown.stages << " " << std::setprecision(0)
+                            << shown.data_weight_start << " " << shown.data_weight_end << " "
+                            << shown.correspondences.max_normal_angle_degrees << " "
+                            << std::setprecision(1) << shown.correspondences.outlier_factor << " | "
+                            << std::setprecision(4) << e.mean << " " << e.median << " | "
+                            << a.flipped << " " << b.flipped << " | " << a.stats.folds_before << ">"
+                            << a.stats.folds_after << " " << b.stats.folds_before << ">"
+                            << b.stats.folds_after << " | " << std::setprecision(2)
+                            << a.stats.seconds << " (" << std::setprecision(3) << per_it
+                            << ", setup " << a.stats.setup_seconds << ", repair "
+                            << a.stats.fold_repair_seconds << "; cp " << a.stats.closest_seconds
+                            << " rot " << a.stats.rotation_seconds << " rhs " << a.stats.rhs_seconds
+                            << " sol " << a.stats.solve_seconds << ") " << std::setprecision(2)
+                            << b.stats.seconds << "\n"
+                            << std::flush;
+                  if (!o.out.empty()) {
+                    nlohmann::json j = {{"pair", name},
+                                        {"start", s.name},
+                                        {"start_seconds", s.seconds},
+                                        {"iterations", shown.iterations},
+                                        {"stages", shown.stages},
+                                        {"lambda_start", shown.data_weight_start},
+                                        {"lambda_end", shown.data_weight_end},
+                                        {"angle", angle},
+                                        {"outlier", outlier},
+                                        {"repair", o.repair},
+                                        {"threads", limit.threads()},
+                                        {"gt_mean", e.mean},
+                                        {"gt_median", e.median},
+                                        {"flipped1", a.flipped},
+                                        {"flipped2", b.flipped},
+                                        {"folds1", {a.stats.folds_before, a.stats.folds_after}},
+                                        {"folds2", {b.stats.folds_before, b.stats.folds_after}},
+                                        {"seconds1", a.stats.seconds},
+                                        {"seconds2", b.stats.seconds},
+                                        {"setup1", a.stats.setup_seconds},
+                                        {"per_iteration1", per_it},
+                                        {"repair1", a.stats.fold_repair_seconds},
+                                        {"closest1", a.stats.closest_seconds},
+                                        {"rotations1", a.stats.rotation_seconds},
+                                        {"rhs1", a.stats.rhs_seconds},
+                                        {"solve1", a.stats.solve_seconds},
+                                        {"accepted1", a.stats.accepted_share}};
+                    std::ofstream(o.out, std::ios::app) << j.dump() << "\n";
+                  }
+                }
+}
+
+}  // namespace lsmap::experiments
