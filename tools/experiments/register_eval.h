@@ -28,13 +28,13 @@ struct RegisterEvalOptions {
   std::string starts = "lo,en";  ///< starts: lo (landmarks-only LS mesh), en (fast, enriched)
   int map_iterations = 3;        ///< enrichment iterations of the `en` start
   std::vector<int> iterations{0}, stages{0};
-  std::vector<Scalar> lambda_start{0}, lambda_end{0}, angle{60}, outlier{3};
+  std::vector<Scalar> lambda_start{0}, lambda_end{0}, angle{60}, outlier{3}, coverage{0};
   int repair = 1;  ///< fold repair on (1) or off (0)
   int threads = 2;
-  int repeat = 1;          ///< run each setting this many times (timing noise)
-  bool both_sides = true;  ///< also register M2' onto M1
-  std::string out;         ///< JSON lines file to append every run to (empty: none)
-  std::string name;        ///< pair name for the output lines
+  int repeat = 1;           ///< run each setting this many times (timing noise)
+  bool both_sides = true;   ///< also register M2' onto M1
+  std::string out;          ///< JSON lines file to append every run to (empty: none)
+  std::string name;         ///< pair name for the output lines
   Index max_evaluated = 0;  ///< GT pairs evaluated (0: all; MapErrorOptions::max_evaluated)
 };
 

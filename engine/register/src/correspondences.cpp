@@ -84,6 +84,7 @@ Correspondences find_correspondences(const TargetSurface& target, const Points& 
   const bool bounded = previous != nullptr && static_cast<Index>(previous->hits.size()) == n;
   auto query = [&](Index i) {
     const std::size_t s = static_cast<std::size_t>(i);
+    if (!flags.empty() && (flags[s] & kSkipVertex)) return;  // no query: left out anyway
     const Vec3 q = P.row(i).transpose();
     Scalar radius = std::numeric_limits<Scalar>::infinity();
     if (bounded && previous->hits[s].found())
@@ -169,6 +170,67 @@ Correspondences find_correspondences(const TargetSurface& target, const Points& 
     ++used;
   }
   out.mean_accepted_distance = used > 0 ? sum / used : 0;
+  return out;
+}
+
+CoveragePulls coverage_pulls(const TargetSurface& target, const std::vector<Index>& samples,
+                             const SurfaceIndex& moving_index, const Points& moving_normals,
+                             const CorrespondenceOptions& options, bool parallel) {
+  const Mesh& moving = moving_index.mesh();
+  const Index m = static_cast<Index>(samples.size());
+  std::vector<SurfacePoint> hits(static_cast<std::size_t>(m));
+  std::vector<std::uint8_t> ok(static_cast<std::size_t>(m), 0);
+  const Scalar min_cos = std::cos(options.max_normal_angle_degrees * M_PI / 180);
+  const Triangles& MF = moving.faces();
+  auto query = [&](Index k) {
+    const std::size_t s = static_cast<std::size_t>(k);
+    const Index t = samples[s];
+    hits[s] = moving_index.closest_point(target.mesh->vertex(t));
+    const SurfacePoint& h = hits[s];
+    if (!h.found()) return;
+    Vec3 nm = Vec3::Zero();
+    for (int c = 0; c < 3; ++c) nm += h.weights[c] * moving_normals.row(MF(h.face, c)).transpose();
+    const Vec3 nt = target.normals.row(t).transpose();
+    const Scalar len = nm.norm();
+    if (len > 0 && nt.squaredNorm() > 0 && nt.dot(nm) < min_cos * len) return;
+    ok[s] = 1;
+  };
+  if (parallel) {
+    tbb::parallel_for(tbb::blocked_range<Index>(0, m, 256),
+                      [&](const tbb::blocked_range<Index>& r) {
+                        for (Index k = r.begin(); k < r.end(); ++k) query(k);
+                      });
+  } else {
+    for (Index k = 0; k < m; ++k) query(k);
+  }
+  std::vector<Scalar> d;
+  for (Index k = 0; k < m; ++k)
+    if (ok[static_cast<std::size_t>(k)]) d.push_back(hits[static_cast<std::size_t>(k)].distance);
+  Scalar limit = std::numeric_limits<Scalar>::infinity();
+  if (!d.empty() && options.outlier_factor > 0) {
+    auto mid = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
+    std::nth_element(d.begin(), mid, d.end());
+    limit = std::max(options.outlier_factor * *mid,
+                     options.min_outlier_distance_edges * target.mean_edge_length);
+  }
+  CoveragePulls out;
+  out.displacement = Points::Zero(moving.num_vertices(), 3);
+  out.count.assign(static_cast<std::size_t>(moving.num_vertices()), 0);
+  for (Index k = 0; k < m; ++k) {
+    const std::size_t s = static_cast<std::size_t>(k);
+    if (!ok[s] || hits[s].distance > limit) continue;
+    const SurfacePoint& h = hits[s];
+    int best = 0;
+    for (int c = 1; c < 3; ++c)
+      if (h.weights[c] > h.weights[best]) best = c;
+    const Index v = MF(h.face, best);
+    out.displacement.row(v) += (target.mesh->vertex(samples[s]) - h.point).transpose();
+    ++out.count[static_cast<std::size_t>(v)];
+    ++out.accepted;
+  }
+  for (Index v = 0; v < moving.num_vertices(); ++v)
+    if (out.count[static_cast<std::size_t>(v)] > 1)
+      out.displacement.row(v) /= static_cast<Scalar>(out.count[static_cast<std::size_t>(v)]);
   return out;
 }
 

@@ -185,6 +185,17 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
       for (int c = 0; c < 2; ++c)
         flags[static_cast<std::size_t>(topo.endpoints(e, c))] |= kMayHitBoundary;
 
+  // Coverage term: target vertices, every k-th one above max_data_vertices.
+  std::vector<Index> target_samples;
+  if (o.coverage_weight > 0) {
+    const Index nt = target.num_vertices();
+    const Index stride =
+        o.max_data_vertices > 0
+            ? std::max<Index>(1, (nt + o.max_data_vertices - 1) / o.max_data_vertices)
+            : 1;
+    for (Index v = 0; v < nt; v += stride) target_samples.push_back(v);
+  }
+
   SolverOptions so;
   so.memory_limit_bytes = o.memory_limit_bytes;
   CholeskySolver solver(so);
@@ -213,6 +224,21 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
       const Points normals = vertex_normals(positions, F);
       corr = find_correspondences(surface, positions, normals, o.correspondences, flags, o.parallel,
                                   done > 0 ? &corr : nullptr);
+      if (o.coverage_weight > 0) {
+        const Mesh current = source.with_vertices(positions);
+        const SurfaceIndex current_index(current);
+        const CoveragePulls pulls = coverage_pulls(surface, target_samples, current_index, normals,
+                                                   o.correspondences, o.parallel);
+        const Scalar beta = std::min<Scalar>(o.coverage_weight, 1);
+        for (Index i = 0; i < n; ++i) {
+          const std::size_t si = static_cast<std::size_t>(i);
+          if (pulls.count[si] == 0 || (flags[si] & kSkipVertex)) continue;
+          const Vec3 pulled = (positions.row(i) + pulls.displacement.row(i)).transpose();
+          const Vec3 c = corr.targets.row(i).transpose();
+          const Vec3 goal = corr.accepted[si] ? Vec3((1 - beta) * c + beta * pulled) : pulled;
+          corr.targets.row(i) = goal.transpose();
+        }
+      }
       stats.closest_seconds += part.seconds();
       part.reset();
       const std::vector<Eigen::Matrix3d> R = fit_rotations(model, positions, o.parallel);

@@ -82,4 +82,21 @@ Correspondences find_correspondences(const TargetSurface& target, const Points& 
                                      bool parallel = true,
                                      const Correspondences* previous = nullptr);
 
+/// The backward pairs of the coverage term: for every sample vertex t of the target, its closest
+/// point q on the moving mesh (`moving_index` indexes the moving mesh at its current positions);
+/// a pair that passes the normal and distance tests of `options` asks the corner of q's face
+/// with the largest weight to move by t - q. Holes of the map (target regions that no part of
+/// M' lies on) pull the nearest part of M' over them, which the forward pairs never do.
+struct CoveragePulls {
+  Points displacement;       ///< per moving vertex: mean requested displacement (0 if none)
+  std::vector<Index> count;  ///< per moving vertex: pairs pulling it
+  Index accepted = 0;        ///< accepted backward pairs
+};
+
+/// See CoveragePulls. `target_samples` are target vertex ids; `moving_normals` the moving
+/// mesh's unit vertex normals (interpolated at q for the normal test).
+CoveragePulls coverage_pulls(const TargetSurface& target, const std::vector<Index>& target_samples,
+                             const SurfaceIndex& moving_index, const Points& moving_normals,
+                             const CorrespondenceOptions& options, bool parallel = true);
+
 }  // namespace lsmap

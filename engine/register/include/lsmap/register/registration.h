@@ -50,6 +50,10 @@ struct RegistrationOptions {
   /// this many (greedy independent sets of the k-ring graph); the others follow through the
   /// shape term. 0: every vertex.
   Index max_data_vertices = 50000;
+  /// Weight beta of the coverage term (coverage_pulls(), correspondences.h) against the closest
+  /// points in [0, 1]: a vertex with both kinds of pair is pulled to (1 - beta) c_i +
+  /// beta (p_i + r_i), with only one kind to that one. 0: off (no index over M' per iteration).
+  Scalar coverage_weight = 0;
   CorrespondenceOptions correspondences;
   ArapWeightOptions weights;
   FoldRepairOptions fold_repair;
