@@ -29,6 +29,7 @@ struct RegisterEvalOptions {
   int map_iterations = 3;        ///< enrichment iterations of the `en` start
   std::vector<int> iterations{0}, stages{0};
   std::vector<Scalar> lambda_start{0}, lambda_end{0}, angle{60}, outlier{3}, coverage{0};
+  std::vector<int> presmooth{0};
   int repair = 1;  ///< fold repair on (1) or off (0)
   int threads = 2;
   int repeat = 1;           ///< run each setting this many times (timing noise)

@@ -202,6 +202,21 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
   solver.analyze(base);
   stats.setup_seconds += setup.seconds();
 
+  if (o.presmooth_iterations > 0) {
+    Points next = positions;
+    for (int sweep = 0; sweep < o.presmooth_iterations; ++sweep) {
+      for (Index i = 0; i < n; ++i) {
+        if (locked[static_cast<std::size_t>(i)]) continue;
+        Vec3 sum = Vec3::Zero();
+        int count = 0;
+        for (SparseMatrix::InnerIterator it(model.W, i); it; ++it)
+          if (it.row() != i) sum += positions.row(it.row()).transpose(), ++count;
+        if (count > 0) next.row(i) = 0.5 * positions.row(i) + 0.5 * (sum / count).transpose();
+      }
+      positions.swap(next);
+    }
+  }
+
   const int per_stage = o.iterations / o.stages, extra = o.iterations % o.stages;
   Matrix rhs(n, 3), x(n, 3);
   Vector d(n);

@@ -54,6 +54,10 @@ struct RegistrationOptions {
   /// points in [0, 1]: a vertex with both kinds of pair is pulled to (1 - beta) c_i +
   /// beta (p_i + r_i), with only one kind to that one. 0: off (no index over M' per iteration).
   Scalar coverage_weight = 0;
+  /// Sweeps of Laplacian smoothing (uniform weights, step 1/2, the locked vertices fixed)
+  /// applied to the start before the first iteration: an enriched M' has local folds that the
+  /// first local step would otherwise fit rotations to (and keep). 0: none.
+  int presmooth_iterations = 0;
   CorrespondenceOptions correspondences;
   ArapWeightOptions weights;
   FoldRepairOptions fold_repair;
@@ -65,8 +69,8 @@ struct RegistrationOptions {
 /// The tuned defaults (docs/registration.md).
 inline constexpr int kDefaultRegistrationIterations = 40;
 inline constexpr int kDefaultRegistrationStages = 4;
-inline constexpr Scalar kDefaultDataWeightStart = 20;
-inline constexpr Scalar kDefaultDataWeightEnd = 1000;
+inline constexpr Scalar kDefaultDataWeightStart = 1;
+inline constexpr Scalar kDefaultDataWeightEnd = 3000;
 
 /// What a registration did and how long it took.
 struct RegistrationStats {
