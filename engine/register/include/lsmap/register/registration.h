@@ -46,6 +46,18 @@ struct RegistrationOptions {
   /// Landmark weight alpha^2, relative to the mean diagonal of W (as the least-squares meshes'
   /// alpha = 1e6 against unitless Laplacians).
   Scalar constraint_weight = 1e12;
+  /// Meshes with more vertices than this get the data term on an even subsample of at most
+  /// this many (greedy independent sets of the k-ring graph); the others follow through the
+  /// shape term. 0: every vertex.
+  Index max_data_vertices = 50000;
+  /// Weight beta of the coverage term (coverage_pulls(), correspondences.h) against the closest
+  /// points in [0, 1]: a vertex with both kinds of pair is pulled to (1 - beta) c_i +
+  /// beta (p_i + r_i), with only one kind to that one. 0: off (no index over M' per iteration).
+  Scalar coverage_weight = 0;
+  /// Sweeps of Laplacian smoothing (uniform weights, step 1/2, the locked vertices fixed)
+  /// applied to the start before the first iteration: an enriched M' has local folds that the
+  /// first local step would otherwise fit rotations to (and keep). 0: none.
+  int presmooth_iterations = 0;
   CorrespondenceOptions correspondences;
   ArapWeightOptions weights;
   FoldRepairOptions fold_repair;
@@ -57,8 +69,8 @@ struct RegistrationOptions {
 /// The tuned defaults (docs/registration.md).
 inline constexpr int kDefaultRegistrationIterations = 40;
 inline constexpr int kDefaultRegistrationStages = 4;
-inline constexpr Scalar kDefaultDataWeightStart = 20;
-inline constexpr Scalar kDefaultDataWeightEnd = 1000;
+inline constexpr Scalar kDefaultDataWeightStart = 1;
+inline constexpr Scalar kDefaultDataWeightEnd = 3000;
 
 /// What a registration did and how long it took.
 struct RegistrationStats {
@@ -72,12 +84,16 @@ struct RegistrationStats {
   double seconds = 0;  ///< total
   // Added by engineer B:
   int stages = 0;
+  Index data_vertices = 0;  ///< vertices with a data term
   int fold_repair_rounds = 0;
   Index fold_repair_vertices = 0;  ///< vertices the fold repair moved
   Scalar mean_distance = 0;        ///< mean accepted closest-point distance, last iteration
-  Scalar accepted_share = 0;       ///< share of vertices with an accepted pair, last iteration
+  Scalar accepted_share = 0;  ///< share of the data vertices with an accepted pair, last iteration
   Index rejected_normal = 0, rejected_distance = 0, rejected_boundary = 0;  ///< last iteration
   double factorize_seconds = 0;  ///< numeric factorizations (part of setup_seconds)
+  /// Parts of the iterations (sums over all): closest points with their tests and the normals,
+  /// local rotations, right-hand sides, solves.
+  double closest_seconds = 0, rotation_seconds = 0, rhs_seconds = 0, solve_seconds = 0;
 };
 
 /// Moves `positions` (one row per vertex of `source`: the current M', source's connectivity) onto
