@@ -2,12 +2,15 @@
 # Smoke test of the ground-truth evaluation (bench/ground_truth.sh in small):
 # TOSCA wolf0 -> wolf1 (4344 v each, identity ground truth), 20 landmarks from
 # `lsmap-experiments gt-landmarks`, `lsmap map --mode fast` landmarks-only and
-# with 1 enrichment iteration, scored by `lsmap eval --gt identity`.
+# with 1 enrichment iteration (both without the registration stage), and the
+# fast default (1 iteration, then the registration), scored by
+# `lsmap eval --gt identity`.
 # Usage: ground_truth_smoke.sh LSMAP EXPERIMENTS SHARED_DATA
 #
 # Measured (commit 7d14596, 2 threads): mean GT error 0.0437 landmarks-only,
 # 0.0404 after 1 iteration. Asserted: exit codes 0, the DESIGN report keys,
-# 1 iteration < UPPER (about 2x the measured value) and < landmarks-only.
+# 1 iteration < UPPER (about 2x the measured value) and < landmarks-only; the
+# registered map < landmarks-only (measured 0.0186 at 1 iteration, commit b11e791).
 set -u
 lsmap=$1
 experiments=$2
@@ -38,10 +41,13 @@ awk -F, '!/^#/ && $1 != $2 { bad = 1 } END { exit bad }' "$tmp/landmarks.csv" ||
 mean_of() { sed -n 's/^  "mean": \([-0-9.eE+]*\),\{0,1\}$/\1/p' "$1"; }
 
 declare -A mean
-for it in 0 1; do
+for it in 0 1 reg; do
   out="$tmp/it$it"
+  reg=(--register none)
+  iterations=$it
+  [[ $it == reg ]] && { reg=(); iterations=1; }
   "$lsmap" map "$m1" "$m2" --landmarks "$tmp/landmarks.csv" --out "$out" --mode fast \
-    --iterations "$it" --threads 2 --progress none >"$tmp/map$it.log" 2>&1 ||
+    --iterations "$iterations" "${reg[@]}" --threads 2 --progress none >"$tmp/map$it.log" 2>&1 ||
     { fail "map --iterations $it exited with $?: $(tail -n 1 "$tmp/map$it.log")"; continue; }
   for key in mode threads inputs constraints timings_s metrics; do
     grep -q "^  \"$key\":" "$out/report.json" || fail "report.json (it=$it) lacks key \"$key\""
@@ -60,6 +66,11 @@ if [[ -n "${mean[0]:-}" && -n "${mean[1]:-}" ]]; then
     fail "mean GT error after 1 iteration ${mean[1]} is not below $upper"
   awk -v a="${mean[1]}" -v b="${mean[0]}" 'BEGIN { exit !(a < b) }' ||
     fail "mean GT error after 1 iteration ${mean[1]} is not below landmarks-only ${mean[0]}"
+fi
+if [[ -n "${mean[0]:-}" && -n "${mean[reg]:-}" ]]; then
+  echo "mean GT error with the registration stage: ${mean[reg]}"
+  awk -v a="${mean[reg]}" -v b="${mean[0]}" 'BEGIN { exit !(a < b) }' ||
+    fail "mean GT error of the registered map ${mean[reg]} is not below landmarks-only ${mean[0]}"
 fi
 
 if [[ $failures -gt 0 ]]; then

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "generated_meshes.h"
+#include "lsmap/core/threads.h"
 #include "lsmap/io/mesh_io.h"
 #include "lsmap/lsmesh/sampling.h"
 #include "lsmap/metrics/ground_truth.h"
@@ -139,6 +140,8 @@ TEST(RegistrationStage, KeepsARegisteredSideOnlyIfItStaysOnTheSurfaceAndFoldsNoM
   // The thesis' thick and thin tori (E2's radii 0.5 and 0.2): far from
   // isometric, so the shape term may hold M' off the surface. Whatever the
   // registration does, the map kept is no worse on either measure.
+  // One thread: the two runs below then enrich identically, bit for bit.
+  const ThreadLimit one(1);
   const int nu = 40, nv = 25;
   const Mesh a = test::torus(nu, nv, 1.0, 0.5), b = test::torus(nu, nv, 1.0, 0.2);
   Landmarks lm;
@@ -165,8 +168,7 @@ TEST(RegistrationStage, KeepsARegisteredSideOnlyIfItStaysOnTheSurfaceAndFoldsNoM
     if (side.accepted) {
       EXPECT_LE(side.flipped_after, side.flipped_before);
     } else {
-      // The least-squares map (to round-off: the two runs are multi-threaded).
-      EXPECT_LT((*kept[s] - *lsq[s]).cwiseAbs().maxCoeff(), 1e-9);
+      EXPECT_EQ(*kept[s], *lsq[s]);  // the least-squares map, bit for bit
     }
     std::printf("side %d: accepted %d, error %.5f -> %.5f, flipped %.4f -> %.4f\n", s + 1,
                 side.accepted, side.error_before, side.error_after, side.flipped_before,
