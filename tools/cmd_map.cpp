@@ -49,27 +49,60 @@ nlohmann::json per_mesh(const Pair& values) {
   return {{"m1", values[0]}, {"m2", values[1]}};
 }
 
-/// The dense map from a mesh to `target` (docs/formats.md): for every vertex v,
-/// the point of `target` closest to v's mapped position (`mapped`, M1' for
-/// m1_to_m2.csv) as `vertex,face,w0,w1,w2`, weights in the face's corner order,
-/// shortest round-trip decimals.
-std::string dense_map_csv(const Points& mapped, const Mesh& target) {
-  const std::vector<SurfacePoint> points = SurfaceIndex(target).closest_points(mapped);
-  std::string out = "vertex,face,w0,w1,w2\n";
-  out.reserve(out.size() + points.size() * 64);
-  char buffer[32];
-  const auto number = [&](double x) {
-    out.append(buffer, std::to_chars(buffer, buffer + sizeof buffer, x).ptr);
-  };
-  for (std::size_t v = 0; v < points.size(); ++v) {
-    out += std::to_string(v) + "," + std::to_string(points[v].face);
-    for (int c = 0; c < 3; ++c) {
-      out += ',';
-      number(points[v].weights[c]);
-    }
-    out += '\n';
+// The dense map as CSV: a header line, then `vertex,face,w0,w1,w2` per vertex
+// of the source mesh (0-based; weights in the face's corner order, shortest
+// round-trip digits).
+std::string dense_map_csv(const std::vector<MeshPoint>& map) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "vertex,face,w0,w1,w2\n";
+  for (size_t v = 0; v < map.size(); ++v) {
+    const MeshPoint& p = map[v];
+    os << v << "," << p.face << "," << p.weights[0] << "," << p.weights[1] << "," << p.weights[2]
+       << "\n";
   }
-  return out;
+  return os.str();
+}
+
+nlohmann::json similarity_json(const Similarity& s, bool fitted) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) {
+    rows.push_back({s.rotation(i, 0), s.rotation(i, 1), s.rotation(i, 2)});
+  }
+  return {{"fitted", fitted},
+          {"scale", s.scale},
+          {"rotation", rows},
+          {"translation", {s.translation[0], s.translation[1], s.translation[2]}}};
+}
+
+nlohmann::json registration_json(const SideRegistration& side) {
+  const RegistrationStats& st = side.stats;
+  return {{"accepted", side.accepted},
+          {"error_mean_before", side.error_before},
+          {"error_mean_after", side.error_after},
+          {"flipped_before", side.flipped_before},
+          {"flipped_after", side.flipped_after},
+          {"iterations", st.iterations},
+          {"stages", st.stages},
+          {"iteration_s", st.iteration_seconds},
+          {"setup_s", st.setup_seconds},
+          {"fold_repair_s", st.fold_repair_seconds},
+          {"seconds", st.seconds},
+          {"folds_before", st.folds_before},
+          {"folds_after", st.folds_after},
+          {"fold_repair_rounds", st.fold_repair_rounds},
+          {"mean_distance", st.mean_distance},
+          {"accepted_share", st.accepted_share}};
+}
+
+// metrics_json() (approximation, quality, flips) plus the map-level metrics.
+nlohmann::json mapped_json(const MappedMetrics& m) {
+  nlohmann::json j = metrics_json(m.error, m.quality, m.flipped_share);
+  j["coverage"] = m.coverage;
+  j["area_distortion"] = {
+      {"p1", m.area_distortion.p1}, {"p50", m.area_distortion.p50}, {"p99", m.area_distortion.p99}};
+  j["round_trip"] = m.round_trip;
+  return j;
 }
 
 nlohmann::json point_json(const MeshPoint& p) {
@@ -102,7 +135,10 @@ int run_map(const MapArgs& a) {
   const MapResult r = map_surfaces(m1, m2, lm.landmarks, opt, lm.pins);
   const MapOptions used = opt.resolved();
   end_progress_line();
-  for (const std::string& w : map_result_warnings(m1, m2, r, opt.compute_metrics)) {
+  // Warnings about the result: collapse (tools), folds and coverage (the engine's rule).
+  std::vector<std::string> result_warnings = map_result_warnings(m1, m2, r);
+  for (const std::string& w : quality_warnings(r, opt.compute_metrics)) result_warnings.push_back(w);
+  for (const std::string& w : result_warnings) {
     print_warning("map", w);
     warnings.push_back(w);
   }
@@ -125,6 +161,7 @@ int run_map(const MapArgs& a) {
   for (size_t i = 0; i < r.sorting.size(); ++i) {
     iterations.push_back({{"added", r.sorting[i].added},
                           {"dropped", r.sorting[i].dropped},
+                          {"rejected", r.sorting[i].rejected},
                           {"rounds", r.sorting[i].rounds},
                           {"solve_s", r.sorting[i].solve_seconds},
                           {"query_s", r.sorting[i].query_seconds}});
@@ -157,7 +194,9 @@ int run_map(const MapArgs& a) {
         {"refine_steps", used.refine_steps},
         {"separation", used.separation},
         {"distance_ratio", used.distance_ratio},
+        {"guard_tolerance", used.guard_tolerance},
         {"group_separation", used.group_separation},
+        {"register", to_string(used.register_mode)},
         {"component_policy", a.mapping.policy},
         {"deterministic", a.deterministic}}},
       {"constraints",
@@ -175,17 +214,21 @@ int run_map(const MapArgs& a) {
         {"enrich", r.timings.enrich},
         {"pair", r.timings.pair},
         {"solve", r.timings.solve},
+        {"register", r.timings.registration},
         {"transfer", 0.0},
         {"metrics", r.timings.metrics},
+        {"guard", r.timings.guard},
         {"map", r.timings.total}}},
+      {"alignment", similarity_json(r.alignment, r.aligned)},
       {"notes", lm.notes},
       {"warnings", warnings}};
+  if (r.registered) {
+    report["registration"] = {{"m1_as_m2", registration_json(r.registration[0])},
+                              {"m2_as_m1", registration_json(r.registration[1])}};
+  }
   if (opt.compute_metrics) {
-    report["metrics"] = {
-        {"m1_as_m2", metrics_json(r.m1_as_m2_metrics.error, r.m1_as_m2_metrics.quality,
-                                  r.m1_as_m2_metrics.flipped_share)},
-        {"m2_as_m1", metrics_json(r.m2_as_m1_metrics.error, r.m2_as_m1_metrics.quality,
-                                  r.m2_as_m1_metrics.flipped_share)}};
+    report["metrics"] = {{"m1_as_m2", mapped_json(r.m1_as_m2_metrics)},
+                         {"m2_as_m1", mapped_json(r.m2_as_m1_metrics)}};
   }
 
   std::vector<unsigned char> figure;
@@ -210,8 +253,6 @@ int run_map(const MapArgs& a) {
   }
 
   Timer td;
-  const std::string m1_to_m2 = dense_map_csv(r.m1_as_m2, m2);
-  const std::string m2_to_m1 = dense_map_csv(r.m2_as_m1, m1);
   report["timings_s"]["dense_maps"] = td.seconds();
 
   OutputStage stage;
@@ -221,8 +262,8 @@ int run_map(const MapArgs& a) {
   write_mesh(stage.path_for(dir + "m2_as_m1." + a.format), m2.with_vertices(r.m2_as_m1));
   write_text(stage.path_for(dir + "correspondences.csv"), csv.str());
   write_text(stage.path_for(dir + "correspondences.json"), corr_json.dump(1) + "\n");
-  write_text(stage.path_for(dir + "m1_to_m2.csv"), m1_to_m2);
-  write_text(stage.path_for(dir + "m2_to_m1.csv"), m2_to_m1);
+  write_text(stage.path_for(dir + "m1_to_m2.csv"), dense_map_csv(r.m1_to_m2));
+  write_text(stage.path_for(dir + "m2_to_m1.csv"), dense_map_csv(r.m2_to_m1));
   if (a.pictures) {
     write_file_atomically(stage.path_for(dir + "figure_6_2.png"), [&](std::ostream& os) {
       os.write(reinterpret_cast<const char*>(figure.data()),
@@ -251,6 +292,17 @@ int run_map(const MapArgs& a) {
         << r.m2_as_m1_metrics.error.max;
   }
   out << " -> " << a.out << "\n";
+  if (opt.compute_metrics) {
+    // The map-level metrics of both directions, on a line of their own.
+    auto line = [&out](const char* name, const MappedMetrics& m) {
+      out << "  " << name << ": flipped " << 100 * m.flipped_share << " %, coverage "
+          << 100 * m.coverage << " %, area ratio p1/p50/p99 " << m.area_distortion.p1 << "/"
+          << m.area_distortion.p50 << "/" << m.area_distortion.p99 << ", round trip "
+          << m.round_trip << "\n";
+    };
+    line("M1'->M2", r.m1_as_m2_metrics);
+    line("M2'->M1", r.m2_as_m1_metrics);
+  }
   return 0;
 }
 

@@ -27,7 +27,7 @@ json_get() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(
 # A successful map writes every output, with the DESIGN report keys.
 out="$tmp/map"
 expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$out" --threads 2 --progress none
-for f in m1_as_m2.obj m2_as_m1.obj correspondences.csv correspondences.json report.json; do
+for f in m1_as_m2.obj m2_as_m1.obj correspondences.csv correspondences.json m1_to_m2.csv m2_to_m1.csv report.json; do
   [[ -s "$out/$f" ]] || fail "map did not write $f"
 done
 for key in '["mode"]' '["threads"]' '["inputs"]["m1"]["vertices"]' '["inputs"]["landmarks"]' \
@@ -35,7 +35,11 @@ for key in '["mode"]' '["threads"]' '["inputs"]["m1"]["vertices"]' '["inputs"]["
   '["timings_s"]["total"]' '["timings_s"]["factorize"]' '["timings_s"]["enrich"]' '["timings_s"]["pair"]' \
   '["timings_s"]["solve"]' '["timings_s"]["transfer"]' '["timings_s"]["load"]' \
   '["metrics"]["m1_as_m2"]["error_mean"]' '["metrics"]["m2_as_m1"]["flipped_share"]' \
-  '["metrics"]["m1_as_m2"]["quality_min"]'; do
+  '["metrics"]["m1_as_m2"]["quality_min"]' '["timings_s"]["register"]' '["options"]["register"]' \
+  '["alignment"]["scale"]' '["alignment"]["rotation"]' '["alignment"]["translation"]' \
+  '["registration"]["m1_as_m2"]["iteration_s"]' '["metrics"]["m1_as_m2"]["coverage"]' \
+  '["metrics"]["m2_as_m1"]["area_distortion"]["p99"]' '["metrics"]["m1_as_m2"]["round_trip"]' \
+  '["warnings"]'; do
   json_get "$out/report.json" "$key" >/dev/null 2>&1 || fail "report.json lacks $key"
 done
 [[ $(json_get "$out/report.json" '["inputs"]["m1"]["vertices"]') == 1000 ]] || fail "report: wrong vertex count"
@@ -91,6 +95,30 @@ for v, r in enumerate(rows):
     worst = max(worst, sum((p[k] - prime[v][k]) ** 2 for k in range(3)) ** 0.5)
 assert worst < 0.01, worst  # M1' lies within 0.3 % of M2's diagonal (3.4) of M2
 PY
+# Fast mode registers by default; the tori share their grid, so the landmarks' similarity is
+# close to the identity; the warnings are a list of strings.
+python3 - "$out/report.json" <<'PY' || fail "report: registration, alignment or warnings wrong"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["options"]["register"] == "arap", r["options"]["register"]
+st = r["registration"]["m1_as_m2"]
+assert st["iterations"] > 0 and len(st["iteration_s"]) == st["iterations"]
+a = r["alignment"]
+assert a["fitted"] and len(a["rotation"]) == 3 and all(len(row) == 3 for row in a["rotation"])
+assert isinstance(r["warnings"], list) and all(isinstance(w, str) for w in r["warnings"])
+for d in ("m1_as_m2", "m2_as_m1"):
+    m = r["metrics"][d]
+    assert 0.9 < m["coverage"] <= 1.0, m["coverage"]
+    q = m["area_distortion"]; assert 0 < q["p1"] <= q["p50"] <= q["p99"], q
+PY
+# --register none: no registration in the report; paper mode's default is none.
+expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/noreg" --threads 1 --progress none --register none --iterations 1
+[[ $(json_get "$tmp/noreg/report.json" '["options"]["register"]') == none ]] || fail "--register none not honoured"
+json_get "$tmp/noreg/report.json" '["registration"]' >/dev/null 2>&1 && fail "--register none ran a registration"
+expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/paper" --threads 1 --progress none --mode paper --iterations 1
+[[ $(json_get "$tmp/paper/report.json" '["options"]["register"]') == none ]] || fail "paper mode registered"
+expect_exit 2 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --register icp
+
 # correspondences.csv: the landmarks first, then one line per added pair.
 pairs=$(grep -vc '^#' "$out/correspondences.csv")
 [[ $pairs == $(json_get "$out/report.json" '["constraints"]["total"]') ]] || fail "correspondences.csv has $pairs pairs"

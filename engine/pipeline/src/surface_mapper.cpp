@@ -1,14 +1,24 @@
 #include "lsmap/pipeline/surface_mapper.h"
 
-#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <cstdio>
 
 #include "lsmap/core/error.h"
+#include "lsmap/core/parallel.h"
 #include "lsmap/core/threads.h"
 #include "lsmap/core/timer.h"
+#include "lsmap/enrich/voronoi.h"
 #include "lsmap/mesh/topology.h"
+#include "lsmap/metrics/approximation.h"
+#include "lsmap/metrics/quality.h"
+#include "lsmap/pairing/mapping_side.h"
+#include "lsmap/pairing/pair_guard.h"
+#include "lsmap/pairing/symmetric_sorting.h"
+#include "lsmap/pipeline/mapped_metrics.h"
+#include "lsmap/register/registration.h"
+#include "lsmap/register/similarity.h"
 
 namespace lsmap {
 
@@ -20,6 +30,23 @@ MapMode parse_map_mode(const std::string& name) {
 
 std::string to_string(MapMode mode) { return mode == MapMode::paper ? "paper" : "fast"; }
 
+RegisterMode parse_register_mode(const std::string& name) {
+  if (name == "none") return RegisterMode::none;
+  if (name == "arap") return RegisterMode::arap;
+  throw UsageError("unknown registration '" + name + "'; expected none or arap");
+}
+
+std::string to_string(RegisterMode mode) {
+  switch (mode) {
+    case RegisterMode::none:
+      return "none";
+    case RegisterMode::arap:
+      return "arap";
+    default:
+      return "by_mode";
+  }
+}
+
 MapOptions MapOptions::resolved() const {
   MapOptions o = *this;
   const bool paper = mode == MapMode::paper;
@@ -28,22 +55,15 @@ MapOptions MapOptions::resolved() const {
   if (o.refine_steps < 0) o.refine_steps = paper ? 0 : 1;
   if (o.group_separation < 0) o.group_separation = paper ? 0 : 4;
   if (o.distance_ratio < 0) o.distance_ratio = paper ? 0 : 2;
+  if (o.register_mode == RegisterMode::by_mode) {
+    o.register_mode = paper ? RegisterMode::none : RegisterMode::arap;
+  }
+  if (o.guard_tolerance < 0) o.guard_tolerance = paper ? 0 : kDefaultGuardTolerance;
   if (o.iterations < 0) throw UsageError("iterations must be >= 0");
   return o;
 }
 
 namespace {
-
-// Runs two independent tasks in parallel (fast mode) or in sequence (paper mode).
-template <class A, class B>
-void both(bool parallel, A&& a, B&& b) {
-  if (parallel) {
-    tbb::parallel_invoke(a, b);
-  } else {
-    a();
-    b();
-  }
-}
 
 // Fast mode runs both meshes' CHOLMOD calls side by side: each gets half the
 // cores for its BLAS, so the two never oversubscribe the machine (on 2 cores,
@@ -53,42 +73,50 @@ int blas_share(bool parallel) {
   return parallel ? std::max(1, cores / 2) : cores;
 }
 
+// The landmark's point on side `s`'s mesh (src on M1, dst on M2).
+const MeshPoint& point_on(const LandmarkPair& p, Side s) { return s == Side::m1 ? p.src : p.dst; }
+
+// The similarity taking M1's landmark positions to M2's (issue 12: the
+// pre-alignment), or nothing when the landmarks do not determine one (fewer
+// than 3, or collinear: fit_similarity says so with an InputError).
+bool fit_alignment(const Mesh& m1, const Mesh& m2, const Landmarks& landmarks, Similarity& out) {
+  if (landmarks.size() < 3) return false;
+  Points from(static_cast<Index>(landmarks.size()), 3), to(from.rows(), 3);
+  for (size_t i = 0; i < landmarks.size(); ++i) {
+    from.row(static_cast<Index>(i)) = landmarks[i].src.position(m1.vertices()).transpose();
+    to.row(static_cast<Index>(i)) = landmarks[i].dst.position(m2.vertices()).transpose();
+  }
+  try {
+    out = fit_similarity(from, to);
+  } catch (const InputError&) {
+    return false;  // collinear or coincident landmarks: no alignment, not a failed map
+  }
+  return true;
+}
+
 }  // namespace
 
 struct SurfaceMapper::Impl {
-  struct Side {
-    const Mesh* mesh = nullptr;
-    std::unique_ptr<LeastSquaresMesh> system;
-    std::unique_ptr<PointIndex> vertex_index;
-    Points mapped;
-    Points targets;
-    std::vector<char> constrained;
-    Index pinned = 0;
-  };
-
   MapOptions options;
-  Side side[2];
+  MappingSides sides;
   Landmarks landmarks;
   std::vector<VertexPair> added;
   std::vector<Index> per_iteration;
   std::vector<SortingStats> sorting;
-  std::array<Index, 2> last_candidates{0, 0};
+  Sides<Index> last_candidates{{0, 0}};
+  Similarity alignment;
+  bool aligned = false;
+  std::unique_ptr<PairGuard> guard;  // null when options.guard_tolerance is 0
+  // Per side: the constraints that stay hard in the registration (the
+  // landmarks, then the pinned vertices: the first rows of the system).
+  Sides<Index> hard_constraints{{0, 0}};
+  bool registered = false;
+  Sides<SideRegistration> registration;
   PhaseTimes times;
   Timer lifetime;
   int iterations = 0;
 
   bool parallel() const { return options.mode == MapMode::fast; }
-
-  MappingSide view(int s) {
-    Side& x = side[s];
-    return MappingSide{x.mesh, x.system.get(), &x.mapped, x.vertex_index.get(), &x.constrained};
-  }
-
-  void mark(Side& x, const MeshPoint& p) {
-    for (int c = 0; c < (p.is_vertex() ? 1 : 3); ++c) {
-      if (p.weights[c] != 0) x.constrained[static_cast<size_t>(p.vertices[c])] = 1;
-    }
-  }
 };
 
 SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& landmarks,
@@ -99,7 +127,7 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
   s.options = options.resolved();
   s.landmarks = landmarks;
   if (landmarks.empty()) throw InputError("landmarks: none given; expected at least one pair");
-  const Mesh* meshes[2] = {&m1, &m2};
+  const Sides<const Mesh*> meshes{{&m1, &m2}};
   for (const Mesh* m : meshes) {
     if (m->num_faces() == 0) {
       throw_input_error(m->source(), "", "mesh has no faces; expected a triangle mesh");
@@ -109,6 +137,7 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
                         "all vertices coincide (zero bounding box); expected a surface");
     }
   }
+  s.aligned = fit_alignment(m1, m2, landmarks, s.alignment);
   const ScopedBlasThreads blas(blas_share(s.parallel()));
   LsMeshOptions ls;
   ls.laplacian = s.options.laplacian;
@@ -117,34 +146,33 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
 
   Timer t;
   report_progress(s.options.progress, "setup", 0, 2);
-  auto setup = [&](int i) {
-    Impl::Side& x = s.side[i];
-    x.mesh = meshes[i];
-    x.system = std::make_unique<LeastSquaresMesh>(*x.mesh, ls);
-    x.vertex_index = std::make_unique<PointIndex>(x.mesh->vertices());
-    x.constrained.assign(static_cast<size_t>(x.mesh->num_vertices()), 0);
-  };
-  both(
-      s.parallel(), [&] { setup(0); }, [&] { setup(1); });
+  for_both_sides(s.parallel(), [&](Side i) { s.sides[i] = make_mapping_side(*meshes[i], ls); });
   s.times.setup += t.seconds();
+  if (s.options.guard_tolerance > 0 && s.options.iterations > 0) {
+    Timer tg;
+    PairGuardOptions guard;
+    guard.tolerance = s.options.guard_tolerance;
+    guard.parallel = s.parallel();
+    s.guard = std::make_unique<PairGuard>(m1, m2, landmarks, guard);
+    s.times.guard = tg.seconds();
+  }
 
-  // Landmark constraints: side 0 at src, aimed at dst on M2; side 1 the reverse.
-  auto constrain = [&](int i) {
-    Impl::Side& x = s.side[i];
-    const Mesh& other = *meshes[1 - i];
+  // Landmark constraints: M1 at src, aimed at dst on M2; M2 the reverse.
+  auto constrain = [&](Side i) {
+    MappingSide& x = s.sides[i];
+    const Mesh& there = *meshes[other(i)];
     std::vector<MeshPoint> points;
     std::vector<Vec3> targets;
     for (const LandmarkPair& p : landmarks) {
-      const MeshPoint& here = i == 0 ? p.src : p.dst;
-      const MeshPoint& there = i == 0 ? p.dst : p.src;
+      const MeshPoint& here = point_on(p, i);
       points.push_back(here);
-      targets.push_back(there.position(other.vertices()));
-      s.mark(x, here);
+      targets.push_back(point_on(p, other(i)).position(there.vertices()));
+      x.mark_constrained(here);
     }
     // Pinned vertices (unreferenced ones, and components the caller keeps in place).
     std::vector<Index> pins = unreferenced_vertices(*x.mesh);
-    pins.insert(pins.end(), pin_vertices[static_cast<size_t>(i)].begin(),
-                pin_vertices[static_cast<size_t>(i)].end());
+    const std::vector<Index>& kept = pin_vertices[side_index(i)];
+    pins.insert(pins.end(), kept.begin(), kept.end());
     std::sort(pins.begin(), pins.end());
     pins.erase(std::unique(pins.begin(), pins.end()), pins.end());
     for (Index v : pins) {
@@ -154,21 +182,22 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
       x.constrained[static_cast<size_t>(v)] = 1;
       ++x.pinned;
     }
+    s.hard_constraints[i] = static_cast<Index>(points.size());
     x.targets.resize(static_cast<Index>(targets.size()), 3);
     for (size_t j = 0; j < targets.size(); ++j)
       x.targets.row(static_cast<Index>(j)) = targets[j].transpose();
     Timer tf;
     x.system->set_constraints(std::move(points));
-    s.times.factorize[static_cast<size_t>(i)] = tf.seconds();
+    s.times.factorize[side_index(i)] = tf.seconds();
   };
   report_progress(s.options.progress, "factorize", 0, 2);
-  both(
-      s.parallel(), [&] { constrain(0); }, [&] { constrain(1); });
+  for_both_sides(s.parallel(), constrain);
 
   t.reset();
-  both(
-      s.parallel(), [&] { s.side[0].mapped = s.side[0].system->solve(s.side[0].targets); },
-      [&] { s.side[1].mapped = s.side[1].system->solve(s.side[1].targets); });
+  for_both_sides(s.parallel(), [&](Side i) {
+    MappingSide& x = s.sides[i];
+    x.mapped = x.system->solve(x.targets);
+  });
   s.times.solve += t.seconds();
   s.per_iteration.push_back(static_cast<Index>(landmarks.size()));
 }
@@ -188,23 +217,19 @@ void SurfaceMapper::iterate() {
   if (s.parallel() && s.iterations > 0) {
     // The updates of the last iteration left simplicial factors; the field
     // solves below are much faster on fresh supernodal ones.
-    both(
-        true, [&] { s.side[0].system->refactorize(); }, [&] { s.side[1].system->refactorize(); });
+    for_both_sides(true, [&](Side i) { s.sides[i].system->refactorize(); });
     s.times.refactorize += t.seconds();
     t.reset();
   }
   report_progress(s.options.progress, "enrich", s.iterations, s.options.iterations);
-  std::vector<Index> candidates[2];
-  auto enrich = [&](int i) {
-    const Impl::Side& x = s.side[i];
+  Sides<std::vector<Index>> candidates;
+  for_both_sides(s.parallel(), [&](Side i) {
+    const MappingSide& x = s.sides[i];
     const VoronoiDiagram d = voronoi_diagram(*x.system, vo);
     candidates[i] = enrichment_candidates(d, x.system->constraints(), x.mesh->num_vertices());
-  };
-  both(
-      s.parallel(), [&] { enrich(0); }, [&] { enrich(1); });
+  });
   s.times.enrich += t.seconds();
-  s.last_candidates = {static_cast<Index>(candidates[0].size()),
-                       static_cast<Index>(candidates[1].size())};
+  for (Side i : kSides) s.last_candidates[i] = static_cast<Index>(candidates[i].size());
 
   t.reset();
   SortingOptions so;
@@ -212,60 +237,98 @@ void SurfaceMapper::iterate() {
   so.parallel = s.parallel();
   so.separation = s.options.separation;
   so.distance_ratio = s.options.distance_ratio;
+  so.guard = s.guard.get();
   so.progress = s.options.progress;
-  s.sorting.push_back(symmetric_sorting(s.view(0), s.view(1), candidates[0], candidates[1],
-                                        s.side[0].targets, s.side[1].targets, s.added, so));
+  s.sorting.push_back(symmetric_sorting(s.sides, candidates, s.added, so));
   s.times.pair += t.seconds();
 
   // Final solve of the iteration, refined against the true matrices (updates drift).
   if (s.options.refine_steps > 0) {
     t.reset();
-    both(
-        s.parallel(),
-        [&] {
-          s.side[0].mapped = s.side[0].system->solve(s.side[0].targets, s.options.refine_steps);
-        },
-        [&] {
-          s.side[1].mapped = s.side[1].system->solve(s.side[1].targets, s.options.refine_steps);
-        });
+    for_both_sides(s.parallel(), [&](Side i) {
+      MappingSide& x = s.sides[i];
+      x.mapped = x.system->solve(x.targets, s.options.refine_steps);
+    });
     s.times.solve += t.seconds();
   }
   ++s.iterations;
   s.per_iteration.push_back(static_cast<Index>(s.landmarks.size() + s.added.size()));
 }
 
+void SurfaceMapper::register_sides() {
+  Impl& s = *impl_;
+  report_progress(s.options.progress, "register", 0, 2);
+  RegistrationOptions ro = s.options.registration;
+  ro.parallel = s.parallel();
+  ro.memory_limit_bytes = s.options.memory_limit_bytes;
+  ro.progress = s.options.progress;
+  const ScopedBlasThreads blas(blas_share(s.parallel()));
+  Timer t;
+  for_both_sides(s.parallel(), [&](Side i) {
+    MappingSide& x = s.sides[i];
+    const MappingSide& there = s.sides[other(i)];
+    const Index hard = s.hard_constraints[i];
+    const std::vector<MeshPoint>& all = x.system->constraints();
+    const std::vector<MeshPoint> fixed(all.begin(), all.begin() + hard);
+    const Points fixed_targets = x.targets.topRows(hard);
+    SideRegistration& out = s.registration[i];
+    Points moved = x.mapped;
+    out.stats =
+        register_surface(*x.mesh, *there.mesh, *there.surface, fixed, fixed_targets, moved, ro);
+    // Keep the registered M' only if it still lies on the other surface and
+    // folds no more than before (SideRegistration).
+    auto measure = [&](const Points& p, Scalar& error, Scalar& flipped) {
+      const Mesh m = x.mesh->with_vertices(p);
+      error = approximation_error(m, *there.mesh, *there.surface).mean;
+      flipped = flipped_share(m, *there.mesh, *there.surface);
+    };
+    measure(x.mapped, out.error_before, out.flipped_before);
+    measure(moved, out.error_after, out.flipped_after);
+    out.accepted = out.flipped_after <= out.flipped_before &&
+                   out.error_after <= std::max(out.error_before, kMaxRegisteredApproximationError);
+    if (out.accepted) x.mapped = std::move(moved);
+  });
+  s.times.registration += t.seconds();
+  s.registered = true;
+}
+
 int SurfaceMapper::iterations() const { return impl_->iterations; }
-const Points& SurfaceMapper::m1_as_m2() const { return impl_->side[0].mapped; }
-const Points& SurfaceMapper::m2_as_m1() const { return impl_->side[1].mapped; }
+const Points& SurfaceMapper::m1_as_m2() const { return impl_->sides[Side::m1].mapped; }
+const Points& SurfaceMapper::m2_as_m1() const { return impl_->sides[Side::m2].mapped; }
 
 MapResult SurfaceMapper::result(bool with_metrics) const {
   const Impl& s = *impl_;
   MapResult r;
-  r.m1_as_m2 = s.side[0].mapped;
-  r.m2_as_m1 = s.side[1].mapped;
+  r.m1_as_m2 = s.sides[Side::m1].mapped;
+  r.m2_as_m1 = s.sides[Side::m2].mapped;
   r.correspondences = s.landmarks;
   for (const VertexPair& p : s.added) {
     r.correspondences.push_back({"", MeshPoint::at_vertex(p.v1), MeshPoint::at_vertex(p.v2)});
   }
   r.initial_constraints = static_cast<Index>(s.landmarks.size());
   r.constraints_per_iteration = s.per_iteration;
-  r.pinned = {s.side[0].pinned, s.side[1].pinned};
-  r.candidates_per_side = s.last_candidates;
+  r.pinned = {s.sides[Side::m1].pinned, s.sides[Side::m2].pinned};
+  r.candidates_per_side = s.last_candidates.items;
   r.sorting = s.sorting;
   r.timings = s.times;
-  if (with_metrics) {
+  r.alignment = s.alignment;
+  r.aligned = s.aligned;
+  r.registered = s.registered;
+  r.registration = s.registration.items;
+  if (with_metrics || s.options.dense_maps) {
     Timer t;
-    const Mesh& m1 = *s.side[0].mesh;
-    const Mesh& m2 = *s.side[1].mesh;
-    const Mesh m1p = m1.with_vertices(r.m1_as_m2), m2p = m2.with_vertices(r.m2_as_m1);
-    auto measure = [](const Mesh& mapped, const Mesh& target, MappedMetrics& out) {
-      out.error = approximation_error(mapped, target);
-      out.quality = triangle_quality(mapped);
-      out.flipped_share = flipped_share(mapped, target);
-    };
-    both(
-        s.parallel(), [&] { measure(m1p, m2, r.m1_as_m2_metrics); },
-        [&] { measure(m2p, m1, r.m2_as_m1_metrics); });
+    Sides<std::vector<MeshPoint>> dense;
+    Sides<MappedMetrics> m;
+    for_both_sides(s.parallel(), [&](Side i) {
+      dense[i] = side_dense_map(s.sides, i);
+      if (with_metrics) m[i] = mapped_metrics(s.sides, i, dense[i]);
+    });
+    if (s.options.dense_maps) {
+      r.m1_to_m2 = std::move(dense[Side::m1]);
+      r.m2_to_m1 = std::move(dense[Side::m2]);
+    }
+    r.m1_as_m2_metrics = m[Side::m1];
+    r.m2_as_m1_metrics = m[Side::m2];
     r.timings.metrics = t.seconds();
   }
   r.timings.total = s.lifetime.seconds();
@@ -277,7 +340,34 @@ MapResult map_surfaces(const Mesh& m1, const Mesh& m2, const Landmarks& landmark
                        const std::array<std::vector<Index>, 2>& pin_vertices) {
   SurfaceMapper mapper(m1, m2, landmarks, options, pin_vertices);
   for (int i = 0; i < options.iterations; ++i) mapper.iterate();
+  if (options.resolved().register_mode == RegisterMode::arap) mapper.register_sides();
   return mapper.result(options.compute_metrics);
+}
+
+std::vector<std::string> quality_warnings(const MapResult& r, bool with_metrics) {
+  std::vector<std::string> out;
+  if (!with_metrics) return out;
+  auto percent = [](Scalar x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f %%", 100 * x);
+    return std::string(buf);
+  };
+  const std::pair<const char*, const MappedMetrics*> sides[] = {
+      {"M1' (M1 on M2)", &r.m1_as_m2_metrics}, {"M2' (M2 on M1)", &r.m2_as_m1_metrics}};
+  for (const auto& [name, m] : sides) {
+    if (m->flipped_share > kWarnFlippedShare) {
+      out.push_back(std::string(name) + " has " + percent(m->flipped_share) +
+                    " flipped faces (more than " + percent(kWarnFlippedShare) +
+                    ") against the target's normal: the map folds over; more or "
+                    "better-spread landmarks usually help");
+    }
+    if (m->coverage < kWarnCoverage) {
+      out.push_back(std::string(name) + " covers " + percent(m->coverage) +
+                    " of the target's area (less than " + percent(kWarnCoverage) +
+                    "): part of the target has no preimage");
+    }
+  }
+  return out;
 }
 
 Points morph_frame(const Points& a, const Points& b, Scalar t) { return (1 - t) * a + t * b; }

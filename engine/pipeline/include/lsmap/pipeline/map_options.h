@@ -1,19 +1,16 @@
 #pragma once
 /// @file map_options.h
-/// Options and results of the inter-surface mapping (thesis §5.3).
+/// Options of the inter-surface mapping (thesis §5.3). The results are in
+/// map_result.h.
 
-#include <array>
 #include <cstddef>
 #include <string>
-#include <vector>
 
 #include "lsmap/core/progress.h"
-#include "lsmap/enrich/voronoi.h"
-#include "lsmap/laplacian/laplacian.h"
-#include "lsmap/mesh/mesh_point.h"
-#include "lsmap/metrics/approximation.h"
-#include "lsmap/metrics/quality.h"
-#include "lsmap/pairing/symmetric_sorting.h"
+#include "lsmap/enrich/voronoi.h"             // DistanceKind
+#include "lsmap/laplacian/laplacian.h"        // LaplacianType
+#include "lsmap/lsmesh/least_squares_mesh.h"  // kDefaultAlpha
+#include "lsmap/register/registration.h"      // RegistrationOptions
 
 namespace lsmap {
 
@@ -26,6 +23,21 @@ enum class MapMode { paper, fast };
 MapMode parse_map_mode(const std::string& name);
 std::string to_string(MapMode mode);
 
+/// The registration stage after the enrichment iterations (issue 12):
+/// `none` keeps the least-squares M1', M2' (the thesis as written); `arap`
+/// moves each onto the other mesh with register_surface() (ARAP shape term,
+/// closest points on the triangles, the user's landmarks hard, fold repair).
+/// `by_mode`: arap in fast mode, none in paper mode.
+enum class RegisterMode { by_mode, none, arap };
+
+/// "none" or "arap"; UsageError otherwise.
+RegisterMode parse_register_mode(const std::string& name);
+/// "none", "arap" (or "by_mode").
+std::string to_string(RegisterMode mode);
+
+/// The enrichment guard's tolerance in fast mode (PairGuardOptions::tolerance).
+inline constexpr Scalar kDefaultGuardTolerance = 0.1;
+
 /// Options of map_surfaces() and SurfaceMapper. Zero / negative fields mean
 /// "the mode's default" (see resolved()).
 struct MapOptions {
@@ -33,7 +45,7 @@ struct MapOptions {
   int iterations = 3;                                      ///< enrichment iterations
   LaplacianType laplacian = LaplacianType::combinatorial;  ///< §6.2: the paper's choice
   DistanceKind distance = DistanceKind::laplace;           ///< §6.2: the paper's choice
-  Scalar alpha = 1e6;                                      ///< constraint weight
+  Scalar alpha = kDefaultAlpha;                            ///< constraint weight
   Index batch = 0;          ///< pairs per re-solve (at most): paper 1, fast 256
   Index block_columns = 0;  ///< field RHS per solve: paper 1, fast 32
   int refine_steps = -1;    ///< refinement per re-solve: paper 0, fast 1 for the final solve
@@ -45,48 +57,30 @@ struct MapOptions {
   /// Laplace Voronoi: sites this many constraint spacings apart share one solve
   /// (VoronoiOptions::group_separation): paper 0 (one solve per site), fast 4.
   Scalar group_separation = -1;
+  /// Registration after the iterations: by_mode = arap in fast mode, none in paper mode.
+  RegisterMode register_mode = RegisterMode::by_mode;
+  /// register_surface()'s knobs (iterations, stages, weights...); the mapper
+  /// sets its `parallel`, `memory_limit_bytes` and `progress` from these options.
+  RegistrationOptions registration;
+  /// Enrichment guard (PairGuard): a proposed pair whose geodesic distances
+  /// to the landmarks disagree between M1 and M2 by more than this (in
+  /// sqrt(area) units) is not added. 0 = off; negative: the mode's default
+  /// (fast kDefaultGuardTolerance, paper 0: the thesis as written;
+  /// docs/map-metrics.md).
+  Scalar guard_tolerance = -1;
   bool compute_metrics = true;  ///< fill MapResult::metrics
+  /// Fill MapResult::m1_to_m2 / m2_to_m1 (one closest-point query per vertex);
+  /// the map-level metrics need them and compute them anyway.
+  bool dense_maps = true;
   /// Memory cap in bytes for each mesh's Cholesky factor (0: none); past it
   /// the factorization throws ResourceError (SolverOptions::memory_limit_bytes).
   std::size_t memory_limit_bytes = 0;
   ProgressCallback progress;
 
   /// These options with every mode default filled in.
+  /// @throws UsageError if iterations < 0.
+  /// After it, register_mode is none or arap and guard_tolerance >= 0.
   MapOptions resolved() const;
-};
-
-/// Approximation and triangle quality of one mapped mesh (DESIGN §4).
-struct MappedMetrics {
-  ApproximationError error;
-  TriangleQuality quality;
-  Scalar flipped_share = 0;
-};
-
-/// Wall seconds per phase.
-struct PhaseTimes {
-  std::array<double, 2> factorize{0, 0};  ///< analyze + factorize of M1's and M2's system
-  double setup = 0;                       ///< Laplacians, LᵀL, spatial indices
-  double refactorize = 0;                 ///< fast mode: fresh factors at each iteration's start
-  double enrich = 0;  ///< Voronoi diagrams (field solves, classification, nodes)
-  double pair = 0;    ///< symmetric sorting: queries, updates, re-solves
-  double solve = 0;   ///< initial and final solves of M1', M2'
-  double metrics = 0;
-  double total = 0;
-};
-
-/// Everything a mapping produces.
-struct MapResult {
-  Points m1_as_m2;            ///< M1' : M1's connectivity, M2's shape
-  Points m2_as_m1;            ///< M2'
-  Landmarks correspondences;  ///< the final constraint pairs: the landmarks, then the added pairs
-  Index initial_constraints = 0;
-  std::vector<Index> constraints_per_iteration;    ///< pairs in the systems after each iteration
-  std::vector<Index> pinned;                       ///< per mesh: vertices pinned in place (sizes)
-  std::array<Index, 2> candidates_per_side{0, 0};  ///< candidates of the last iteration
-  std::vector<SortingStats> sorting;               ///< one per iteration
-  PhaseTimes timings;
-  MappedMetrics m1_as_m2_metrics;  ///< M1' against M2 (if compute_metrics)
-  MappedMetrics m2_as_m1_metrics;  ///< M2' against M1
 };
 
 }  // namespace lsmap

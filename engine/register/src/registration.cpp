@@ -1,0 +1,311 @@
+#include "lsmap/register/registration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "lsmap/core/error.h"
+#include "lsmap/core/timer.h"
+#include "lsmap/laplacian/laplacian.h"
+#include "lsmap/mesh/topology.h"
+#include "lsmap/solve/cholesky.h"
+
+namespace lsmap {
+
+RegistrationOptions RegistrationOptions::resolved() const {
+  RegistrationOptions o = *this;
+  if (o.iterations <= 0) o.iterations = kDefaultRegistrationIterations;
+  if (o.stages <= 0) o.stages = kDefaultRegistrationStages;
+  o.stages = std::min(o.stages, o.iterations);
+  if (o.data_weight_start <= 0) o.data_weight_start = kDefaultDataWeightStart;
+  if (o.data_weight_end <= 0) o.data_weight_end = kDefaultDataWeightEnd;
+  if (o.constraint_weight <= 0) o.constraint_weight = 1e12;
+  o.fold_repair.parallel = o.parallel;
+  return o;
+}
+
+namespace {
+
+void validate(const Mesh& source, const Mesh& target, const std::vector<MeshPoint>& fixed,
+              const Points& fixed_targets, const Points& positions) {
+  const std::string where = "register_surface";
+  if (source.num_faces() == 0)
+    throw_input_error(source.source(), "", where + ": the source mesh has no faces");
+  if (target.num_faces() == 0)
+    throw_input_error(target.source(), "", where + ": the target mesh has no faces");
+  if (positions.rows() != source.num_vertices())
+    throw_input_error(where, "",
+                      "expected one position per source vertex (" +
+                          std::to_string(source.num_vertices()) + "), got " +
+                          std::to_string(positions.rows()));
+  if (!positions.allFinite()) throw_input_error(where, "", "expected finite positions");
+  if (static_cast<Index>(fixed.size()) != fixed_targets.rows())
+    throw_input_error(where, "",
+                      "expected one target per fixed point (" + std::to_string(fixed.size()) +
+                          "), got " + std::to_string(fixed_targets.rows()));
+  if (!fixed_targets.allFinite()) throw_input_error(where, "", "expected finite fixed targets");
+  for (std::size_t k = 0; k < fixed.size(); ++k)
+    for (int c = 0; c < (fixed[k].is_vertex() ? 1 : 3); ++c) {
+      const Index v = fixed[k].vertices[static_cast<std::size_t>(c)];
+      if (v < 0 || v >= source.num_vertices())
+        throw_input_error(where, "fixed point " + std::to_string(k),
+                          "vertex " + std::to_string(v) + " out of range (expected 0.." +
+                              std::to_string(source.num_vertices() - 1) + ")");
+    }
+}
+
+// Greedy independent sets in the k-ring graph of W (index order), k = 0, 1, 2, ... until at most
+// `limit` vertices are taken (limit <= 0: all referenced vertices). Every connected component
+// keeps at least one vertex, and the taken ones are spread evenly over the surface.
+std::vector<std::uint8_t> data_vertices(const SparseMatrix& W,
+                                        const std::vector<std::uint8_t>& referenced, Index limit) {
+  const Index n = static_cast<Index>(W.rows());
+  std::vector<std::uint8_t> taken(referenced);
+  Index count = 0;
+  for (std::uint8_t r : referenced) count += r;
+  std::vector<int> mark(static_cast<std::size_t>(n), -1);
+  std::vector<Index> front, next;
+  for (int k = 1; limit > 0 && count > limit; ++k) {
+    std::fill(taken.begin(), taken.end(), 0);
+    std::fill(mark.begin(), mark.end(), -1);
+    count = 0;
+    for (Index i = 0; i < n; ++i) {
+      if (!referenced[static_cast<std::size_t>(i)] || mark[static_cast<std::size_t>(i)] >= 0)
+        continue;
+      taken[static_cast<std::size_t>(i)] = 1;
+      ++count;
+      // Exclude the k-ring of i.
+      mark[static_cast<std::size_t>(i)] = k;
+      front.assign(1, i);
+      for (int r = 0; r < k; ++r) {
+        next.clear();
+        for (Index v : front)
+          for (SparseMatrix::InnerIterator it(W, v); it; ++it)
+            if (mark[static_cast<std::size_t>(it.row())] < 0) {
+              mark[static_cast<std::size_t>(it.row())] = k;
+              next.push_back(it.row());
+            }
+        front.swap(next);
+      }
+    }
+  }
+  return taken;
+}
+
+}  // namespace
+
+RegistrationStats register_surface(const Mesh& source, const Mesh& target,
+                                   const SurfaceIndex& target_index,
+                                   const std::vector<MeshPoint>& fixed, const Points& fixed_targets,
+                                   Points& positions, const RegistrationOptions& given) {
+  Timer total;
+  validate(source, target, fixed, fixed_targets, positions);
+  const RegistrationOptions o = given.resolved();
+  RegistrationStats stats;
+  stats.stages = o.stages;
+  Timer setup;
+  const Index n = source.num_vertices();
+  const Triangles& F = source.faces();
+
+  const Scalar scale =
+      o.rest_scale > 0 ? o.rest_scale : std::sqrt(target.area() / std::max(source.area(), 1e-300));
+  const ArapModel model =
+      make_arap_model(source, std::isfinite(scale) && scale > 0 ? scale : 1, o.weights);
+  const bool flip =
+      signed_volume6(source.vertices(), F) * signed_volume6(target.vertices(), target.faces()) < 0;
+  const TargetSurface surface(target, target_index, flip);
+
+  // Data weights: the source's vertex areas as shares of the total.
+  Vector share = vertex_areas(source);
+  share /= std::max(share.sum(), 1e-300);
+
+  // Hard rows: the fixed points (alpha^2 S^T S) and the unreferenced vertices (pinned).
+  Scalar mean_diag = 0;
+  for (Index i = 0; i < n; ++i) mean_diag += model.W.coeff(i, i);
+  mean_diag = std::max(mean_diag / n, 1e-300);
+  const Scalar alpha2 = o.constraint_weight * mean_diag;
+  std::vector<Triplet> t;
+  t.reserve(static_cast<std::size_t>(n + 9 * fixed.size()));
+  Points hard_rhs = Points::Zero(n, 3);
+  std::vector<std::uint8_t> locked(static_cast<std::size_t>(n), 0);
+  for (std::size_t k = 0; k < fixed.size(); ++k) {
+    const MeshPoint& p = fixed[k];
+    const int corners = p.is_vertex() ? 1 : 3;
+    for (int a = 0; a < corners; ++a) {
+      const Index va = p.vertices[static_cast<std::size_t>(a)];
+      locked[static_cast<std::size_t>(va)] = 1;
+      hard_rhs.row(va) += alpha2 * p.weights[a] * fixed_targets.row(static_cast<Index>(k));
+      for (int b = 0; b < corners; ++b)
+        t.emplace_back(va, p.vertices[static_cast<std::size_t>(b)],
+                       alpha2 * p.weights[a] * p.weights[b]);
+    }
+  }
+  std::vector<std::uint8_t> referenced(static_cast<std::size_t>(n), 0);
+  for (Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) referenced[static_cast<std::size_t>(F(f, c))] = 1;
+  for (Index i = 0; i < n; ++i) {
+    t.emplace_back(i, i, 0.0);  // every diagonal entry in the pattern
+    if (!referenced[static_cast<std::size_t>(i)]) {
+      t.emplace_back(i, i, alpha2);
+      hard_rhs.row(i) += alpha2 * positions.row(i);
+      locked[static_cast<std::size_t>(i)] = 1;
+      share[i] = 0;
+    }
+  }
+  // Data vertices: all of them, or a spatially even subsample on large meshes (closest points
+  // are most of an iteration's cost, and 50k points describe a surface well enough).
+  const std::vector<std::uint8_t> data = data_vertices(model.W, referenced, o.max_data_vertices);
+  Index data_count = 0;
+  for (Index i = 0; i < n; ++i) {
+    if (!data[static_cast<std::size_t>(i)]) share[i] = 0;
+    data_count += data[static_cast<std::size_t>(i)];
+  }
+  share /= std::max(share.sum(), 1e-300);
+  stats.data_vertices = data_count;
+
+  SparseMatrix hard(n, n);
+  hard.setFromTriplets(t.begin(), t.end());
+  SparseMatrix base = model.W + hard;
+  base.makeCompressed();
+  // Where each diagonal entry sits in base's value array, to add the stage's data weights.
+  std::vector<Index> diag_at(static_cast<std::size_t>(n), -1);
+  for (Index j = 0; j < n; ++j)
+    for (Index k = base.outerIndexPtr()[j]; k < base.outerIndexPtr()[j + 1]; ++k)
+      if (base.innerIndexPtr()[k] == j) diag_at[static_cast<std::size_t>(j)] = k;
+
+  // Correspondence flags: the hard vertices have no data term; source boundary vertices may
+  // land on the target's boundary.
+  const EdgeTopology topo = edges(source);
+  std::vector<std::uint8_t> flags(static_cast<std::size_t>(n), 0);
+  for (Index i = 0; i < n; ++i)
+    if (locked[static_cast<std::size_t>(i)] || !data[static_cast<std::size_t>(i)])
+      flags[static_cast<std::size_t>(i)] = kSkipVertex;
+  for (Index e = 0; e < topo.num_edges(); ++e)
+    if (topo.face_count[e] != 2)
+      for (int c = 0; c < 2; ++c)
+        flags[static_cast<std::size_t>(topo.endpoints(e, c))] |= kMayHitBoundary;
+
+  // Coverage term: target vertices, every k-th one above max_data_vertices.
+  std::vector<Index> target_samples;
+  if (o.coverage_weight > 0) {
+    const Index nt = target.num_vertices();
+    const Index stride =
+        o.max_data_vertices > 0
+            ? std::max<Index>(1, (nt + o.max_data_vertices - 1) / o.max_data_vertices)
+            : 1;
+    for (Index v = 0; v < nt; v += stride) target_samples.push_back(v);
+  }
+
+  SolverOptions so;
+  so.memory_limit_bytes = o.memory_limit_bytes;
+  CholeskySolver solver(so);
+  solver.analyze(base);
+  stats.setup_seconds += setup.seconds();
+
+  if (o.presmooth_iterations > 0) {
+    Points next = positions;
+    for (int sweep = 0; sweep < o.presmooth_iterations; ++sweep) {
+      for (Index i = 0; i < n; ++i) {
+        if (locked[static_cast<std::size_t>(i)]) continue;
+        Vec3 sum = Vec3::Zero();
+        int count = 0;
+        for (SparseMatrix::InnerIterator it(model.W, i); it; ++it)
+          if (it.row() != i) sum += positions.row(it.row()).transpose(), ++count;
+        if (count > 0) next.row(i) = 0.5 * positions.row(i) + 0.5 * (sum / count).transpose();
+      }
+      positions.swap(next);
+    }
+  }
+
+  const int per_stage = o.iterations / o.stages, extra = o.iterations % o.stages;
+  Matrix rhs(n, 3), x(n, 3);
+  Vector d(n);
+  int done = 0;
+  Correspondences corr;
+  for (int stage = 0; stage < o.stages; ++stage) {
+    Timer ft;
+    const Scalar ratio = o.stages > 1 ? static_cast<Scalar>(stage) / (o.stages - 1) : 1;
+    const Scalar lambda =
+        o.data_weight_start * std::pow(o.data_weight_end / o.data_weight_start, ratio);
+    d = lambda * share;
+    SparseMatrix A = base;
+    for (Index i = 0; i < n; ++i) A.valuePtr()[diag_at[static_cast<std::size_t>(i)]] += d[i];
+    solver.factorize(A);
+    stats.factorize_seconds += ft.seconds();
+    stats.setup_seconds += ft.seconds();
+    const int count = per_stage + (stage < extra ? 1 : 0);
+    for (int k = 0; k < count; ++k) {
+      Timer it, part;
+      const Points normals = vertex_normals(positions, F);
+      corr = find_correspondences(surface, positions, normals, o.correspondences, flags, o.parallel,
+                                  done > 0 ? &corr : nullptr);
+      if (o.coverage_weight > 0) {
+        const Mesh current = source.with_vertices(positions);
+        const SurfaceIndex current_index(current);
+        const CoveragePulls pulls = coverage_pulls(surface, target_samples, current_index, normals,
+                                                   o.correspondences, o.parallel);
+        const Scalar beta = std::min<Scalar>(o.coverage_weight, 1);
+        for (Index i = 0; i < n; ++i) {
+          const std::size_t si = static_cast<std::size_t>(i);
+          if (pulls.count[si] == 0 || (flags[si] & kSkipVertex)) continue;
+          const Vec3 pulled = (positions.row(i) + pulls.displacement.row(i)).transpose();
+          const Vec3 c = corr.targets.row(i).transpose();
+          const Vec3 goal = corr.accepted[si] ? Vec3((1 - beta) * c + beta * pulled) : pulled;
+          corr.targets.row(i) = goal.transpose();
+        }
+      }
+      stats.closest_seconds += part.seconds();
+      part.reset();
+      const std::vector<Eigen::Matrix3d> R = fit_rotations(model, positions, o.parallel);
+      stats.rotation_seconds += part.seconds();
+      part.reset();
+      rhs = arap_rhs(model, R, o.parallel);
+      rhs += hard_rhs;
+      rhs += d.asDiagonal() * corr.targets;
+      stats.rhs_seconds += part.seconds();
+      part.reset();
+      solver.solve(rhs, x);
+      positions = x;
+      stats.solve_seconds += part.seconds();
+      stats.iteration_seconds.push_back(it.seconds());
+      ++done;
+      report_progress(o.progress, "register", done, o.iterations);
+    }
+  }
+  stats.iterations = done;
+  stats.mean_distance = corr.mean_accepted_distance;
+  Index accepted = 0;
+  for (std::uint8_t a : corr.accepted) accepted += a;
+  stats.accepted_share = static_cast<Scalar>(accepted) / std::max<Index>(1, data_count);
+  stats.rejected_normal = corr.rejected_normal;
+  stats.rejected_distance = corr.rejected_distance;
+  stats.rejected_boundary = corr.rejected_boundary;
+
+  if (o.repair_folds) {
+    Timer fr;
+    const FoldRepairResult r = repair_folds(source, topo, model, positions, locked, o.fold_repair);
+    stats.folds_before = r.folds_before;
+    stats.folds_after = r.folds_after;
+    stats.fold_repair_rounds = r.rounds;
+    stats.fold_repair_vertices = r.vertices_moved;
+    stats.fold_repair_seconds = fr.seconds();
+  } else {
+    stats.folds_before = stats.folds_after =
+        static_cast<Index>(find_folds(source, topo, positions).folded_faces.size());
+  }
+
+  // The penalty leaves the fixed points off their targets by ~1e-12 of the mesh size; shift the
+  // corners of each by its residual so that it is reproduced to round-off (weights sum to 1).
+  for (std::size_t k = 0; k < fixed.size(); ++k) {
+    const Vec3 residual =
+        fixed_targets.row(static_cast<Index>(k)).transpose() - fixed[k].position(positions);
+    for (int c = 0; c < (fixed[k].is_vertex() ? 1 : 3); ++c)
+      positions.row(fixed[k].vertices[static_cast<std::size_t>(c)]) += residual.transpose();
+  }
+  if (!positions.allFinite())
+    throw NumericalError("register_surface: the registered positions are not finite");
+  stats.seconds = total.seconds();
+  return stats;
+}
+
+}  // namespace lsmap
