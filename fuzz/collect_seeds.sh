@@ -76,6 +76,21 @@ add landmarks_json "${files[@]}"
 mapfile -t files < <(find "$shared/gt-correspondence" -type f \( -path '*/gt/*.txt' -o -name 'lion2cat' \) -size -${max_bytes}c 2>/dev/null | sort | head -3)
 add dense_map "${files[@]}"
 
+# Deep nesting (docs/robustness.md row 35): 100k levels inside "pairs" crashed the
+# old reader; generated here rather than committed. fuzz.sh raises max_len for
+# landmarks_json so that libFuzzer keeps inputs this long.
+{
+  printf '{"format": "landmark-pairs", "version": 1, "pairs": '
+  head -c 100000 /dev/zero | tr '\0' '['
+  printf '}'
+} >"$out/landmarks_json/deep_pairs.json"
+{
+  printf '{"format": "landmark-pairs", "version": 1, "pairs": [{"src": {"vertex": 0}, "dst": '
+  head -c 70 /dev/zero | tr '\0' '['
+  head -c 70 /dev/zero | tr '\0' ']'
+  printf '}]}'
+} >"$out/landmarks_json/deep_at_limit.json"
+
 for d in "$out"/*/; do
   printf 'collect_seeds: %-16s %4d seeds\n' "$(basename "$d")" "$(find "$d" -type f | wc -l)"
 done

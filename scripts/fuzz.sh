@@ -11,7 +11,9 @@
 #   LSMAP_FUZZ_WORK       corpora and crashes (default: <build tree>/work); the
 #                         corpora grow across runs, crashes land in crashes/<harness>/
 #   LSMAP_JOBS            build jobs (default: nproc)
-#   LSMAP_FUZZ_MAX_LEN    longest input in bytes (default 8192; longer seeds are cut)
+#   LSMAP_FUZZ_MAX_LEN    longest input in bytes (default 8192, and 131072 for
+#                         landmarks_json, whose deep-nesting seed has 100k levels;
+#                         longer seeds are cut)
 #
 # Prints executions per harness; exits 1 if any harness found a crash, a leak,
 # a timeout (> 10 s for one input), an out-of-memory (> 2 GB) or a sanitizer
@@ -27,7 +29,11 @@ harnesses=("$@")
 build="${LSMAP_FUZZ_BUILD_DIR:-$here/build-fuzz}"
 work="${LSMAP_FUZZ_WORK:-$build/work}"
 jobs="${LSMAP_JOBS:-$(nproc)}"
-max_len="${LSMAP_FUZZ_MAX_LEN:-8192}"
+max_len_of() {
+  if [[ -n ${LSMAP_FUZZ_MAX_LEN:-} ]]; then echo "$LSMAP_FUZZ_MAX_LEN"
+  elif [[ $1 == landmarks_json ]]; then echo 131072
+  else echo 8192; fi
+}
 
 "$here/scripts/setup.sh"
 
@@ -57,7 +63,7 @@ for h in "${harnesses[@]}"; do
   crashes="$work/crashes/$h"
   log="$work/logs/$h.log"
   mkdir -p "$corpus" "$crashes" "$(dirname "$log")"
-  args=(-max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len="$max_len"
+  args=(-max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len="$(max_len_of "$h")"
         -print_final_stats=1 -artifact_prefix="$crashes/")
   [[ -f $here/fuzz/dicts/$h.dict ]] && args+=(-dict="$here/fuzz/dicts/$h.dict")
   echo "fuzz: running fuzz_$h for $seconds s"

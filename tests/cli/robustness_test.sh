@@ -420,6 +420,11 @@ if [[ -d out-baseline ]]; then
     fail "basis_transfer_under_cap: exit $?: $(tail -n 2 trok.stderr)"
 fi
 
+# --- issue 15 (hostile input), one block per class; rows 35 and up of docs/robustness.md.
+# Row 35: deeply nested JSON (100k levels crashed map with SIGSEGV).
+{ printf '{"format": "landmark-pairs", "version": 1, "pairs": '; head -c 100000 /dev/zero | tr '\0' '['; } >lm_deep.json
+bad deep_json 3 "lm_deep.json: arrays and objects nested deeper than 64 levels" a.off b.off lm_deep.json
+
 if ((failures)); then
   echo "robustness_test: $failures failure(s)" >&2
   exit 1

@@ -1,5 +1,6 @@
 // JSON landmark files (DESIGN §5): {"format": "landmark-pairs", "version": 1, ...}.
 
+#include <cstdint>
 #include <istream>
 #include <iterator>
 #include <limits>
@@ -19,9 +20,14 @@ using nlohmann::json;
 constexpr const char* format_name = "landmark-pairs";
 constexpr int format_version = 1;
 
-// A JSON value as it appears in the file, shortened, for messages.
+// A JSON value as it appears in the file, shortened, for messages. Large
+// containers are not dumped at all (the parse bounds their depth, not their size).
 std::string shown(const json& value) {
-  std::string text = value.dump();
+  if (value.is_structured() && value.size() > 8) {
+    return value.is_array() ? "an array of " + std::to_string(value.size()) + " values"
+                            : "an object of " + std::to_string(value.size()) + " keys";
+  }
+  std::string text = value.dump(-1, ' ', false, json::error_handler_t::replace);
   if (text.size() > 40) text = text.substr(0, 40) + "...";
   return text;
 }
@@ -51,8 +57,9 @@ class Reader {
       fail(element,
            key + ": expected an integer index, found " + type_name(value) + " " + shown(value));
     }
-    if (value.is_number_unsigned()) {
-      const auto v = value.get<std::uint64_t>();
+    // "-0" parses as a signed zero integer; it is 0, not a negative index.
+    if (value.is_number_unsigned() || value.get<std::int64_t>() == 0) {
+      const auto v = value.is_number_unsigned() ? value.get<std::uint64_t>() : 0;
       if (v < static_cast<std::uint64_t>(base_)) {
         fail(element,
              key + ": index " + shown(value) + " is below the index base " + std::to_string(base_));
@@ -126,14 +133,30 @@ std::string parse_error_text(const char* what) {
   return text;
 }
 
+/// Thrown by the parse callback when the nesting gets too deep.
+struct TooDeep {};
+
 }  // namespace
 
 RawLandmarks read_landmarks_json(std::istream& in, const std::string& source) {
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw_input_error(source, "", "read error");
   json doc;
+  // nlohmann's parser is iterative, but building, copying and dumping the
+  // document recurse once per level: stop before a level beyond the limit opens.
+  const json::parser_callback_t depth_limit = [](int depth, json::parse_event_t event, json&) {
+    if ((event == json::parse_event_t::object_start || event == json::parse_event_t::array_start) &&
+        depth >= max_json_depth) {
+      throw TooDeep{};
+    }
+    return true;
+  };
   try {
-    doc = json::parse(text);
+    doc = json::parse(text, depth_limit);
+  } catch (const TooDeep&) {
+    throw_input_error(source, "",
+                      "arrays and objects nested deeper than " + std::to_string(max_json_depth) +
+                          " levels; a landmark file needs 4");
   } catch (const json::parse_error& e) {
     throw_input_error(source, "", "invalid JSON: " + parse_error_text(e.what()));
   } catch (const json::exception& e) {  // e.g. out_of_range 406: a number beyond double

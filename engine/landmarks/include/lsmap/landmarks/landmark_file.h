@@ -86,12 +86,19 @@ LandmarkFormat landmark_format_from_path(const std::string& path);
 /// @throws UsageError  if index_base is neither 0 nor 1.
 RawLandmarks read_landmarks_csv(std::istream& in, const std::string& source, Index index_base = 0);
 
+/// Deepest nesting of arrays and objects read_landmarks_json() accepts. A
+/// landmark file needs 4 levels; the limit keeps hostile input (100k nested
+/// `[`) from costing unbounded memory or recursion. The picker uses it for its
+/// request bodies too.
+constexpr int max_json_depth = 64;
+
 /// Reads a JSON landmark file (schema in the file comment; DESIGN §5). The
 /// file's own `index_base` (0 or 1, default 0) applies to its vertex and face
-/// indices. Unknown keys are ignored.
-/// @throws InputError  for invalid JSON (naming the line and column), a wrong
-///   `format` or `version`, and a missing key or a value of the wrong type
-///   (naming the pair's array index and the key).
+/// indices. Unknown keys are ignored. An index written as `-0` is 0.
+/// @throws InputError  for invalid JSON (naming the line and column), nesting
+///   deeper than max_json_depth (naming the byte offset), a wrong `format` or
+///   `version`, and a missing key or a value of the wrong type (naming the pair's
+///   array index and the key).
 RawLandmarks read_landmarks_json(std::istream& in, const std::string& source);
 
 /// One point of a MeshLab picked points file.
