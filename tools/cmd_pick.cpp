@@ -5,6 +5,7 @@
 
 #include <csignal>
 #include <ctime>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <thread>
@@ -23,7 +24,7 @@ namespace lsmap::cli {
 namespace {
 
 struct PickArgs {
-  std::string m1, m2, host = "127.0.0.1", url_file, save = "landmarks";
+  std::string m1, m2, host = "127.0.0.1", url_file, save = "landmarks", save_dir = ".";
   std::vector<std::string> landmarks;
   MappingArgs mapping;  // for Bake
   int port = 0, threads = 0;
@@ -61,6 +62,18 @@ int run_pick(const PickArgs& a) {
   opt.map.compute_metrics = false;
   opt.policy = parse_component_policy(a.mapping.policy);
   opt.save_stem = a.save;
+  try {
+    pick::check_plain_file_name(a.save, "--save");
+  } catch (const pick::RequestError& e) {
+    throw UsageError(e.what());
+  }
+  std::error_code ec;
+  const std::filesystem::path dir = std::filesystem::canonical(a.save_dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    throw UsageError("--save-dir: '" + a.save_dir + "' is not an existing folder (" +
+                     (ec ? ec.message() : std::string("not a folder")) + ")");
+  }
+  opt.save_dir = dir.string();
 
   pick::PickMesh m1{read_mesh(a.m1), a.m1};
   pick::PickMesh m2{read_mesh(a.m2), a.m2};
@@ -106,8 +119,12 @@ const Register reg{Command{
       app.add_option("--open-url-file", a->url_file,
                      "Also write the page's URL into this file (for scripts)");
       app.add_option("--save", a->save,
-                     "Where Save writes when the page gives no path: a file stem (default "
+                     "File name Save uses when the page gives none: a plain name (default "
                      "'landmarks': landmarks.csv, landmarks.json, landmarks_m1.pp + _m2.pp)");
+      app.add_option("--save-dir", a->save_dir,
+                     "The one folder Save writes into (default: the working directory); the "
+                     "page gives plain file names only, and existing files are not replaced "
+                     "unless it asks to overwrite");
       add_mapping_options(app, a->mapping);  // Bake's options, as lsmap map's
       app.add_option("--threads", a->threads, "Threads (default: all cores)");
       return [a] { return run_pick(*a); };

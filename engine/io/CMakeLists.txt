@@ -1,6 +1,7 @@
 lsmap_add_module(io
   SOURCES
     src/atomic_file.cpp
+    src/cleanup_registry.cpp
     src/detail.cpp
     src/obj.cpp
     src/off.cpp

@@ -1,7 +1,12 @@
 // The HTTP API of `lsmap pick` without a browser: a real PickServer on a free
 // 127.0.0.1 port, driven with httplib's client (docs/picker.md).
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -67,13 +72,46 @@ json e2_pairs() {
   return pairs;
 }
 
+/// A loopback TCP connection to `port`.
+int connect_loopback(int port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (fd >= 0 && ::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+/// Sends `request` as is and returns what comes back until the server closes
+/// the connection (at most 10 s).
+std::string raw_exchange(int port, const std::string& request) {
+  const int fd = connect_loopback(port);
+  if (fd < 0) return {};
+  timeval tv{10, 0};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  ::send(fd, request.data(), request.size(), MSG_NOSIGNAL);
+  std::string out;
+  char buffer[4096];
+  for (ssize_t n; (n = ::recv(fd, buffer, sizeof buffer, 0)) > 0;) {
+    out.append(buffer, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return out;
+}
+
 class PickApi : public ::testing::Test {
  protected:
   void SetUp() override {
     const std::string p1 = test::source_file("data/e2/m1.off");
     const std::string p2 = test::source_file("data/e2/m2.off");
     PickOptions opt;
-    opt.save_stem = test::temp_dir() + "/default";
+    dir_ = test::temp_dir();
+    opt.save_dir = dir_;
+    opt.save_stem = "default";
     session_ = std::make_unique<PickSession>(PickMesh{read_mesh(p1), p1},
                                              PickMesh{read_mesh(p2), p2}, opt);
     server_ = std::make_unique<PickServer>(*session_);
@@ -85,6 +123,7 @@ class PickApi : public ::testing::Test {
     ASSERT_TRUE(server_->running());
     client_ = std::make_unique<httplib::Client>("127.0.0.1", port_);
     client_->set_read_timeout(60, 0);
+    client_->set_default_headers({{"X-Lsmap-Token", server_->token()}});
   }
   void TearDown() override {
     server_->stop();
@@ -98,6 +137,7 @@ class PickApi : public ::testing::Test {
     return {res->status, json::parse(res->body)};
   }
 
+  std::string dir_;  ///< --save-dir
   std::unique_ptr<PickSession> session_;
   std::unique_ptr<PickServer> server_;
   std::unique_ptr<httplib::Client> client_;
@@ -191,13 +231,12 @@ TEST_F(PickApi, RefusesForeignHostsOriginsAndFormPosts) {
 }
 
 TEST_F(PickApi, SavesJsonCsvAndPickedPoints) {
-  const std::string dir = test::temp_dir();
+  const std::string& dir = dir_;
   const json mixed =
       json::array({{{"src", {{"vertex", 240}}}, {"dst", {{"face", 5}, {"w", {0.2, 0.3, 0.5}}}}},
                    {{"src", {{"vertex", 260}}}, {"dst", {{"vertex", 260}}}}});
   auto [status, body] =
-      post("/api/landmarks/save",
-           {{"format", "json"}, {"path", dir + "/picked.json"}, {"pairs", mixed}});
+      post("/api/landmarks/save", {{"format", "json"}, {"name", "picked.json"}, {"pairs", mixed}});
   ASSERT_EQ(status, 200) << body.dump();
   EXPECT_EQ(body["pairs"], 2);
   std::istringstream saved(read_file(dir + "/picked.json"));
@@ -210,7 +249,7 @@ TEST_F(PickApi, SavesJsonCsvAndPickedPoints) {
   EXPECT_DOUBLE_EQ(raw[0].dst.weights[2], 0.5);
 
   auto [csv_status, csv_body] =
-      post("/api/landmarks/save", {{"format", "csv"}, {"path", dir + "/x"}, {"pairs", mixed}});
+      post("/api/landmarks/save", {{"format", "csv"}, {"name", "x"}, {"pairs", mixed}});
   EXPECT_EQ(csv_status, 400);
   EXPECT_NE(csv_body["error"].get<std::string>().find("CSV holds vertex pairs only"),
             std::string::npos);
@@ -218,7 +257,7 @@ TEST_F(PickApi, SavesJsonCsvAndPickedPoints) {
 
   const json vertices = json::array({mixed[1]});
   auto [ok_status, ok_body] =
-      post("/api/landmarks/save", {{"format", "csv"}, {"path", dir + "/v"}, {"pairs", vertices}});
+      post("/api/landmarks/save", {{"format", "csv"}, {"path", "v"}, {"pairs", vertices}});
   ASSERT_EQ(ok_status, 200) << ok_body.dump();
   std::istringstream csv(read_file(dir + "/v.csv"));
   const RawLandmarks raw_csv = read_landmarks_csv(csv, "v.csv");
@@ -226,7 +265,7 @@ TEST_F(PickApi, SavesJsonCsvAndPickedPoints) {
   EXPECT_EQ(raw_csv[0].src.vertex, 260);
 
   auto [pp_status, pp_body] =
-      post("/api/landmarks/save", {{"format", "pp"}, {"path", dir + "/pts.pp"}, {"pairs", mixed}});
+      post("/api/landmarks/save", {{"format", "pp"}, {"name", "pts.pp"}, {"pairs", mixed}});
   ASSERT_EQ(pp_status, 200) << pp_body.dump();
   EXPECT_EQ(pp_body["written"], json::array({dir + "/pts_m1.pp", dir + "/pts_m2.pp"}));
   std::istringstream a(read_file(dir + "/pts_m1.pp")), b(read_file(dir + "/pts_m2.pp"));
@@ -234,10 +273,10 @@ TEST_F(PickApi, SavesJsonCsvAndPickedPoints) {
       pair_picked_points(read_picked_points(a, "m1.pp"), read_picked_points(b, "m2.pp")).size(),
       2u);
 
-  // Without a path, the --save stem is used.
+  // Without a name, the --save name is used, in --save-dir.
   auto [def_status, def_body] = post("/api/landmarks/save", {{"format", "json"}, {"pairs", mixed}});
   ASSERT_EQ(def_status, 200) << def_body.dump();
-  EXPECT_TRUE(def_body["written"][0].get<std::string>().find("/default.json") != std::string::npos);
+  EXPECT_EQ(def_body["written"][0], dir + "/default.json");
 }
 
 TEST_F(PickApi, ParsesUploadedTextWithTheEnginesParsers) {
@@ -345,6 +384,177 @@ TEST_F(PickApi, QuitIsAnsweredAndRecorded) {
   EXPECT_EQ(body["quit"], true);
   EXPECT_TRUE(server_->quit_requested());
   EXPECT_TRUE(called);
+}
+
+// Issue 15, class 2: every API call needs the session token of the printed URL.
+TEST_F(PickApi, ApiCallsNeedTheSessionToken) {
+  const std::string url = server_->url();
+  ASSERT_NE(url.find("/?token=" + server_->token()), std::string::npos) << url;
+  EXPECT_EQ(server_->token().size(), 32u);
+  httplib::Client bare("127.0.0.1", port_);
+  for (const char* path : {"/api/info", "/api/mesh/1"}) {
+    auto res = bare.Get(path);
+    ASSERT_TRUE(res);
+    EXPECT_EQ(res->status, 403) << path;
+    EXPECT_NE(res->body.find("session token"), std::string::npos) << res->body;
+  }
+  auto wrong = bare.Get("/api/info", httplib::Headers{{"X-Lsmap-Token", std::string(32, '0')}});
+  ASSERT_TRUE(wrong);
+  EXPECT_EQ(wrong->status, 403);
+  auto save =
+      bare.Post("/api/landmarks/save", R"({"format": "json", "pairs": []})", "application/json");
+  ASSERT_TRUE(save);
+  EXPECT_EQ(save->status, 403);
+  auto quit = bare.Post("/api/quit", "{}", "application/json");
+  ASSERT_TRUE(quit);
+  EXPECT_EQ(quit->status, 403);
+  EXPECT_FALSE(server_->quit_requested());
+  // In the query, as the printed URL has it; and the page itself needs none.
+  auto query = bare.Get(("/api/info?token=" + server_->token()).c_str());
+  ASSERT_TRUE(query);
+  EXPECT_EQ(query->status, 200);
+  auto page = bare.Get("/");
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+}
+
+// Issue 15, class 2: saves stay in --save-dir, under plain names, and never
+// replace a file unless asked to.
+TEST_F(PickApi, SavesOnlyPlainNamesIntoTheSaveDirAndNeverOverwriteSilently) {
+  const json pairs = json::array({{{"src", {{"vertex", 1}}}, {"dst", {{"vertex", 2}}}}});
+  const std::string outside = dir_ + "-outside";
+  std::filesystem::remove_all(outside);
+  std::filesystem::create_directories(outside);
+  for (const std::string& name :
+       {outside + "/abs.json", std::string("../escaped.json"), std::string("sub/x.json"),
+        std::string("..\\x.json"), std::string("nul\0.json", 9), std::string("bell\a.json"),
+        std::string("line\nbreak.json"), std::string(".hidden.json"), std::string(".."),
+        std::string(300, 'a')}) {
+    for (const char* format : {"json", "csv", "pp"}) {
+      auto [status, body] =
+          post("/api/landmarks/save", {{"format", format}, {"name", name}, {"pairs", pairs}});
+      EXPECT_EQ(status, 400) << name << ": " << body.dump();
+      EXPECT_NE(body["error"].get<std::string>().find("expected a plain file name"),
+                std::string::npos)
+          << body.dump();
+    }
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(outside));
+  EXPECT_TRUE(std::filesystem::is_empty(dir_));
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/../escaped.json"));
+
+  auto [s1, b1] =
+      post("/api/landmarks/save", {{"format", "json"}, {"name", "k"}, {"pairs", pairs}});
+  ASSERT_EQ(s1, 200) << b1.dump();
+  const std::string first = read_file(dir_ + "/k.json");
+  const json other = json::array({{{"src", {{"vertex", 3}}}, {"dst", {{"vertex", 4}}}}});
+  auto [s2, b2] =
+      post("/api/landmarks/save", {{"format", "json"}, {"name", "k"}, {"pairs", other}});
+  EXPECT_EQ(s2, 409) << b2.dump();
+  EXPECT_NE(b2["error"].get<std::string>().find("k.json already exists in " + dir_),
+            std::string::npos)
+      << b2.dump();
+  EXPECT_NE(b2["error"].get<std::string>().find("overwrite"), std::string::npos);
+  EXPECT_EQ(read_file(dir_ + "/k.json"), first);
+  // A .pp save checks both files before writing either.
+  std::ofstream(dir_ + "/pp_m2.pp") << "mine";
+  auto [s3, b3] = post("/api/landmarks/save", {{"format", "pp"}, {"name", "pp"}, {"pairs", pairs}});
+  EXPECT_EQ(s3, 409) << b3.dump();
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/pp_m1.pp"));
+  EXPECT_EQ(read_file(dir_ + "/pp_m2.pp"), "mine");
+  auto [s4, b4] = post("/api/landmarks/save",
+                       {{"format", "json"}, {"name", "k"}, {"pairs", other}, {"overwrite", true}});
+  ASSERT_EQ(s4, 200) << b4.dump();
+  EXPECT_NE(read_file(dir_ + "/k.json"), first);
+}
+
+// Issue 15, classes 1 and 2: deep, huge, over-long and non-UTF-8 bodies.
+TEST_F(PickApi, DeepOrHugeBodiesAre400Or413) {
+  auto deep =
+      client_->Post("/api/bake", "{\"pairs\": " + std::string(200000, '['), "application/json");
+  ASSERT_TRUE(deep);
+  EXPECT_EQ(deep->status, 400);
+  EXPECT_NE(deep->body.find("nested deeper than 64 levels"), std::string::npos) << deep->body;
+  auto deep_pairs = post("/api/bake", {{"pairs", json::parse("[[[[[[[[[[[[1]]]]]]]]]]]]")}});
+  EXPECT_EQ(deep_pairs.first, 400);
+
+  // Refused from the headers, before the body is read: only the headers are sent.
+  const std::string huge = raw_exchange(
+      port_, "POST /api/landmarks/parse HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port_) +
+                 "\r\nX-Lsmap-Token: " + server_->token() +
+                 "\r\nContent-Type: application/json\r\nContent-Length: " +
+                 std::to_string(5 << 20) + "\r\n\r\n");
+  EXPECT_EQ(huge.rfind("HTTP/1.1 413", 0), 0u) << huge;
+  EXPECT_NE(huge.find("limit of 2048 KiB"), std::string::npos) << huge;
+
+  std::string many;
+  for (std::size_t i = 0; i <= kMaxPairs; ++i) many += "0,0\n";
+  auto [s1, b1] = post("/api/landmarks/parse", {{"format", "csv"}, {"text", many}});
+  EXPECT_EQ(s1, 400);
+  EXPECT_NE(b1["error"].get<std::string>().find("at most 10000"), std::string::npos) << b1.dump();
+  json pairs = json::array();
+  for (std::size_t i = 0; i <= kMaxPairs; ++i) {
+    pairs.push_back({{"src", {{"vertex", 0}}}, {"dst", {{"vertex", 0}}}});
+  }
+  auto [s2, b2] = post("/api/bake", {{"pairs", pairs}});
+  EXPECT_EQ(s2, 400);
+
+  for (const std::string& body : {std::string("{\"format\": \"csv\", \"text\": \"\xff\xfe\"}"),
+                                  std::string("{\"format\": \"csv\", \"text\": \"0,0\"}\xc3")}) {
+    auto bad = client_->Post("/api/landmarks/parse", body, "application/json");
+    ASSERT_TRUE(bad);
+    EXPECT_EQ(bad->status, 400) << bad->body;
+    EXPECT_NO_THROW(json::parse(bad->body)) << bad->body;
+  }
+  // A CSV error quoting a multi-byte character cut in the middle is still valid JSON.
+  auto [s3, b3] =
+      post("/api/landmarks/parse",
+           {{"format", "csv"}, {"text", "0," + std::string(60, 'x') + "\u00e9\u00e9\n"}});
+  EXPECT_EQ(s3, 400) << b3.dump();
+}
+
+// Issue 15, class 2: slow or silent clients do not block the others.
+TEST_F(PickApi, TricklingConnectionsDoNotBlockOtherRequests) {
+  constexpr int kTricklers = 16;  // twice httplib's default pool on a small machine
+  std::vector<int> socks;
+  for (int i = 0; i < kTricklers; ++i) {
+    const int fd = connect_loopback(port_);
+    ASSERT_GE(fd, 0);
+    const std::string start =
+        "GET /api/info HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port_) + "\r\nX-Slow: ";
+    ASSERT_GT(::send(fd, start.data(), start.size(), MSG_NOSIGNAL), 0);
+    socks.push_back(fd);
+  }
+  std::atomic<bool> done{false};
+  std::thread trickle([&] {
+    while (!done) {
+      for (const int fd : socks) ::send(fd, "a", 1, MSG_NOSIGNAL);
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    }
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  httplib::Client other("127.0.0.1", port_);
+  other.set_connection_timeout(5, 0);
+  other.set_read_timeout(5, 0);
+  auto res = other.Get("/api/info", httplib::Headers{{"X-Lsmap-Token", server_->token()}});
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  done = true;
+  trickle.join();
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+  EXPECT_LT(seconds, 3.0);
+  // A connection that sends nothing is closed after the 2 s read timeout.
+  const int silent = connect_loopback(port_);
+  ASSERT_GE(silent, 0);
+  timeval tv{10, 0};
+  ::setsockopt(silent, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  const auto t1 = std::chrono::steady_clock::now();
+  char c = 0;
+  EXPECT_EQ(::recv(silent, &c, 1, 0), 0);  // orderly close by the server
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 5.0);
+  ::close(silent);
+  for (const int fd : socks) ::close(fd);
 }
 
 }  // namespace

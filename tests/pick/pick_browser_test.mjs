@@ -56,7 +56,7 @@ try {
 function startServer() {
   const urlFile = path.join(tmp, 'url.txt');
   server = spawn(lsmap, ['pick', m1, m2, '--port', '0', '--open-url-file', urlFile,
-    '--save', path.join(tmp, 'default'), '--threads', '2'], { stdio: ['ignore', 'pipe', 'inherit'] });
+    '--save', 'default', '--save-dir', tmp, '--threads', '2'], { stdio: ['ignore', 'pipe', 'inherit'] });
   const exited = new Promise((resolve) => server.on('exit', (code, signal) => resolve({ code, signal })));
   server.exited = exited;
   return new Promise((resolve, reject) => {
@@ -65,10 +65,10 @@ function startServer() {
     const lines = readline.createInterface({ input: server.stdout });
     lines.once('line', (line) => {
       clearTimeout(timer);
-      const m = /^lsmap pick: serving (http:\/\/127\.0\.0\.1:\d+\/)$/.exec(line);
+      const m = /^lsmap pick: serving (http:\/\/127\.0\.0\.1:\d+\/)\?token=([0-9a-f]{32})$/.exec(line);
       if (!m) return reject(new Error(`unexpected first line: ${line}`));
-      check(fs.readFileSync(urlFile, 'utf8').trim() === m[1], '--open-url-file holds the URL');
-      resolve(m[1]);
+      check(fs.readFileSync(urlFile, 'utf8').trim() === `${m[1]}?token=${m[2]}`, '--open-url-file holds the URL');
+      resolve({ base: m[1], token: m[2], page: `${m[1]}?token=${m[2]}` });
     });
   });
 }
@@ -101,9 +101,11 @@ async function visibleVertex(page, candidates, not) {
 }
 
 async function main() {
-  const url = await startServer();
-  console.log(`server at ${url}`);
-  const info = await (await fetch(`${url}api/info`)).json();
+  const { base: url, token, page: pageUrl } = await startServer();
+  console.log(`server at ${pageUrl}`);
+  const auth = { 'X-Lsmap-Token': token };
+  check((await fetch(`${url}api/info`)).status === 403, 'the API refuses a call without the session token');
+  const info = await (await fetch(`${url}api/info`, { headers: auth })).json();
   if (!info.bundled) {
     server.kill('SIGTERM');
     skip('three.js was not bundled into lsmap (tools/pick/web/node_modules missing at configure time: run scripts/setup.sh, then cmake)');
@@ -123,10 +125,10 @@ async function main() {
   page.on('pageerror', (e) => pageErrors.push(String(e)));
   // Chromium logs every HTTP error as a console error; the 400s are the test's own.
   page.on('console', (m) => {
-    if (m.type() === 'error' && !m.text().includes('status of 400')) pageErrors.push(m.text());
+    if (m.type() === 'error' && !/status of (400|409)/.test(m.text())) pageErrors.push(m.text());
   });
 
-  await page.goto(url);
+  await page.goto(pageUrl);
   console.log(`page loaded (${elapsed()})`);
   await page.waitForFunction(() => window.lsmapPick && window.lsmapPick.ready, null, { timeout: 45000 });
   check(pageErrors.length === 0, `page loaded without errors ${pageErrors.join('; ')}`);
@@ -151,7 +153,7 @@ async function main() {
   // Save as JSON to a temporary path and check the file.
   const saved = path.join(tmp, 'picked.json');
   await page.selectOption('#format', 'json');
-  await page.fill('#save-path', saved);
+  await page.fill('#save-path', 'picked.json');
   await page.click('#save');
   await page.waitForSelector('#status[data-state="ok"]', { timeout: 10000 });
   const doc = JSON.parse(fs.readFileSync(saved, 'utf8'));
@@ -167,6 +169,22 @@ async function main() {
   }
   check(doc.pairs[1].src.vertex === second.v && doc.pairs[1].dst.vertex === second.v,
     `pair 2 is vertex ${second.v} on both meshes`);
+
+  // Saving again under the same name does not replace the file: the page says
+  // what to do; with "overwrite" ticked it does. Plain names only.
+  await page.click('#save');
+  await page.waitForSelector('#status[data-state="error"]', { timeout: 10000 });
+  check((await page.textContent('#status')).includes('picked.json already exists in'), 'a second save under one name is refused with a message');
+  await page.check('#overwrite');
+  await page.click('#save');
+  await page.waitForSelector('#status[data-state="ok"]', { timeout: 10000 });
+  await page.uncheck('#overwrite');
+  await page.fill('#save-path', '../escaped.json');
+  await page.click('#save');
+  await page.waitForSelector('#status[data-state="error"]', { timeout: 10000 });
+  check((await page.textContent('#status')).includes('expected a plain file name'), 'a save path with a separator is refused');
+  check(!fs.existsSync(path.join(tmp, '..', 'escaped.json')), 'nothing was written outside --save-dir');
+  await page.fill('#save-path', 'picked.json');
 
   // CSV cannot hold a point on a face: the page shows the server's message.
   await page.selectOption('#format', 'csv');
@@ -232,7 +250,7 @@ async function main() {
 
   await context.close();
   context = null;
-  const quit = await fetch(`${url}api/quit`, { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: '{}' });
+  const quit = await fetch(`${url}api/quit`, { method: 'POST', headers: { 'Content-Type': 'application/json', ...auth }, body: '{}' });
   check(quit.status === 200, 'POST /api/quit answered');
   const end = await Promise.race([server.exited, new Promise((r) => setTimeout(() => r(null), 10000))]);
   check(end && end.code === 0, `lsmap pick exited 0 after /api/quit (${JSON.stringify(end)})`);

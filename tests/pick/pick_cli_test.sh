@@ -32,6 +32,7 @@ grep -q "bad.csv" "$tmp/err" || fail "the error names the landmark file"
 # start: the first stdout line is the URL, the URL file holds it too.
 start() {
   "$lsmap" pick "$m1" "$m2" --landmarks "$repo/data/e2/landmarks.csv" --open-url-file "$tmp/url" \
+    --save-dir "$tmp/saves" \
     --threads 2 >"$tmp/stdout" 2>"$tmp/stderr" &
   pid=$!
   for _ in $(seq 100); do
@@ -39,9 +40,11 @@ start() {
     sleep 0.1
   done
   line="$(head -n1 "$tmp/stdout")"
-  [[ "$line" =~ ^lsmap\ pick:\ serving\ (http://127\.0\.0\.1:[0-9]+/)$ ]] || fail "first line: '$line'"
+  [[ "$line" =~ ^lsmap\ pick:\ serving\ (http://127\.0\.0\.1:[0-9]+/)\?token=([0-9a-f]{32})$ ]] ||
+    fail "first line: '$line'"
   url="${BASH_REMATCH[1]}"
-  [[ "$(cat "$tmp/url")" == "$url" ]] || fail "--open-url-file holds $(cat "$tmp/url"), not $url"
+  token="${BASH_REMATCH[2]}"
+  [[ "$(cat "$tmp/url")" == "${url}?token=$token" ]] || fail "--open-url-file holds $(cat "$tmp/url")"
 }
 stop_with() {  # stop_with SIGNAL
   kill -s "$1" "$pid"
@@ -51,7 +54,15 @@ stop_with() {  # stop_with SIGNAL
   echo "ok: stopped by $1 with exit 0"
 }
 
+mkdir -p "$tmp/saves"
+expect_exit 2 pick "$m1" "$m2" --save-dir "$tmp/no-such-folder"
+expect_exit 2 pick "$m1" "$m2" --save ../up
 start
+code=$(curl -s -o /dev/null -w '%{http_code}' "${url}api/info")
+[[ $code -eq 403 ]] || fail "GET /api/info without the token: HTTP $code, expected 403"
+code=$(curl -s -o /dev/null -w '%{http_code}' "${url}api/info?token=$token")
+[[ $code -eq 200 ]] || fail "GET /api/info?token=: HTTP $code"
+curl() { command curl -H "X-Lsmap-Token: $token" "$@"; }
 curl -sf "${url}api/info" >"$tmp/info.json" || fail "GET /api/info"
 grep -q '"vertices":1000' "$tmp/info.json" || fail "info: $(head -c 300 "$tmp/info.json")"
 grep -q '"vertex":' "$tmp/info.json" || fail "info holds the --landmarks pairs"
@@ -62,6 +73,21 @@ code=$(curl -s -o "$tmp/bake.json" -w '%{http_code}' -H 'Content-Type: applicati
 [[ $code -eq 400 ]] || fail "conflicting landmarks: HTTP $code"
 grep -q '"error"' "$tmp/bake.json" || fail "400 carries the message"
 echo "ok: API over curl; conflicting landmarks -> 400: $(head -c 200 "$tmp/bake.json")"
+# Saves: plain names into --save-dir only, no silent overwrite.
+pairs='[{"src":{"vertex":0},"dst":{"vertex":0}}]'
+for name in "$tmp/abs.json" "../up.json" "a/b.json" ".hidden.json"; do
+  code=$(curl -s -o "$tmp/save.json" -w '%{http_code}' -H 'Content-Type: application/json' \
+    -d "{\"format\":\"json\",\"name\":\"$name\",\"pairs\":$pairs}" "${url}api/landmarks/save")
+  [[ $code -eq 400 ]] || fail "save as '$name': HTTP $code: $(cat "$tmp/save.json")"
+done
+[[ ! -e $tmp/abs.json && ! -e $tmp/up.json ]] || fail "a save escaped --save-dir"
+save_once() { curl -s -o "$tmp/save.json" -w '%{http_code}' -H 'Content-Type: application/json' \
+  -d "{\"format\":\"csv\",\"name\":\"k\",\"pairs\":$pairs${1:-}}" "${url}api/landmarks/save"; }
+[[ $(save_once) -eq 200 && -s $tmp/saves/k.csv ]] || fail "save k.csv: $(cat "$tmp/save.json")"
+[[ $(save_once) -eq 409 ]] || fail "second save of k.csv: $(cat "$tmp/save.json")"
+grep -q 'already exists' "$tmp/save.json" || fail "409 says why: $(cat "$tmp/save.json")"
+[[ $(save_once ',"overwrite":true') -eq 200 ]] || fail "overwrite: $(cat "$tmp/save.json")"
+echo "ok: token required, saves confined to --save-dir, no silent overwrite"
 code=$(curl -s -o /dev/null -w '%{http_code}' -d 'x=1' "${url}api/quit")
 [[ $code -eq 403 ]] || fail "form POST to /api/quit: HTTP $code, expected 403"
 port="${url##*:}"; port="${port%/}"

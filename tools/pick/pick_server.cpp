@@ -3,8 +3,10 @@
 #include <httplib.h>
 
 #include <atomic>
+#include <cstdio>
 #include <iostream>
 #include <mutex>
+#include <random>
 
 #include "lsmap/core/error.h"
 #include "pick_assets.h"
@@ -17,10 +19,63 @@ namespace {
 /// loopback connection saves.
 constexpr const char* kJson = "application/json; charset=utf-8";
 
+/// JSON text of an answer. Messages may quote the request's bytes (a parse error
+/// shows what it read), which need not be UTF-8: those are replaced, not thrown on.
+std::string dump(const nlohmann::json& j) {
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 void send_error(httplib::Response& res, int status, const std::string& kind,
                 const std::string& message) {
   res.status = status;
-  res.set_content(nlohmann::json{{"error", message}, {"kind", kind}}.dump(), kJson);
+  res.set_content(dump(nlohmann::json{{"error", message}, {"kind", kind}}), kJson);
+}
+
+/// 32 hex digits from the system's random source: the session token.
+std::string random_token() {
+  std::random_device rd;
+  std::string out;
+  char hex[9];
+  for (int i = 0; i < 4; ++i) {
+    std::snprintf(hex, sizeof hex, "%08x", static_cast<unsigned>(rd()));
+    out += hex;
+  }
+  return out;
+}
+
+/// Compares in time independent of where the strings differ.
+bool same_secret(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  unsigned char diff = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+/// Largest body each POST endpoint takes (docs/picker.md, "Limits").
+std::size_t body_limit(const std::string& path) {
+  if (path == "/api/landmarks/parse") return kMaxParseBody;
+  if (path == "/api/quit") return 1024;
+  return kMaxPairsBody;
+}
+
+/// Parses a request body with the nesting limit of landmark files.
+nlohmann::json parse_body(const std::string& body) {
+  struct TooDeep {};
+  const nlohmann::json::parser_callback_t depth_limit =
+      [](int depth, nlohmann::json::parse_event_t event, nlohmann::json&) {
+        if ((event == nlohmann::json::parse_event_t::object_start ||
+             event == nlohmann::json::parse_event_t::array_start) &&
+            depth >= max_json_depth) {
+          throw TooDeep{};
+        }
+        return true;
+      };
+  try {
+    return nlohmann::json::parse(body, depth_limit);
+  } catch (const TooDeep&) {
+    throw RequestError("request: arrays and objects nested deeper than " +
+                       std::to_string(max_json_depth) + " levels");
+  }
 }
 
 bool starts_with(const std::string& s, const std::string& prefix) {
@@ -34,6 +89,7 @@ struct PickServer::Impl {
   httplib::Server server;
   std::string host;
   int port = 0;
+  std::string token = random_token();
   std::atomic<bool> quit{false};
   std::mutex quit_mutex;
   std::function<void()> quit_callback;
@@ -50,8 +106,10 @@ struct PickServer::Impl {
   httplib::Server::Handler json_post(std::function<nlohmann::json(const nlohmann::json&)> fn) {
     return [fn](const httplib::Request& req, httplib::Response& res) {
       try {
-        const nlohmann::json body = nlohmann::json::parse(req.body);
-        res.set_content(fn(body).dump(), kJson);
+        const nlohmann::json body = parse_body(req.body);
+        res.set_content(dump(fn(body)), kJson);
+      } catch (const ConflictError& e) {
+        send_error(res, 409, "conflict", e.what());
       } catch (const nlohmann::json::exception& e) {
         send_error(res, 400, "request", std::string("request: invalid JSON: ") + e.what());
       } catch (const RequestError& e) {
@@ -69,7 +127,8 @@ struct PickServer::Impl {
       }
       if (res.status >= 400) {
         std::cerr << "lsmap pick: " << req.method << " " << req.path << ": " << res.status << ": "
-                  << nlohmann::json::parse(res.body).at("error").get<std::string>() << "\n";
+                  << nlohmann::json::parse(res.body).at("error").get<std::string>().substr(0, 500)
+                  << "\n";
       }
     };
   }
@@ -81,6 +140,19 @@ struct PickServer::Impl {
       send_error(res, 403, "request", "request: Host must be this server's 127.0.0.1 address");
       return httplib::Server::HandlerResponse::Handled;
     }
+    // Every API call carries the session token of the printed URL (the page
+    // reads it from its own address); the static files hold no data.
+    if (starts_with(req.path, "/api/")) {
+      const std::string given = req.has_header("X-Lsmap-Token")
+                                    ? req.get_header_value("X-Lsmap-Token")
+                                    : req.get_param_value("token");
+      if (!same_secret(given, token)) {
+        send_error(res, 403, "request",
+                   "request: missing or wrong session token; open the URL that lsmap pick printed "
+                   "(it ends in ?token=...)");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
     if (req.method == "POST") {
       const std::string origin = req.get_header_value("Origin");
       const std::string self = "://" + req.get_header_value("Host");
@@ -88,6 +160,17 @@ struct PickServer::Impl {
       if (!same_origin || !starts_with(req.get_header_value("Content-Type"), "application/json")) {
         send_error(res, 403, "request",
                    "request: POST needs Content-Type application/json from this page's origin");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+      // Refused before the body is read (the pre-routing handler runs first).
+      const std::size_t limit = body_limit(req.path);
+      const std::string length = req.get_header_value("Content-Length");
+      const bool digits = length.find_first_not_of("0123456789") == std::string::npos;
+      if (!length.empty() && (!digits || length.size() > 15 || std::stoull(length) > limit)) {
+        send_error(res, 413, "request",
+                   "request: the body is larger than this endpoint's limit of " +
+                       std::to_string(limit / 1024) + " KiB");
+        res.set_header("Connection", "close");
         return httplib::Server::HandlerResponse::Handled;
       }
     }
@@ -101,7 +184,14 @@ struct PickServer::Impl {
       int yes = 1;
       setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, reinterpret_cast<const void*>(&yes), sizeof yes);
     });
-    server.set_payload_max_length(std::size_t{256} << 20);
+    // Bodies without a Content-Length (chunked) stop at the largest endpoint limit.
+    server.set_payload_max_length(kMaxPairsBody);
+    // A connection that sends nothing for 2 s is closed, and 64 threads serve
+    // connections, so a few slow or trickling clients cannot block the page.
+    server.set_read_timeout(2, 0);
+    server.set_write_timeout(5, 0);
+    server.set_keep_alive_timeout(2);
+    server.new_task_queue = [] { return new httplib::ThreadPool(kServerThreads); };
     server.set_pre_routing_handler(
         [this](const httplib::Request& req, httplib::Response& res) { return guard(req, res); });
     server.set_exception_handler(
@@ -109,7 +199,7 @@ struct PickServer::Impl {
           send_error(res, 500, "internal", "internal error");
         });
     server.Get("/api/info", [this](const httplib::Request&, httplib::Response& res) {
-      res.set_content(session.info(three_bundled()).dump(), kJson);
+      res.set_content(dump(session.info(three_bundled())), kJson);
     });
     server.Get(R"(/api/mesh/(\d+))", [this](const httplib::Request& req, httplib::Response& res) {
       const std::string which = req.matches[1];
@@ -185,7 +275,13 @@ void PickServer::on_quit(std::function<void()> callback) {
 }
 
 std::string PickServer::url() const {
+  return "http://" + impl_->host + ":" + std::to_string(impl_->port) + "/?token=" + impl_->token;
+}
+
+std::string PickServer::base_url() const {
   return "http://" + impl_->host + ":" + std::to_string(impl_->port) + "/";
 }
+
+const std::string& PickServer::token() const { return impl_->token; }
 
 }  // namespace lsmap::pick

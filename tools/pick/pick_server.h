@@ -3,6 +3,7 @@
 /// The HTTP side of `lsmap pick` (cpp-httplib): the embedded page and the JSON
 /// API of docs/picker.md, on 127.0.0.1 only.
 
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <string>
@@ -11,11 +12,22 @@
 
 namespace lsmap::pick {
 
-/// Serves a PickSession. Requests are answered on httplib's thread pool; every
-/// error a request causes becomes an HTTP error with the engine's message, never
-/// a crash. Requests whose Host header is not this server's own address, and
-/// POSTs that are not `application/json` or come from another origin, get 403
-/// (a page of another site cannot drive the picker or write files).
+/// Threads that serve connections (each connection holds one while it is open).
+constexpr int kServerThreads = 64;
+/// Largest body of POST /api/landmarks/parse (an uploaded landmark file).
+constexpr std::size_t kMaxParseBody = std::size_t{2} << 20;
+/// Largest body of the other POST endpoints (a pair list).
+constexpr std::size_t kMaxPairsBody = std::size_t{4} << 20;
+
+/// Serves a PickSession. Requests are answered on a pool of kServerThreads
+/// threads, with a 2 s read timeout; every error a request causes becomes an
+/// HTTP error with the engine's message, never a crash. Refused with 403:
+/// requests whose Host header is not this server's own address, API calls
+/// without the session token (header `X-Lsmap-Token` or query `token`), and
+/// POSTs that are not `application/json` or come from another origin (a page of
+/// another site, or another local user, cannot drive the picker or write files).
+/// Bodies over the endpoint's limit get 413, bodies nested deeper than
+/// max_json_depth 400.
 class PickServer {
  public:
   /// @param session  must outlive the server.
@@ -44,8 +56,14 @@ class PickServer {
   /// nothing more happens, the owner polls quit_requested().
   void on_quit(std::function<void()> callback);
 
-  /// "http://HOST:PORT/" after bind().
+  /// "http://HOST:PORT/?token=TOKEN" after bind(): the page's address.
   std::string url() const;
+
+  /// "http://HOST:PORT/" after bind().
+  std::string base_url() const;
+
+  /// The session token every API call must carry (random, 32 hex digits).
+  const std::string& token() const;
 
  private:
   struct Impl;

@@ -1,5 +1,7 @@
 #include "pick_session.h"
 
+#include <sys/stat.h>
+
 #include <cstdint>
 #include <cstring>
 #include <sstream>
@@ -49,10 +51,24 @@ std::string string_member(const nlohmann::json& request, const char* key) {
   return v.get<std::string>();
 }
 
-std::string optional_path(const nlohmann::json& request) {
-  if (!request.contains("path") || request.at("path").is_null()) return {};
-  if (!request.at("path").is_string()) throw RequestError("request: \"path\" must be a string");
-  return request.at("path").get<std::string>();
+/// The page's file name for a save (key "name", or "path" as before).
+std::string optional_name(const nlohmann::json& request) {
+  for (const char* key : {"name", "path"}) {
+    if (!request.contains(key) || request.at(key).is_null()) continue;
+    if (!request.at(key).is_string()) {
+      throw RequestError(std::string("request: \"") + key + "\" must be a string");
+    }
+    const std::string name = request.at(key).get<std::string>();
+    if (!name.empty()) return name;
+  }
+  return {};
+}
+
+void check_pair_count(std::size_t n) {
+  if (n > kMaxPairs) {
+    throw RequestError("request: " + std::to_string(n) + " landmark pairs; at most " +
+                       std::to_string(kMaxPairs) + " are accepted");
+  }
 }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
@@ -72,6 +88,20 @@ std::string side_label(const MeshPoint& p) {
 }
 
 }  // namespace
+
+void check_plain_file_name(const std::string& name, const std::string& what) {
+  const auto bad = [&](const std::string& why) {
+    throw RequestError(what + ": expected a plain file name in the save folder, " + why);
+  };
+  if (name.empty()) bad("not an empty one");
+  if (name.size() > 200) bad("of at most 200 bytes");
+  if (name[0] == '.') bad("not one starting with '.'");
+  for (const char c : name) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '/' || c == '\\') bad("without '/' or '\\' (saves go into --save-dir only)");
+    if (u < 0x20 || u == 0x7f) bad("without NUL or other control characters");
+  }
+}
 
 std::string base64(const void* data, std::size_t size) {
   static const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -120,7 +150,8 @@ nlohmann::json PickSession::info(bool three_bundled) const {
             {"laplacian", to_string(o.laplacian)},
             {"distance", to_string(o.distance)},
             {"component_policy", options_.policy == ComponentPolicy::pin ? "pin" : "require"},
-            {"save_stem", options_.save_stem}}},
+            {"save_stem", options_.save_stem},
+            {"save_dir", options_.save_dir}}},
           {"pairs", initial_pairs_}};
 }
 
@@ -140,6 +171,7 @@ std::string PickSession::mesh_buffer(int which) const {
 
 Landmarks PickSession::resolve_pairs(const nlohmann::json& pairs, LandmarkReport* report) const {
   if (!pairs.is_array()) throw RequestError("request: \"pairs\" must be an array");
+  check_pair_count(pairs.size());
   const nlohmann::json doc = {
       {"format", "landmark-pairs"}, {"version", 1}, {"index_base", 0}, {"pairs", pairs}};
   std::istringstream in(doc.dump());
@@ -170,6 +202,7 @@ nlohmann::json PickSession::parse_landmarks(const nlohmann::json& request) const
   } else {
     throw RequestError("request: \"format\" must be csv, json or pp, not \"" + format + "\"");
   }
+  check_pair_count(raw.size());
   ResolveReport rr;
   const Landmarks resolved = resolve_landmarks(raw, m1_.mesh, m2_.mesh, source, {}, &rr);
   return {{"pairs", pairs_to_json(resolved)}, {"notes", rr.notes}};
@@ -186,14 +219,12 @@ nlohmann::json PickSession::export_landmarks(const nlohmann::json& request) cons
   const std::string format = string_member(request, "format");
   const Landmarks lm = resolve_pairs(member(request, "pairs"), nullptr);
   if (lm.empty()) throw RequestError("save: there are no landmark pairs to save");
-  std::string path = optional_path(request);
+  std::string path = optional_name(request);
   if (path.empty()) path = options_.save_stem;
+  check_plain_file_name(path, "save");
   nlohmann::json files = nlohmann::json::array();
-  auto add = [&files](const std::string& file, const std::string& text) {
-    const auto slash = file.find_last_of('/');
-    files.push_back({{"path", file},
-                     {"name", slash == std::string::npos ? file : file.substr(slash + 1)},
-                     {"text", text}});
+  auto add = [&files, this](const std::string& file, const std::string& text) {
+    files.push_back({{"path", options_.save_dir + "/" + file}, {"name", file}, {"text", text}});
   };
   std::ostringstream os;
   if (format == "csv") {
@@ -231,11 +262,26 @@ nlohmann::json PickSession::export_landmarks(const nlohmann::json& request) cons
 
 nlohmann::json PickSession::save_landmarks(const nlohmann::json& request) const {
   const nlohmann::json exported = export_landmarks(request);
+  const bool overwrite = request.contains("overwrite") && request.at("overwrite").is_boolean() &&
+                         request.at("overwrite").get<bool>();
+  // Every file of the set is checked before the first is written (.pp saves two).
+  if (!overwrite) {
+    for (const nlohmann::json& f : exported.at("files")) {
+      struct stat st {};
+      if (::lstat(f.at("path").get<std::string>().c_str(), &st) == 0) {
+        throw ConflictError("save: " + f.at("name").get<std::string>() + " already exists in " +
+                            options_.save_dir +
+                            "; choose another file name, or tick \"overwrite\" to replace it");
+      }
+    }
+  }
   nlohmann::json written = nlohmann::json::array();
   for (const nlohmann::json& f : exported.at("files")) {
     const std::string path = f.at("path").get<std::string>();
     const std::string text = f.at("text").get<std::string>();
-    write_file_atomically(path, [&text](std::ostream& os) { os << text; });
+    write_file_atomically(
+        path, [&text](std::ostream& os) { os << text; },
+        overwrite ? IfExists::replace : IfExists::fail);
     written.push_back(path);
   }
   return {{"written", written}, {"pairs", exported.at("pairs")}};

@@ -23,14 +23,24 @@
 
 namespace lsmap::pick {
 
+/// Most landmark pairs one request may hold (a picker is for hand-picked pairs).
+constexpr std::size_t kMaxPairs = 10000;
+
 /// How the session maps and where it saves.
 struct PickOptions {
   MapOptions map;                                     ///< used by every bake
   ComponentPolicy policy = ComponentPolicy::require;  ///< components without landmarks
-  /// Where "Save" writes when the page gives no path: a file stem, the format's
-  /// extension is added (`.csv`, `.json`, `_m1.pp` + `_m2.pp`).
+  /// The one folder saves write into (`--save-dir`; made absolute by the command).
+  std::string save_dir = ".";
+  /// The file name "Save" uses when the page gives none: a plain name, the
+  /// format's extension is added (`.csv`, `.json`, `_m1.pp` + `_m2.pp`).
   std::string save_stem = "landmarks";
 };
+
+/// Checks that `name` is a plain file name: not empty, at most 200 bytes, no
+/// '/', '\\', NUL or other control character, not starting with '.'.
+/// @throws RequestError  naming `what` and the rule that was broken.
+void check_plain_file_name(const std::string& name, const std::string& what);
 
 /// One input mesh and the name it was given on the command line.
 struct PickMesh {
@@ -43,6 +53,12 @@ struct PickMesh {
 class RequestError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// A save that would replace an existing file without `"overwrite": true` (HTTP 409).
+class ConflictError : public RequestError {
+ public:
+  using RequestError::RequestError;
 };
 
 /// Session state of the picker. Thread-safe: bake() holds a mutex, the other
@@ -78,11 +94,15 @@ class PickSession {
   nlohmann::json load_landmark_files(const std::vector<std::string>& paths) const;
 
   /// The files a save would write, without writing them: `{"format":
-  /// "csv"|"json"|"pp", "pairs": [...], "path": optional}` → `{"files":
-  /// [{"path", "name", "text"}]}`. CSV needs vertex pairs only.
+  /// "csv"|"json"|"pp", "pairs": [...], "name": optional}` → `{"files":
+  /// [{"path", "name", "text"}]}`. `name` (also accepted as `path`) must be a
+  /// plain file name (check_plain_file_name()); the files lie in the save
+  /// folder. CSV needs vertex pairs only. At most kMaxPairs pairs.
   nlohmann::json export_landmarks(const nlohmann::json& request) const;
 
-  /// export_landmarks(), then writes each file atomically (lsmap::io).
+  /// export_landmarks(), then writes each file atomically (lsmap::io) into the
+  /// save folder. An existing file is replaced only with `"overwrite": true`;
+  /// otherwise ConflictError says so, and nothing is written.
   /// Returns `{"written": [paths], "pairs": n}`.
   nlohmann::json save_landmarks(const nlohmann::json& request) const;
 

@@ -8,19 +8,36 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <ostream>
 #include <string>
 
 #include "lsmap/core/error.h"
+#include "lsmap/io/cleanup_registry.h"
 
 namespace lsmap {
 namespace {
 
 std::string errno_text() { return std::strerror(errno); }
 
+/// Removes `<name>.tmp-<pid>-...` files beside `path` whose process is gone (a run
+/// killed with SIGKILL, which no handler sees). Files of live processes are left alone.
+void remove_stale_temps_beside(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  const std::string prefix = p.filename().string() + atomic_temp_marker;
+  const fs::path folder = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  std::error_code ec;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    if (owner_process_is_gone(name.substr(prefix.size()))) fs::remove(it->path(), ec);
+  }
+}
+
 /// Creates a fresh, empty file beside `path` (mode 0666 less the umask) and returns its name.
-std::string create_temp_beside(const std::string& path) {
+std::string create_temp_beside(const std::string& path, int& handle) {
   static std::atomic<unsigned> counter{0};
   const auto stamp =
       static_cast<unsigned long long>(std::chrono::steady_clock::now().time_since_epoch().count());
@@ -28,16 +45,20 @@ std::string create_temp_beside(const std::string& path) {
     const std::string name = path + ".tmp-" + std::to_string(::getpid()) + "-" +
                              std::to_string(stamp % 1000000007ULL) + "-" +
                              std::to_string(counter.fetch_add(1));
+    unregister_cleanup(handle);
+    handle = register_cleanup(name, CleanupKind::file);
     const int fd = ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd >= 0) {
       ::close(fd);
       return name;
     }
-    if (errno != EEXIST) {
-      throw_input_error(path, "",
-                        "cannot create temporary file " + name + " (" + errno_text() +
-                            "); expected a writable directory");
+    if (errno == EEXIST) continue;
+    if (errno == ENAMETOOLONG) {
+      throw_input_error(path, "", "the file name is too long; expected a shorter output name");
     }
+    throw_input_error(path, "",
+                      std::string("cannot create a file in its folder (") + errno_text() +
+                          "); expected a writable folder");
   }
   throw_input_error(path, "", "cannot create a unique temporary file");
 }
@@ -53,12 +74,21 @@ bool sync_file(const std::string& name) {
 }  // namespace
 
 void write_file_atomically(const std::string& path,
-                           const std::function<void(std::ostream&)>& writer) {
-  const std::string temp = create_temp_beside(path);
+                           const std::function<void(std::ostream&)>& writer, IfExists if_exists) {
+  remove_stale_temps_beside(path);
+  // Registered before it exists, so that a signal between its creation and the
+  // rename cannot leave it behind (cleanup_registry.h).
+  std::string temp;
+  int handle = -1;
+  struct Unregister {
+    int& h;
+    ~Unregister() { unregister_cleanup(h); }
+  } unregister{handle};
+  temp = create_temp_beside(path, handle);
   try {
     {
       std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-      if (!out) throw_input_error(path, "", "cannot open temporary file " + temp + " for writing");
+      if (!out) throw_input_error(path, "", "cannot open a temporary file beside it for writing");
       writer(out);
       out.flush();
       if (!out) throw_input_error(path, "", "write failed (disk full?)");
@@ -67,8 +97,17 @@ void write_file_atomically(const std::string& path,
     }
     if (!sync_file(temp))
       throw_input_error(path, "", "syncing the file failed (" + errno_text() + ")");
-    if (std::rename(temp.c_str(), path.c_str()) != 0) {
-      throw_input_error(path, "", "cannot rename temporary file onto it (" + errno_text() + ")");
+    if (if_exists == IfExists::fail) {
+      if (::link(temp.c_str(), path.c_str()) != 0) {
+        if (errno == EEXIST) {
+          throw_input_error(path, "",
+                            "already exists; expected a new file name (it was not replaced)");
+        }
+        throw_input_error(path, "", "cannot create the file (" + errno_text() + ")");
+      }
+      std::remove(temp.c_str());
+    } else if (std::rename(temp.c_str(), path.c_str()) != 0) {
+      throw_input_error(path, "", "cannot move the written file into place (" + errno_text() + ")");
     }
   } catch (...) {
     std::remove(temp.c_str());

@@ -23,10 +23,13 @@ function setStatus(text, kind = 'info') {
   s.dataset.state = kind;
 }
 
+// The session token of the URL lsmap pick printed; every API call carries it.
+const TOKEN = new URLSearchParams(location.search).get('token') || '';
+
 async function api(path, body) {
   const res = await fetch(path, {
     method: 'POST',
-    headers: { 'Content-Type': 'application/json' },
+    headers: { 'Content-Type': 'application/json', 'X-Lsmap-Token': TOKEN },
     body: JSON.stringify(body),
   });
   const answer = await res.json().catch(() => ({ error: `HTTP ${res.status}` }));
@@ -42,7 +45,7 @@ function decodeFloat32(b64) {
 }
 
 async function fetchMesh(which) {
-  const res = await fetch(`/api/mesh/${which}`);
+  const res = await fetch(`/api/mesh/${which}`, { headers: { 'X-Lsmap-Token': TOKEN } });
   if (!res.ok) throw new Error(`mesh ${which}: HTTP ${res.status}`);
   const buf = await res.arrayBuffer();
   const dv = new DataView(buf);
@@ -307,13 +310,14 @@ function attachPicking(which) {
 // ---------------------------------------------------------------- save / load
 
 function saveRequest() {
-  const path = $('#save-path').value.trim();
-  const req = { format: $('#format').value, pairs: state.pairs };
-  if (path) req.path = path;
+  const name = $('#save-path').value.trim();
+  const req = { format: $('#format').value, pairs: state.pairs, overwrite: $('#overwrite').checked };
+  if (name) req.name = name;
   return req;
 }
 
 async function save() {
+  setStatus('saving…', 'busy');
   try {
     const r = await api('/api/landmarks/save', saveRequest());
     setStatus(`saved ${r.pairs} pair(s) to ${r.written.join(', ')}`, 'ok');
@@ -450,7 +454,9 @@ window.lsmapPick = {
 
 async function start() {
   try {
-    state.info = await (await fetch('/api/info')).json();
+    const infoRes = await fetch('/api/info', { headers: { 'X-Lsmap-Token': TOKEN } });
+    if (!infoRes.ok) throw new Error((await infoRes.json().catch(() => ({}))).error || `HTTP ${infoRes.status}`);
+    state.info = await infoRes.json();
     $('#m1-name').textContent = state.info.m1.path;
     $('#m2-name').textContent = state.info.m2.path;
     $('#meshinfo').textContent =
