@@ -183,8 +183,10 @@ const Register reg{Command{
                      "report.json")
           ->required();
       add_mapping_options(app, a->mapping);
-      app.add_option("--iterations", a->iterations, "Enrichment iterations (default 3)")
-          ->check(CLI::NonNegativeNumber);
+      app.add_option(
+             "--iterations", a->iterations,
+             "Enrichment iterations, at most 1000 (default 3; stops early when one adds no pair)")
+          ->check(CLI::Range(0, 1000));
       app.add_option("--group-separation", a->group_separation,
                      "Laplace Voronoi: sites this many constraint spacings apart share one "
                      "solve (paper 0 = one solve per site, fast 4)");

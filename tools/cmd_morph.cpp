@@ -51,7 +51,9 @@ const Register reg{Command{
           ->required();
       app.add_option("--out,-o", a->out, "Output folder for frame_000.* ... frame_<N-1>.*")
           ->required();
-      app.add_option("--frames,-n", a->frames, "Number of frames including both ends (default 4)");
+      app.add_option("--frames,-n", a->frames,
+                     "Number of frames including both ends, 2..10000 (default 4)")
+          ->check(CLI::Range(2, 10000));
       app.add_option("--format", a->format, "obj (default), off, ply")
           ->check(CLI::IsMember({"obj", "off", "ply"}));
       return [a] { return run_morph(*a); };

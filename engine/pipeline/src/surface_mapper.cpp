@@ -192,6 +192,9 @@ void SurfaceMapper::iterate() {
 }
 
 int SurfaceMapper::iterations() const { return impl_->iterations; }
+std::size_t SurfaceMapper::pair_count() const {
+  return impl_->landmarks.size() + impl_->added.size();
+}
 const Points& SurfaceMapper::m1_as_m2() const { return impl_->sides[Side::m1].mapped; }
 const Points& SurfaceMapper::m2_as_m1() const { return impl_->sides[Side::m2].mapped; }
 
@@ -226,7 +229,13 @@ MapResult map_surfaces(const Mesh& m1, const Mesh& m2, const Landmarks& landmark
                        const MapOptions& options,
                        const std::array<std::vector<Index>, 2>& pin_vertices) {
   SurfaceMapper mapper(m1, m2, landmarks, options, pin_vertices);
-  for (int i = 0; i < options.iterations; ++i) mapper.iterate();
+  for (int i = 0; i < options.iterations; ++i) {
+    const std::size_t before = mapper.pair_count();
+    mapper.iterate();
+    // Converged: no pair was added, so the systems, their Voronoi diagrams and
+    // the candidates of a next iteration are the same, and it would add none either.
+    if (mapper.pair_count() == before) break;
+  }
   return mapper.result(options.compute_metrics);
 }
 

@@ -33,6 +33,8 @@ class SurfaceMapper {
 
   /// Iterations done so far.
   int iterations() const;
+  /// Landmarks plus the pairs enrichment added so far.
+  std::size_t pair_count() const;
   /// The current result (positions, correspondences, statistics). Metrics are
   /// computed on request here (they need closest-point queries on both meshes).
   MapResult result(bool with_metrics) const;
@@ -45,8 +47,9 @@ class SurfaceMapper {
   std::unique_ptr<Impl> impl_;
 };
 
-/// One-call mapping: construct a SurfaceMapper, run options.iterations
-/// iterations, and return the result (with metrics if options.compute_metrics).
+/// One-call mapping: construct a SurfaceMapper, run up to options.iterations
+/// iterations, stopping after one that adds no pair (the next would add none
+/// either), and return the result (with metrics if options.compute_metrics).
 MapResult map_surfaces(const Mesh& m1, const Mesh& m2, const Landmarks& landmarks,
                        const MapOptions& options = {},
                        const std::array<std::vector<Index>, 2>& pin_vertices = {});
