@@ -73,8 +73,16 @@ std::size_t parse_memory_size(const std::string& text, const std::string& what) 
     if (!unit.empty()) return bad();
   }
   const double bytes = number * scale;
-  if (bytes >= static_cast<double>(std::numeric_limits<std::size_t>::max())) return bad();
-  return static_cast<std::size_t>(bytes);
+  if (bytes >= 0x1p63) {
+    throw UsageError(what + ": '" + text + "' is larger than any machine's memory; expected at " +
+                     "most 8 EiB, or 0/none for no cap");
+  }
+  // A positive size below one byte would truncate to 0, which means "no cap".
+  if (bytes > 0 && bytes < 1) {
+    throw UsageError(what + ": '" + text +
+                     "' is less than one byte; expected at least 1 (bytes), or 0/none for no cap");
+  }
+  return static_cast<std::size_t>(std::ceil(bytes));
 }
 
 std::size_t resolve_memory_cap(const std::string& option) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "landmark_files.h"
 #include "lsmap/landmarks/landmark_file.h"
 #include "lsmap/landmarks/validate.h"
 #include "lsmap/mesh/mesh.h"

@@ -33,8 +33,7 @@ int run_eval(const EvalArgs& a) {
   const Mesh target = read_mesh(a.target);
   GroundTruth truth = GroundTruth::identity();
   if (a.gt != "identity") {
-    std::ifstream in(a.gt, std::ios::binary);
-    if (!in) throw_input_error(a.gt, "", "cannot open the ground-truth file");
+    std::ifstream in = open_text_input(a.gt, "a ground-truth file");
     if (a.gt_format == "dense") {
       DenseMapFormat f;
       f.index_base = a.gt_base;

@@ -1,8 +1,10 @@
 // lsmap lsmesh: least-squares mesh of one mesh from a set of its own vertices
 // (thesis §5.1, Fig. 5.1), with a JSON report of errors and timings.
+#include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -36,14 +38,22 @@ bool parse_counts(const std::string& text, std::vector<Index>& counts) {
   std::string item;
   while (std::getline(ss, item, ',')) {
     if (item.empty() || item.find_first_not_of("0123456789") != std::string::npos) return false;
-    counts.push_back(static_cast<Index>(std::stol(item)));
+    // Counts beyond Index would wrap (4294967297 -> 1) or throw out_of_range.
+    long long k = 0;
+    const auto r = std::from_chars(item.data(), item.data() + item.size(), k);
+    if (r.ec != std::errc() || k > std::numeric_limits<Index>::max()) {
+      throw UsageError("--constraints: " + item.substr(0, 30) + (item.size() > 30 ? "..." : "") +
+                       " is too large; expected a count of at most " +
+                       std::to_string(std::numeric_limits<Index>::max()) +
+                       " (and at most the mesh's vertex count)");
+    }
+    counts.push_back(static_cast<Index>(k));
   }
   return !counts.empty();
 }
 
 std::vector<Index> read_index_file(const std::string& path, Index n) {
-  std::ifstream in(path);
-  if (!in) throw_input_error(path, "", "cannot open the constraint file");
+  std::ifstream in = open_text_input(path, "a constraint file");
   std::vector<Index> ids;
   std::string line;
   for (int lineno = 1; std::getline(in, line); ++lineno) {

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "cli_common.h"
+#include "cli_inputs.h"
 #include "lsmap/core/error.h"
 #include "lsmap/io/atomic_file.h"
 #include "lsmap/io/mesh_io.h"
@@ -67,8 +68,7 @@ void parse_range(const std::string& text, Scalar& lo, Scalar& hi) {
 }
 
 std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error(path, "", "cannot be opened for reading");
+  std::ifstream in = open_text_input(path, "a report or scalar file");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
@@ -213,7 +213,7 @@ int run_map_figure(const RenderArgs& a, const FigureOptions& fo) {
   nlohmann::json report;
   try {
     report = nlohmann::json::parse(read_text(report_path));
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // also out_of_range 406 (1e400), as transfer
     throw_input_error(report_path, "", std::string("is not valid JSON: ") + e.what());
   }
   const std::string p1 = input_path(report, report_path, a.map_dir, "m1");

@@ -43,8 +43,7 @@ struct TransferArgs {
 /// Reads a field CSV: one row per vertex, the same number of comma-separated
 /// numbers on every row; `#` lines and blank lines are skipped.
 Matrix read_field_csv(const std::string& path, Index expected_rows) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error(path, "", "cannot open the field file");
+  std::ifstream in = open_text_input(path, "a field file");
   std::vector<std::vector<Scalar>> rows;
   std::string line;
   Index line_no = 0;
@@ -160,8 +159,7 @@ int run_transfer(const TransferArgs& a) {
   // The map: its inputs, options and final correspondences.
   const std::string dir = a.map_dir;
   const std::string report_path = dir + "/report.json";
-  std::ifstream rin(report_path);
-  if (!rin) throw_input_error(report_path, "", "cannot open (an lsmap map output folder?)");
+  std::ifstream rin = open_text_input(report_path, "the report.json of an lsmap map output folder");
   nlohmann::json report;
   try {
     report = nlohmann::json::parse(rin);
@@ -211,8 +209,7 @@ int run_transfer(const TransferArgs& a) {
   std::unique_ptr<PointwiseTransfer> pointwise;
   if (a.method == "basis") {
     const std::string cpath = dir + "/correspondences.json";
-    std::ifstream cin(cpath);
-    if (!cin) throw_input_error(cpath, "", "cannot open (an lsmap map output folder?)");
+    std::ifstream cin = open_text_input(cpath, "the correspondences of an lsmap map output folder");
     const Landmarks pairs = resolve_landmarks(read_landmarks_json(cin, cpath), m1, m2, cpath);
     LsMeshOptions lo;
     lo.laplacian = parse_laplacian_type(lap);

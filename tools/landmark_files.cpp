@@ -1,19 +1,35 @@
 #include "landmark_files.h"
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 
 #include "lsmap/core/error.h"
+#include "lsmap/io/input_file.h"
 
 namespace lsmap::cli {
 namespace {
 
 std::ifstream open_input(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error(path, "", "cannot open the landmark file");
-  return in;
+  return open_text_input(path, "a landmark file", kMaxLandmarkFileBytes);
 }
 
 }  // namespace
+
+std::ifstream open_text_input(const std::string& path, const std::string& expected,
+                              std::uintmax_t max_bytes) {
+  const std::uintmax_t size = require_regular_file(path, expected);
+  if (size > max_bytes) {
+    throw_input_error(path, "",
+                      "the file has " + format_bytes(static_cast<double>(size)) + "; expected " +
+                          expected + " of at most " + format_bytes(static_cast<double>(max_bytes)));
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw_input_error(path, "", std::string("cannot open file (") + std::strerror(errno) + ")");
+  }
+  return in;
+}
 
 RawLandmarks read_landmark_files(const std::vector<std::string>& paths, Index index_base,
                                  std::string& source) {

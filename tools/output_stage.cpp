@@ -3,18 +3,62 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <system_error>
 
 #include "lsmap/core/error.h"
+#include "lsmap/io/atomic_file.h"
+#include "lsmap/io/cleanup_registry.h"
+#include "lsmap/io/input_file.h"
 
 namespace lsmap::cli {
 namespace {
 
 namespace fs = std::filesystem;
+
+/// Set while commit() renames; a signal then only records itself in g_pending.
+std::atomic<int> g_committing{0};
+std::atomic<int> g_pending_signal{0};
+
+[[noreturn]] void clean_up_and_exit(int sig) noexcept {
+  remove_registered_paths();
+  ::_exit(128 + sig);
+}
+
+extern "C" void on_stop_signal(int sig) {
+  if (g_committing.load() > 0) {
+    g_pending_signal.store(sig);
+    return;
+  }
+  clean_up_and_exit(sig);
+}
+
+/// Removes staging folders and temporary files (`NAME.tmp-PID-...`) in `folder`
+/// left by runs that were killed (SIGKILL): those whose process is gone.
+void remove_stale_staging(const std::string& folder) {
+  std::error_code ec;
+  const std::string prefix = staging_prefix;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    std::string owner;
+    if (name.compare(0, prefix.size(), prefix) == 0) {
+      owner = name.substr(prefix.size());
+    } else if (const auto tmp = name.rfind(atomic_temp_marker); tmp != std::string::npos) {
+      owner = name.substr(tmp + std::strlen(atomic_temp_marker));
+    } else {
+      continue;
+    }
+    if (owner_process_is_gone(owner)) {
+      std::error_code rm;
+      fs::remove_all(it->path(), rm);
+    }
+  }
+}
 
 std::string errno_text(int err) { return std::strerror(err); }
 
@@ -33,9 +77,26 @@ std::string path_key(const std::string& path) {
 
 }  // namespace
 
+void install_cleanup_on_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaddset(&sa.sa_mask, SIGINT);
+  sigaddset(&sa.sa_mask, SIGTERM);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+void prepare_run() {
+  install_cleanup_on_signals();
+  set_input_tracking(true);
+}
+
 OutputStage::~OutputStage() { clean_up(); }
 
 void OutputStage::clean_up() noexcept {
+  for (const int h : cleanup_handles_) unregister_cleanup(h);
+  cleanup_handles_.clear();
   std::error_code ec;
   for (const auto& [folder, staging] : staging_) fs::remove_all(staging, ec);
   staging_.clear();
@@ -60,7 +121,10 @@ void OutputStage::create_folder(const std::string& folder) {
   }
   fs::create_directories(folder, ec);
   for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
-    if (fs::is_directory(*it)) created_folders_.push_back(*it);
+    if (fs::is_directory(*it)) {
+      created_folders_.push_back(*it);
+      cleanup_handles_.push_back(register_cleanup(*it, CleanupKind::empty_folder));
+    }
   }
   if (ec || !fs::is_directory(folder)) {
     throw_input_error(folder, "",
@@ -71,6 +135,7 @@ void OutputStage::create_folder(const std::string& folder) {
 
 std::string OutputStage::path_for(const std::string& destination) {
   if (committed_) throw UsageError("OutputStage::path_for: the stage was committed already");
+  refuse_output_over_input(destination);
   const std::string key = path_key(destination);
   for (const Entry& e : entries_) {
     if (path_key(e.destination) == key) {
@@ -80,15 +145,20 @@ std::string OutputStage::path_for(const std::string& destination) {
   const std::string folder = folder_of(destination);
   auto it = staging_.find(folder);
   if (it == staging_.end()) {
-    std::string name = folder + "/.lsmap-staging-XXXXXX";
+    remove_stale_staging(folder);
+    // The pid lets a later run tell a killed run's folder from a live one's.
+    std::string name = folder + "/" + staging_prefix + std::to_string(::getpid()) + "-XXXXXX";
     std::vector<char> buffer(name.begin(), name.end());
     buffer.push_back('\0');
+    // Registered under its final name right after mkdtemp; a signal in between
+    // would leave an empty folder, which the next run removes.
     if (::mkdtemp(buffer.data()) == nullptr) {
       const int err = errno;
       throw_input_error(folder, "",
-                        "cannot create a staging folder for the outputs (" + errno_text(err) +
+                        "cannot write into the output folder (" + errno_text(err) +
                             "); expected a writable folder");
     }
+    cleanup_handles_.push_back(register_cleanup(buffer.data(), CleanupKind::flat_folder));
     it = staging_.emplace(folder, std::string(buffer.data())).first;
   }
   Entry e;
@@ -131,7 +201,16 @@ void OutputStage::commit() {
     const std::string backup = staging_[folder_of(e.destination)] + "/.backup-" + std::to_string(i);
     if (::link(e.destination.c_str(), backup.c_str()) == 0) e.backup = backup;
   }
-  // 3. Move everything into place.
+  // 3. Move everything into place; a stop signal waits until this is done.
+  struct Committing {
+    Committing() { ++g_committing; }
+    ~Committing() {
+      if (--g_committing == 0 && g_pending_signal.load() != 0) {
+        clean_up_and_exit(g_pending_signal.load());
+      }
+    }
+  };
+  const Committing committing;
   for (Entry& e : entries_) {
     if (std::rename(e.staged.c_str(), e.destination.c_str()) != 0) {
       const int err = errno;

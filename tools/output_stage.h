@@ -19,6 +19,22 @@
 
 namespace lsmap::cli {
 
+/// Installs the SIGINT/SIGTERM handler of every subcommand but `pick` (which
+/// blocks both and stops by itself): it removes the registered temporary files
+/// and staging folders and the output folders an OutputStage made
+/// (lsmap/io/cleanup_registry.h), then exits with 128 + the signal (130 for
+/// SIGINT, 143 for SIGTERM). A signal that arrives while OutputStage::commit()
+/// moves files into place is taken when the commit is complete (the outputs are
+/// then all there), so an output set is never left half moved.
+void install_cleanup_on_signals();
+
+/// What every lsmap subcommand sets up first: install_cleanup_on_signals(), and
+/// input tracking (lsmap/io/input_file.h), so that no output replaces an input.
+void prepare_run();
+
+/// Prefix of the staging folders: `.lsmap-staging-<pid>-XXXXXX`.
+constexpr const char* staging_prefix = ".lsmap-staging-";
+
 /// Stages the output files of one command run; see the file comment.
 class OutputStage {
  public:
@@ -37,7 +53,9 @@ class OutputStage {
 
   /// Where to write the output that is to end up at `destination`: a path of the
   /// same file name in the staging folder of the destination's folder (made on
-  /// first use; that folder must exist, see create_folder()). Throws InputError
+  /// first use; that folder must exist, see create_folder()). On first use of a
+  /// folder, staging folders there whose process is gone (a run killed with
+  /// SIGKILL) are removed. Throws InputError
   /// naming the folder if the staging folder cannot be made, UsageError if
   /// `destination` was staged already (two outputs of one run on one path).
   std::string path_for(const std::string& destination);
@@ -65,6 +83,7 @@ class OutputStage {
   void clean_up() noexcept;
 
   std::map<std::string, std::string> staging_;  ///< destination folder -> its staging folder
+  std::vector<int> cleanup_handles_;            ///< lsmap::register_cleanup() handles
   std::vector<Entry> entries_;
   std::vector<std::string> destinations_;
   std::vector<std::string> created_folders_;  ///< by create_folder(), outermost first

@@ -140,5 +140,19 @@ TEST(LandmarkFormat, FromExtension) {
   EXPECT_THROW(landmark_format_from_path("dir.pp/file"), UsageError);
 }
 
+// Issue 15, class 5: a UTF-8 byte order mark on line 1 is skipped; a NUL inside a
+// number is an error (not a shorter number).
+TEST(LandmarkCsv, ByteOrderMarkIsSkippedAndNulIsAnError) {
+  std::istringstream bom(
+      "\xEF\xBB\xBF"
+      "3,4\n5,6\n");
+  const RawLandmarks raw = read_landmarks_csv(bom, "bom.csv");
+  ASSERT_EQ(raw.size(), 2u);
+  EXPECT_EQ(raw[0].src.vertex, 3);
+  std::istringstream nul(std::string("1,2") + '\0' + "7\n");
+  const std::string m = input_error([&] { read_landmarks_csv(nul, "nul.csv"); });
+  EXPECT_EQ(m.rfind("nul.csv: line 1", 0), 0u) << m;
+}
+
 }  // namespace
 }  // namespace lsmap

@@ -15,6 +15,7 @@
 
 #include "lsmap/core/error.h"
 #include "lsmap/io/cleanup_registry.h"
+#include "lsmap/io/input_file.h"
 
 namespace lsmap {
 namespace {
@@ -54,13 +55,14 @@ std::string create_temp_beside(const std::string& path, int& handle) {
     }
     if (errno == EEXIST) continue;
     if (errno == ENAMETOOLONG) {
-      throw_input_error(path, "", "the file name is too long; expected a shorter output name");
+      throw_input_error(shown_output_path(path), "",
+                        "the file name is too long; expected a shorter output name");
     }
-    throw_input_error(path, "",
+    throw_input_error(shown_output_path(path), "",
                       std::string("cannot create a file in its folder (") + errno_text() +
                           "); expected a writable folder");
   }
-  throw_input_error(path, "", "cannot create a unique temporary file");
+  throw_input_error(shown_output_path(path), "", "cannot create a unique temporary file");
 }
 
 /// Flushes the file's data to disk (best effort: a failure here is reported).
@@ -73,8 +75,22 @@ bool sync_file(const std::string& name) {
 
 }  // namespace
 
+std::string shown_output_path(const std::string& path) {
+  const std::string marker = "/.lsmap-staging-";
+  const std::size_t at = path.rfind(marker);
+  if (at == std::string::npos) {
+    if (path.rfind(marker.substr(1), 0) != 0) return path;
+    const std::size_t slash = path.find('/');
+    return slash == std::string::npos ? path : path.substr(slash + 1);
+  }
+  const std::size_t slash = path.find('/', at + 1);
+  if (slash == std::string::npos) return path;
+  return path.substr(0, at) + path.substr(slash);
+}
+
 void write_file_atomically(const std::string& path,
                            const std::function<void(std::ostream&)>& writer, IfExists if_exists) {
+  refuse_output_over_input(path);
   remove_stale_temps_beside(path);
   // Registered before it exists, so that a signal between its creation and the
   // rename cannot leave it behind (cleanup_registry.h).
@@ -88,26 +104,31 @@ void write_file_atomically(const std::string& path,
   try {
     {
       std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-      if (!out) throw_input_error(path, "", "cannot open a temporary file beside it for writing");
+      if (!out)
+        throw_input_error(shown_output_path(path), "",
+                          "cannot open a temporary file beside it for writing");
       writer(out);
       out.flush();
-      if (!out) throw_input_error(path, "", "write failed (disk full?)");
+      if (!out) throw_input_error(shown_output_path(path), "", "write failed (disk full?)");
       out.close();
-      if (out.fail()) throw_input_error(path, "", "closing the file failed");
+      if (out.fail()) throw_input_error(shown_output_path(path), "", "closing the file failed");
     }
     if (!sync_file(temp))
-      throw_input_error(path, "", "syncing the file failed (" + errno_text() + ")");
+      throw_input_error(shown_output_path(path), "",
+                        "syncing the file failed (" + errno_text() + ")");
     if (if_exists == IfExists::fail) {
       if (::link(temp.c_str(), path.c_str()) != 0) {
         if (errno == EEXIST) {
-          throw_input_error(path, "",
+          throw_input_error(shown_output_path(path), "",
                             "already exists; expected a new file name (it was not replaced)");
         }
-        throw_input_error(path, "", "cannot create the file (" + errno_text() + ")");
+        throw_input_error(shown_output_path(path), "",
+                          "cannot create the file (" + errno_text() + ")");
       }
       std::remove(temp.c_str());
     } else if (std::rename(temp.c_str(), path.c_str()) != 0) {
-      throw_input_error(path, "", "cannot move the written file into place (" + errno_text() + ")");
+      throw_input_error(shown_output_path(path), "",
+                        "cannot move the written file into place (" + errno_text() + ")");
     }
   } catch (...) {
     std::remove(temp.c_str());

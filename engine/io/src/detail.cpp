@@ -1,19 +1,82 @@
 #include "detail.h"
 
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <utility>
+
+#include "lsmap/io/atomic_file.h"
+#include "lsmap/io/input_file.h"
+
+namespace lsmap {
+
+std::uintmax_t require_regular_file(const std::string& path, const std::string& expected) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    throw_input_error(path, "", std::string("cannot open file (") + std::strerror(errno) + ")");
+  }
+  const auto kind = [&]() -> const char* {
+    if (S_ISDIR(st.st_mode)) return "a directory";
+    if (S_ISFIFO(st.st_mode)) return "a FIFO (named pipe)";
+    if (S_ISCHR(st.st_mode)) return "a character device";
+    if (S_ISBLK(st.st_mode)) return "a block device";
+    if (S_ISSOCK(st.st_mode)) return "a socket";
+    return "not a regular file";
+  };
+  if (S_ISDIR(st.st_mode)) throw_input_error(path, "", "is a directory; expected " + expected);
+  if (!S_ISREG(st.st_mode)) {
+    throw_input_error(path, "",
+                      std::string("is ") + kind() + ", not a regular file; expected " + expected);
+  }
+  note_input_file(path);
+  return static_cast<std::uintmax_t>(st.st_size);
+}
+
+namespace {
+std::mutex g_inputs_mutex;
+std::set<std::pair<dev_t, ino_t>> g_inputs;
+std::atomic<bool> g_tracking{false};
+}  // namespace
+
+void set_input_tracking(bool on) { g_tracking = on; }
+
+void note_input_file(const std::string& path) {
+  if (!g_tracking) return;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return;
+  const std::lock_guard<std::mutex> lock(g_inputs_mutex);
+  g_inputs.emplace(st.st_dev, st.st_ino);
+}
+
+bool is_input_file(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return false;
+  const std::lock_guard<std::mutex> lock(g_inputs_mutex);
+  return g_inputs.count({st.st_dev, st.st_ino}) > 0;
+}
+
+void refuse_output_over_input(const std::string& path) {
+  if (is_input_file(path)) {
+    throw UsageError(error_message(shown_output_path(path), "",
+                                   "is also an input of this run; expected an output path that "
+                                   "is not an input (writing it would replace the input)"));
+  }
+}
+
+}  // namespace lsmap
 
 namespace lsmap::io_detail {
 
 std::string read_whole_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw_input_error(path, "", "is a directory; expected a mesh file");
-  }
+  require_regular_file(path, "a mesh file");
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw_input_error(path, "", std::string("cannot open file (") + std::strerror(errno) + ")");
@@ -31,7 +94,18 @@ std::string read_whole_file(const std::string& path) {
 
 std::string line_label(std::size_t line) { return "line " + std::to_string(line); }
 
+void reject_nul(std::string_view text, const std::string& path, const char* format) {
+  const std::size_t at = text.find('\0');
+  if (at == std::string_view::npos) return;
+  const std::size_t line = 1 + static_cast<std::size_t>(std::count(
+                                   text.begin(), text.begin() + static_cast<long>(at), '\n'));
+  throw_input_error(path, line_label(line),
+                    std::string("a NUL byte (e.g. inside a number); expected ") + format + " text");
+}
+
 bool LineReader::next(std::string_view& line) {
+  // A UTF-8 byte order mark (what some Windows editors write) is not part of line 1.
+  if (pos_ == 0 && text_.substr(0, 3) == "\xEF\xBB\xBF") pos_ = 3;
   if (pos_ >= text_.size()) return false;
   std::size_t end = text_.find('\n', pos_);
   if (end == std::string_view::npos) end = text_.size();
@@ -43,8 +117,9 @@ bool LineReader::next(std::string_view& line) {
 }
 
 namespace {
+// '\0' is not a separator: "1.5\0" + "7" must not read as the number 1.5 and a 7.
 inline bool is_space(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f' || c == '\0';
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
 }
 }  // namespace
 

@@ -13,13 +13,21 @@
 
 namespace lsmap::io_detail {
 
-/// The whole file as bytes. Throws InputError if it cannot be opened or read, or is empty.
+/// The whole file as bytes. Throws InputError if it is not a regular file (checked
+/// before opening it: a FIFO or device would block or never end), cannot be opened
+/// or read, or is empty.
 std::string read_whole_file(const std::string& path);
 
 /// "line N".
 std::string line_label(std::size_t line);
 
+/// Throws InputError `path: line N: a NUL byte (...); expected FORMAT text` for
+/// the first NUL in `text` (a text format has none; a message quoting the token
+/// would be cut at it).
+void reject_nul(std::string_view text, const std::string& path, const char* format);
+
 /// Splits `text` into lines ('\n' separated, a trailing '\r' removed), counting from 1.
+/// A UTF-8 byte order mark at the start of the text is skipped.
 class LineReader {
  public:
   explicit LineReader(std::string_view text) : text_(text) {}
@@ -38,7 +46,8 @@ class LineReader {
   std::size_t line_ = 0;
 };
 
-/// Splits on spaces, tabs and other ASCII whitespace (including a stray '\r' or '\0').
+/// Splits on spaces, tabs and other ASCII whitespace (including a stray '\r'; not
+/// '\0', so that a NUL inside a number makes the token invalid instead of shorter).
 void split_tokens(std::string_view line, std::vector<std::string_view>& tokens);
 
 /// Parses the whole token as a double (accepts a leading '+', "nan", "inf"). False if

@@ -47,7 +47,7 @@ std::int64_t resolve(std::string_view token, std::int64_t count, const std::stri
 
 void parse_reals(const std::vector<std::string_view>& tokens, std::size_t first, std::size_t count,
                  std::vector<double>& out, const std::string& path, std::size_t line,
-                 const char* what, bool require_finite = false) {
+                 const char* what) {
   for (std::size_t k = first; k < first + count; ++k) {
     double x = 0;
     if (!io_detail::parse_double(tokens[k], x)) {
@@ -55,7 +55,7 @@ void parse_reals(const std::vector<std::string_view>& tokens, std::size_t first,
                         std::string("'") + std::string(tokens[k]) + "' in " + what +
                             " is not a number; expected a decimal number");
     }
-    if (require_finite && !std::isfinite(x)) {
+    if (!std::isfinite(x)) {
       throw_input_error(path, line_label(line),
                         std::string(what) + " value '" + std::string(tokens[k]) +
                             "' is not finite; expected a finite number");
@@ -68,6 +68,7 @@ void parse_reals(const std::vector<std::string_view>& tokens, std::size_t first,
 
 Mesh read_obj(const std::string& path, MeshReadInfo* info_out) {
   const std::string data = io_detail::read_whole_file(path);
+  io_detail::reject_nul(data, path, "OBJ");
   MeshReadInfo info;
   info.format = "obj";
 
@@ -91,7 +92,7 @@ Mesh read_obj(const std::string& path, MeshReadInfo* info_out) {
             path, line_label(ln),
             "vertex has " + std::to_string(tokens.size() - 1) + " coordinates; expected 'v x y z'");
       }
-      parse_reals(tokens, 1, 3, positions, path, ln, "vertex coordinate", true);
+      parse_reals(tokens, 1, 3, positions, path, ln, "vertex coordinate");
       if (tokens.size() >= 7) {
         parse_reals(tokens, 4, 3, colors, path, ln, "vertex colour");
         ++colored;

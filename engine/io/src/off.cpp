@@ -76,6 +76,7 @@ double real_at(const std::vector<std::string_view>& tokens, std::size_t k, const
 
 Mesh read_off(const std::string& path, MeshReadInfo* info_out) {
   const std::string data = io_detail::read_whole_file(path);
+  io_detail::reject_nul(data, path, "OFF");
   MeshReadInfo info;
   info.format = "off";
   OffLines lines(data);
@@ -239,6 +240,15 @@ Mesh read_off(const std::string& path, MeshReadInfo* info_out) {
     io_detail::fan_triangulate(polygon.data(), polygon.size(), triangles, info);
   }
   info.file_faces = static_cast<Index>(nf);
+  // Records beyond the header's counts are an error, not dropped: a header that
+  // undercounts means a broken writer, and the faces it would lose are the mesh's.
+  if (lines.next(tokens)) {
+    throw_input_error(path, line_label(lines.line()),
+                      "data after the " + std::to_string(nv) + " vertices and " +
+                          std::to_string(nf) +
+                          " faces the header declares; expected the end of the file (or a "
+                          "header that counts every record)");
+  }
 
   VertexAttributes attributes;
   if (h.normals) attributes.normals = io_detail::to_points(normals);

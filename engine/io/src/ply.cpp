@@ -154,6 +154,20 @@ class Body {
   }
 
   std::size_t remaining() const { return data_.size() - pos_; }
+
+  /// Ascii: the line number of the next byte that is not whitespace, 0 if there is none.
+  std::size_t next_data_line() const {
+    std::size_t line = line_;
+    for (std::size_t i = pos_; i < data_.size(); ++i) {
+      const char c = data_[i];
+      if (c == '\n') {
+        ++line;
+      } else if (!(c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f')) {
+        return line;
+      }
+    }
+    return 0;
+  }
   std::size_t position() const { return pos_; }
 
   [[noreturn]] void fail(const Element& e, std::int64_t index, const std::string& property, Type t,
@@ -204,7 +218,11 @@ class Body {
     const std::string_view token(data_.data() + pos_, end - pos_);
     double value = 0;
     if (!io_detail::parse_double(token, value)) {
-      fail(e, index, property, t, "'" + std::string(token.substr(0, 40)) + "' is not a number");
+      std::string shown(token.substr(0, 40));
+      for (std::size_t k = shown.find('\0'); k != std::string::npos; k = shown.find('\0', k)) {
+        shown.replace(k, 1, "\\0");  // a NUL would end the message
+      }
+      fail(e, index, property, t, "'" + shown + "' is not a number");
     }
     pos_ = end;
     return value;
@@ -443,6 +461,11 @@ Mesh read_ply(const std::string& path, MeshReadInfo* info_out) {
             }
             polygon.push_back(static_cast<Index>(x));
           } else if (texcoord) {
+            if (!std::isfinite(x)) {
+              throw_input_error(path, body.where(e, r),
+                                "texture coordinate in '" + p.name +
+                                    "' is not finite (NaN or inf); expected a finite number");
+            }
             polygon_uv.push_back(x);
           }
         }
@@ -458,20 +481,31 @@ Mesh read_ply(const std::string& path, MeshReadInfo* info_out) {
           }
           positions.push_back(c);
         }
+        // Every attribute the mesh keeps must be finite, like the coordinates.
+        const auto finite = [&](int k, const char* what) {
+          const double x = values[static_cast<std::size_t>(k)];
+          if (!std::isfinite(x)) {
+            throw_input_error(path, body.where(e, r),
+                              std::string(what) + " '" +
+                                  e.properties[static_cast<std::size_t>(k)].name +
+                                  "' is not finite (NaN or inf); expected a finite number");
+          }
+          return x;
+        };
         if (has_normals) {
           for (const int k : {vl.nx, vl.ny, vl.nz})
-            normals.push_back(values[static_cast<std::size_t>(k)]);
+            normals.push_back(finite(k, "normal component"));
         }
         if (has_colors) {
           for (const int k : {vl.r, vl.g, vl.b, vl.a}) {
             if (k < 0) continue;
-            colors.push_back(values[static_cast<std::size_t>(k)] /
+            colors.push_back(finite(k, "colour component") /
                              color_scale(e.properties[static_cast<std::size_t>(k)].type));
           }
         }
         if (has_uvs) {
-          uvs.push_back(values[static_cast<std::size_t>(vl.u)]);
-          uvs.push_back(values[static_cast<std::size_t>(vl.v)]);
+          uvs.push_back(finite(vl.u, "texture coordinate"));
+          uvs.push_back(finite(vl.v, "texture coordinate"));
         }
       } else if (is_face) {
         if (polygon.size() < 3) {
@@ -493,6 +527,19 @@ Mesh read_ply(const std::string& path, MeshReadInfo* info_out) {
                                std::to_string(polygon.size()) + " corners");
         }
       }
+    }
+  }
+  // Ascii records beyond the header's counts are an error (they would be dropped
+  // silently); trailing bytes of a binary body are a note (writers pad with '\n').
+  if (format == Format::ascii) {
+    if (const std::size_t line = body.next_data_line(); line > 0) {
+      std::string counts;
+      for (const Element& e : elements) {
+        counts += (counts.empty() ? "" : ", ") + std::to_string(e.count) + " " + e.name;
+      }
+      throw_input_error(path, line_label(line),
+                        "data after the last element (the header declares " + counts +
+                            "); expected the end of the file");
     }
   }
   if (body.remaining() > 0 && format != Format::ascii) {

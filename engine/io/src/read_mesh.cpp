@@ -3,6 +3,7 @@
 #include <string>
 
 #include "detail.h"
+#include "lsmap/io/atomic_file.h"
 
 namespace lsmap {
 namespace {
@@ -35,7 +36,7 @@ void write_mesh(const std::string& path, const Mesh& mesh, const WriteOptions& o
   if (ext == "off") return write_off(path, mesh, options);
   if (ext == "ply") return write_ply(path, mesh, options);
   throw UsageError(error_message(
-      path, "",
+      shown_output_path(path), "",
       "cannot write mesh files with extension '" + ext + "'; expected .obj, .off or .ply"));
 }
 

@@ -46,8 +46,13 @@ class Welder {
   std::size_t corners_ = 0;
 };
 
+/// Bytes of a UTF-8 byte order mark at the start of `data` (3 or 0).
+std::size_t bom_size(const std::string& data) {
+  return data.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+}
+
 bool looks_ascii(const std::string& data) {
-  std::size_t i = 0;
+  std::size_t i = bom_size(data);
   while (i < data.size() &&
          (data[i] == ' ' || data[i] == '\t' || data[i] == '\r' || data[i] == '\n'))
     ++i;
@@ -139,7 +144,8 @@ class Tokens {
 
 void read_ascii(const std::string& data, const std::string& path, Welder& welder,
                 std::vector<Index>& triangles, MeshReadInfo& info) {
-  Tokens tokens(data);
+  io_detail::reject_nul(data, path, "ascii STL");
+  Tokens tokens(std::string_view(data).substr(bom_size(data)));
   std::string_view tok;
   Index facet = 0;
   auto expect = [&](const char* word) {

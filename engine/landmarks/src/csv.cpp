@@ -93,6 +93,8 @@ RawLandmarks read_landmarks_csv(std::istream& in, const std::string& source, Ind
     ++line_number;
     const std::string element = "line " + std::to_string(line_number);
     std::string_view text = line;
+    // A UTF-8 byte order mark (Windows editors write one) is not part of line 1.
+    if (line_number == 1 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
     if (const std::size_t hash = text.find('#'); hash != std::string_view::npos) {
       text = text.substr(0, hash);
     }

@@ -8,6 +8,11 @@
 
 namespace lsmap {
 
+/// The path a message should name for an output written at `path`: a file in a
+/// tools' staging folder (`DIR/.lsmap-staging-…/NAME`) stands for `DIR/NAME`,
+/// where it is about to appear; other paths are returned as they are.
+std::string shown_output_path(const std::string& path);
+
 /// What write_file_atomically() does when `path` exists already.
 enum class IfExists {
   replace,  ///< rename(2) the new file onto it
@@ -25,7 +30,8 @@ constexpr const char* atomic_temp_marker = ".tmp-";
 ///
 /// If `writer` throws, or writing, flushing or renaming fails, the temporary file
 /// is removed and an existing `path` is left untouched. Exceptions thrown by
-/// `writer` propagate unchanged; I/O failures throw InputError naming `path`
+/// `writer` propagate unchanged; UsageError if `path` is an input of this run
+/// (refuse_output_over_input()); I/O failures throw InputError naming `path`
 /// (`path: already exists; ...` for IfExists::fail). The stream is binary (no
 /// newline translation). The temporary file is registered for removal on a
 /// signal while it exists (cleanup_registry.h), and temporary files beside
