@@ -10,8 +10,8 @@
 
 int main(int argc, char** argv) {
   lsmap::cli::limit_openmp_threads(argv);
-  lsmap::cli::prepare_run();  // SIGINT/SIGTERM leave no temporary files; outputs never replace
-                              // inputs
+  lsmap::cli::prepare_run(argc, argv);  // SIGINT/SIGTERM leave no temporary files; outputs never
+                                        // replace inputs
   CLI::App app{"lsmap: maps one triangle mesh onto another with constrained Laplacians"};
   app.require_subcommand(1);
   std::function<int()> run;

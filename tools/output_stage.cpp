@@ -1,15 +1,21 @@
 #include "output_stage.h"
 
+#include <pthread.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
+#include <ucontext.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
 #include <system_error>
+#include <thread>
 
 #include "lsmap/core/error.h"
 #include "lsmap/io/atomic_file.h"
@@ -21,20 +27,60 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// Set while commit() renames; a signal then only records itself in g_pending.
-std::atomic<int> g_committing{0};
-std::atomic<int> g_pending_signal{0};
+/// Set while commit() renames; a stop signal then waits until it is done.
+std::mutex g_commit_mutex;
 
 [[noreturn]] void clean_up_and_exit(int sig) noexcept {
   remove_registered_paths();
   ::_exit(128 + sig);
 }
 
-extern "C" void on_stop_signal(int sig) {
-  if (g_committing.load() > 0) {
-    g_pending_signal.store(sig);
-    return;
+pthread_t g_watcher{};
+
+extern "C" void forward_to_watcher(int sig) { pthread_kill(g_watcher, sig); }
+
+/// Run in a thread that a library started before main() (OpenBLAS' pool): blocks
+/// SIGINT/SIGTERM there too, by editing the signal mask the thread returns to.
+extern "C" void block_stop_signals_here(int, siginfo_t*, void* context) {
+  auto* uc = static_cast<ucontext_t*>(context);
+  sigaddset(&uc->uc_sigmask, SIGINT);
+  sigaddset(&uc->uc_sigmask, SIGTERM);
+}
+
+/// Makes every thread that exists now block SIGINT/SIGTERM, so that only the
+/// watcher takes them. Needed because METIS (through CHOLMOD's analysis) traps
+/// SIGTERM with a longjmp handler and, when two analyses run at once, can leave
+/// it installed with a stale jump buffer: a SIGTERM delivered to any thread that
+/// does not block it then crashes the process (SIGSEGV; seen with or without
+/// this file's handlers).
+void block_stop_signals_in_all_threads() {
+  const int sig = SIGRTMIN + 3;
+  struct sigaction sa {
+  }, old{};
+  sa.sa_sigaction = block_stop_signals_here;
+  sa.sa_flags = SA_SIGINFO | SA_RESTART;
+  sigemptyset(&sa.sa_mask);
+  if (sigaction(sig, &sa, nullptr) != 0) return;
+  const pid_t self = static_cast<pid_t>(::syscall(SYS_gettid));
+  std::error_code ec;
+  for (fs::directory_iterator it("/proc/self/task", ec), end; !ec && it != end; it.increment(ec)) {
+    const pid_t tid = static_cast<pid_t>(std::atol(it->path().filename().c_str()));
+    if (tid <= 0 || tid == self) continue;
+    ::syscall(SYS_tgkill, ::getpid(), tid, sig);
   }
+  // The handler stays installed: a thread may take the signal later (restoring
+  // the default would let that signal end the process).
+}
+
+/// The stop-signal thread: SIGINT and SIGTERM are blocked in every other thread,
+/// so no computation is ever interrupted (no EINTR, nothing async-signal-unsafe
+/// runs in a handler); this thread takes them with sigwait, waits for a commit in
+/// progress, removes what is registered and exits.
+void wait_for_stop_signal(sigset_t signals) {
+  int sig = 0;
+  while (sigwait(&signals, &sig) != 0) {
+  }
+  const std::lock_guard<std::mutex> lock(g_commit_mutex);  // held until _exit
   clean_up_and_exit(sig);
 }
 
@@ -78,17 +124,29 @@ std::string path_key(const std::string& path) {
 }  // namespace
 
 void install_cleanup_on_signals() {
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  // Before any other thread exists (TBB, OpenMP, BLAS): they all inherit the mask.
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  block_stop_signals_in_all_threads();
+  std::thread watcher(wait_for_stop_signal, signals);
+  g_watcher = watcher.native_handle();
+  watcher.detach();
+  // Threads that libraries started before main() (OpenBLAS' pool) do not block
+  // the signals; one delivered to them is passed on to the watcher.
   struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
+  sa.sa_handler = forward_to_watcher;
+  sa.sa_flags = SA_RESTART;
   sigemptyset(&sa.sa_mask);
-  sigaddset(&sa.sa_mask, SIGINT);
-  sigaddset(&sa.sa_mask, SIGTERM);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-void prepare_run() {
-  install_cleanup_on_signals();
+void prepare_run(int argc, char** argv) {
+  // pick takes SIGINT/SIGTERM itself (sigtimedwait) and stops with exit 0.
+  if (!(argc > 1 && std::string(argv[1]) == "pick")) install_cleanup_on_signals();
   set_input_tracking(true);
 }
 
@@ -202,15 +260,7 @@ void OutputStage::commit() {
     if (::link(e.destination.c_str(), backup.c_str()) == 0) e.backup = backup;
   }
   // 3. Move everything into place; a stop signal waits until this is done.
-  struct Committing {
-    Committing() { ++g_committing; }
-    ~Committing() {
-      if (--g_committing == 0 && g_pending_signal.load() != 0) {
-        clean_up_and_exit(g_pending_signal.load());
-      }
-    }
-  };
-  const Committing committing;
+  const std::lock_guard<std::mutex> committing(g_commit_mutex);
   for (Entry& e : entries_) {
     if (std::rename(e.staged.c_str(), e.destination.c_str()) != 0) {
       const int err = errno;

@@ -19,18 +19,20 @@
 
 namespace lsmap::cli {
 
-/// Installs the SIGINT/SIGTERM handler of every subcommand but `pick` (which
-/// blocks both and stops by itself): it removes the registered temporary files
-/// and staging folders and the output folders an OutputStage made
-/// (lsmap/io/cleanup_registry.h), then exits with 128 + the signal (130 for
-/// SIGINT, 143 for SIGTERM). A signal that arrives while OutputStage::commit()
-/// moves files into place is taken when the commit is complete (the outputs are
-/// then all there), so an output set is never left half moved.
+/// Blocks SIGINT/SIGTERM in the calling thread (call it before any other thread
+/// exists, so that all inherit the mask) and starts a thread that takes them:
+/// it removes the registered temporary files, staging folders and the output
+/// folders an OutputStage made (lsmap/io/cleanup_registry.h), then exits with
+/// 128 + the signal (130 for SIGINT, 143 for SIGTERM). A signal that arrives
+/// while OutputStage::commit() moves files into place is taken when the commit
+/// is complete (the outputs are then all there), so an output set is never left
+/// half moved. No computation is interrupted by a handler.
 void install_cleanup_on_signals();
 
-/// What every lsmap subcommand sets up first: install_cleanup_on_signals(), and
-/// input tracking (lsmap/io/input_file.h), so that no output replaces an input.
-void prepare_run();
+/// What the lsmap command sets up first: install_cleanup_on_signals() for every
+/// subcommand but `pick` (which takes both signals itself and exits 0), and input
+/// tracking (lsmap/io/input_file.h), so that no output replaces an input.
+void prepare_run(int argc, char** argv);
 
 /// Prefix of the staging folders: `.lsmap-staging-<pid>-XXXXXX`.
 constexpr const char* staging_prefix = ".lsmap-staging-";
