@@ -55,8 +55,7 @@ extern "C" void block_stop_signals_here(int, siginfo_t*, void* context) {
 /// this file's handlers).
 void block_stop_signals_in_all_threads() {
   const int sig = SIGRTMIN + 3;
-  struct sigaction sa {
-  }, old{};
+  struct sigaction sa {};
   sa.sa_sigaction = block_stop_signals_here;
   sa.sa_flags = SA_SIGINFO | SA_RESTART;
   sigemptyset(&sa.sa_mask);

@@ -425,6 +425,141 @@ fi
 { printf '{"format": "landmark-pairs", "version": 1, "pairs": '; head -c 100000 /dev/zero | tr '\0' '['; } >lm_deep.json
 bad deep_json 3 "lm_deep.json: arrays and objects nested deeper than 64 levels" a.off b.off lm_deep.json
 
+# Row 37: inputs that would hang (a FIFO blocks open(), /dev/zero never ends) or
+# loop: refused before they are opened, exit 3 naming the file; caps on counts.
+mkfifo fifo.off lm_fifo.csv
+bad fifo_mesh 3 "fifo.off: is a FIFO (named pipe), not a regular file; expected a mesh file" fifo.off b.off lm.csv
+bad fifo_landmarks 3 "lm_fifo.csv: is a FIFO (named pipe), not a regular file; expected a landmark file" \
+  a.off b.off lm_fifo.csv
+ln -s /dev/zero zero.csv
+ln -s /dev/zero zero.off
+bad dev_zero_landmarks 3 "zero.csv: is a character device, not a regular file" a.off b.off zero.csv
+bad dev_zero_mesh 3 "zero.off: is a character device, not a regular file" zero.off b.off lm.csv
+truncate -s 65M lm_big.csv
+bad landmarks_too_large 3 "lm_big.csv: the file has 65 MiB; expected a landmark file of at most 64 MiB" \
+  a.off b.off lm_big.csv
+bad iterations_cap 2 "--iterations" a.off b.off lm.csv --iterations 1000000
+good iterations_converge "" a.off b.off lm.csv --iterations 1000
+python3 - "$tmp/out-iterations_converge/report.json" <<'EOF' || fail "iterations_converge: the run did not stop at convergence"
+import json, sys
+r = json.load(open(sys.argv[1]))
+its = r["iterations"]
+assert 0 < len(its) < 1000 and its[-1]["added"] == 0, [i["added"] for i in its]
+assert all(i["added"] > 0 for i in its[:-1])
+EOF
+for args in "--frames 1000000000" "--frames 99999999999999999999" "--frames 4294967298"; do
+  rc=0
+  # shellcheck disable=SC2086
+  timeout "$limit" "$lsmap" morph a.off a.off $args -o out-morph >morph.stdout 2>morph.stderr || rc=$?
+  [[ $rc -eq 2 ]] || fail "morph $args: exit $rc, expected 2: $(tail -n 2 morph.stderr)"
+  [[ ! -e out-morph ]] || fail "morph $args: left out-morph"
+done
+
+# Row 38: SIGINT/SIGTERM during a run leave no staging folder, no temporary file
+# and no half set of outputs, and exit 130/143; a killed run's leftovers (kill -9)
+# are removed by the next run into the folder, a live run's are left alone.
+sig_runs=0
+for delay in 0.05 0.15 0.3 0.5 0.8 1.2; do
+  for sig in INT TERM; do
+    out="$tmp/out-signal"
+    rm -rf "$out"
+    "$lsmap" map "$cow" "$cow" -l lm_cow.csv -o "$out" --threads 2 --progress none --iterations 2 \
+      >sig.stdout 2>sig.stderr &
+    pid=$!
+    sleep "$delay"
+    kill -s "$sig" "$pid" 2>/dev/null
+    rc=0
+    wait "$pid" || rc=$?
+    want=143
+    [[ $sig == INT ]] && want=130
+    if [[ $rc -ne 0 && $rc -ne $want ]]; then fail "signal_$sig: exit $rc, expected 0 or $want"; fi
+    [[ $rc -eq $want ]] && sig_runs=$((sig_runs + 1))
+    if [[ -d $out ]]; then
+      left=$(find "$out" \( -name '.lsmap-staging-*' -o -name '*.tmp-*' \) | head -3)
+      [[ -z $left ]] || fail "signal_$sig after ${delay}s: left $left"
+      n=$(find "$out" -type f | wc -l)
+      [[ $n -eq 0 || $n -eq 5 ]] || fail "signal_$sig after ${delay}s: $n of 5 outputs"
+    fi
+    [[ $rc -ne $want || ! -d $out ]] || [[ -n $(ls -A "$out") ]] || fail "signal_$sig: left an empty --out"
+  done
+done
+((sig_runs > 0)) || fail "signals: no run was interrupted (all finished before the signal)"
+stale=out-stale_staging
+dead=$(sh -c 'echo $$')
+mkdir -p "$stale/.lsmap-staging-$dead-abcdef" "$stale/.lsmap-staging-$$-live"
+echo partial >"$stale/.lsmap-staging-$dead-abcdef/m1_as_m2.obj"
+echo partial >"$stale/report.json.tmp-$dead-1-0"
+good stale_staging "" a.off b.off lm.csv
+left=$(ls -A "$stale" | grep -E 'staging|tmp-' | tr '\n' ' ')
+[[ $left == ".lsmap-staging-$$-live " ]] || fail "stale_staging: left '$left'"
+
+# expect_run ROW CODE PATTERN COMMAND...: any lsmap subcommand exits CODE with PATTERN on stderr.
+expect_run() {
+  local row=$1 code=$2 pattern=$3 rc=0
+  shift 3
+  timeout "$limit" "$lsmap" "$@" >"$tmp/$row.stdout" 2>"$tmp/$row.stderr" || rc=$?
+  [[ $rc -eq $code ]] || fail "$row: exit $rc, expected $code; stderr: $(tail -n 3 "$tmp/$row.stderr")"
+  grep -qF -- "$pattern" "$tmp/$row.stderr" ||
+    fail "$row: stderr lacks '$pattern': $(tail -n 3 "$tmp/$row.stderr")"
+}
+
+# Row 39: count arguments that overflow: exit 2 with a readable bound, no wrap-around.
+expect_run count_overflow 2 "--constraints: 99999999999999999999 is too large; expected a count of at most 2147483647" \
+  lsmesh a.off -c 99999999999999999999 -o out-count/x.obj
+expect_run count_wrap 2 "--constraints: 4294967297 is too large" lsmesh a.off -c 4294967297 -o out-count/x.obj
+[[ ! -e out-count ]] || fail "count_overflow: left out-count"
+bad iterations_overflow 2 "--iterations" a.off b.off lm.csv --iterations 99999999999999999999
+bad iterations_wrap 2 "--iterations" a.off b.off lm.csv --iterations 4294967297
+# A positive --memory-cap below one byte would truncate to 0 = no cap.
+bad memory_cap_tiny 2 "--memory-cap: '0.1' is less than one byte" a.off b.off lm.csv --memory-cap 0.1
+bad memory_cap_tiny_unit 2 "is less than one byte" a.off b.off lm.csv --memory-cap 1e-300K
+bad memory_cap_huge 2 "is larger than any machine's memory" a.off b.off lm.csv --memory-cap 1e300T
+
+# Row 40: an output path that is an input (same path, another spelling, a hard or
+# symbolic link) is refused in every subcommand, and the input is unchanged.
+cp a.off in_a.off
+ln in_a.off in_a_hard.off
+ln -s in_a.off in_a_soft.off
+sum_before=$(cksum <in_a.off)
+expect_run out_is_input_lsmesh 2 "in_a.off: is also an input of this run" lsmesh in_a.off -c 10 -o in_a.off
+expect_run out_is_input_lsmesh_hard 2 "in_a_hard.off: is also an input" lsmesh in_a.off -c 10 -o in_a_hard.off
+expect_run out_is_input_render 2 "is also an input of this run" render in_a.off -o ./in_a_soft.off
+mkdir -p out-selfmap
+"$lsmap" lsmesh a.off -c 40 -o out-selfmap/m1_as_m2.obj --progress none >/dev/null 2>&1 ||
+  fail "out_is_input_map: lsmesh could not write its input"
+rc=0
+timeout "$limit" "$lsmap" map out-selfmap/m1_as_m2.obj b.off -l lm.csv -o out-selfmap --threads 2 \
+  --progress none >selfmap.stdout 2>selfmap.stderr || rc=$?
+[[ $rc -eq 2 ]] || fail "out_is_input_map: exit $rc: $(tail -n 2 selfmap.stderr)"
+grep -qF "m1_as_m2.obj: is also an input of this run" selfmap.stderr || fail "out_is_input_map: $(tail -n 2 selfmap.stderr)"
+[[ $(ls -A out-selfmap) == "m1_as_m2.obj" ]] || fail "out_is_input_map: left $(ls -A out-selfmap)"
+[[ $(cksum <in_a.off) == "$sum_before" ]] || fail "out_is_input: the input changed"
+
+# Row 41: NaN/inf in any attribute, a byte order mark, a NUL in a number, records
+# beyond the declared counts.
+{ echo "v 0 0 0 1 nan 0"; echo "v 1 0 0 1 1 1"; echo "v 0 1 0 1 1 1"; echo "f 1 2 3"; } >nan_colour.obj
+bad nan_colour_obj 3 "nan_colour.obj: line 1: vertex colour value 'nan' is not finite" nan_colour.obj b.off lm.csv
+{ printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 inf\nf 1//1 2//1 3//1\n'; } >inf_normal.obj
+bad inf_normal_obj 3 "inf_normal.obj: line 4: normal value 'inf' is not finite" inf_normal.obj b.off lm.csv
+{ printf '\xef\xbb\xbf'; cat a.off; } >bom.off
+good bom_off "" bom.off b.off lm.csv
+{ head -n 2 a.off; printf '0.5 0 1\0007\n'; tail -n +4 a.off; } >nul.off
+bad nul_number_off 3 "nul.off: line 3: a NUL byte (e.g. inside a number); expected OFF text" nul.off b.off lm.csv
+{ cat a.off; echo "3 0 2 1"; } >extra_face.off
+bad extra_face_off 3 "extra_face.off: line 483: data after the 160 vertices and 320 faces the header declares" \
+  extra_face.off b.off lm.csv
+{ cat a_ascii.ply; echo "3 0 2 1"; } >extra_face.ply
+bad extra_face_ply 3 "extra_face.ply: line 490: data after the last element" extra_face.ply b.off lm.csv
+
+# Row 42: a report.json holding 1e400: render --map says so (exit 3), as transfer does.
+if [[ -d out-baseline ]]; then
+  cp -r out-baseline out-big
+  sed -i '0,/"error_mean": [0-9.e+-]*/s//"error_mean": 1e400/' out-big/report.json
+  expect_run render_report_overflow 3 "out-big/report.json: is not valid JSON" render --map out-big -o big.png
+  expect_run transfer_report_overflow 3 "out-big/report.json: invalid JSON" transfer --map out-big --field field.csv --out g_big.csv
+  [[ ! -e big.png && ! -e g_big.csv ]] || fail "report_overflow: an output was written"
+fi
+
 if ((failures)); then
   echo "robustness_test: $failures failure(s)" >&2
   exit 1
