@@ -91,7 +91,8 @@ import json; r=json.load(open('$tmp/ls/r.json'))
 e=[x['vertex_error']['mean'] for x in r['runs']]; assert e[0] > e[1] > e[2], e
 assert all(x['constrained_max_error'] < 1e-6 for x in r['runs'])
 " || fail "lsmesh: errors do not fall or constraints not reproduced"
-expect_exit 3 "line 1" "$lsmap" lsmesh "$e2/m1.off" -c <(echo 5000) -o "$tmp/ls2.obj"
+echo 5000 >"$tmp/ids_oor.txt"  # a regular file: FIFOs such as <(...) are refused (robustness row 37)
+expect_exit 3 "line 1" "$lsmap" lsmesh "$e2/m1.off" -c "$tmp/ids_oor.txt" -o "$tmp/ls2.obj"
 
 if ((failures)); then
   echo "$failures failure(s)"
