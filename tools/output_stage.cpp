@@ -144,8 +144,18 @@ void install_cleanup_on_signals() {
 }
 
 void prepare_run(int argc, char** argv) {
-  // pick takes SIGINT/SIGTERM itself (sigtimedwait) and stops with exit 0.
-  if (!(argc > 1 && std::string(argv[1]) == "pick")) install_cleanup_on_signals();
+  // pick takes SIGINT/SIGTERM itself (sigtimedwait) and stops with exit 0; it
+  // too needs them blocked in the threads libraries started (see above).
+  if (argc > 1 && std::string(argv[1]) == "pick") {
+    sigset_t signals;
+    sigemptyset(&signals);
+    sigaddset(&signals, SIGINT);
+    sigaddset(&signals, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+    block_stop_signals_in_all_threads();
+  } else {
+    install_cleanup_on_signals();
+  }
   set_input_tracking(true);
 }
 
