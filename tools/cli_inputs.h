@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "lsmap/io/input_file.h"
+#include "lsmap/landmarks/landmark_files.h"
 #include "lsmap/landmarks/landmark_file.h"
 #include "lsmap/landmarks/validate.h"
 #include "lsmap/mesh/mesh.h"

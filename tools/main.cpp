@@ -37,11 +37,14 @@ int check_subcommand_name(int argc, char** argv) {
 }
 
 }  // namespace
+#include "output_stage.h"
 
 int main(int argc, char** argv) {
   lsmap::cli::set_command_line(argc, argv);
   lsmap::cli::limit_openmp_threads(argv);
   if (const int rc = check_subcommand_name(argc, argv)) return rc;
+  lsmap::cli::prepare_run(argc, argv);  // SIGINT/SIGTERM leave no temporary files; outputs never
+                                        // replace inputs
   CLI::App app{"lsmap: maps one triangle mesh onto another with constrained Laplacians"};
   app.require_subcommand(1);
   app.fallthrough();  // -q/-v also after the subcommand

@@ -1,20 +1,109 @@
 #include "output_stage.h"
 
+#include <pthread.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
+#include <ucontext.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
 #include <system_error>
+#include <thread>
 
 #include "lsmap/core/error.h"
+#include "lsmap/io/atomic_file.h"
+#include "lsmap/io/cleanup_registry.h"
+#include "lsmap/io/input_file.h"
 
 namespace lsmap::cli {
 namespace {
 
 namespace fs = std::filesystem;
+
+/// Set while commit() renames; a stop signal then waits until it is done.
+std::mutex g_commit_mutex;
+
+[[noreturn]] void clean_up_and_exit(int sig) noexcept {
+  remove_registered_paths();
+  ::_exit(128 + sig);
+}
+
+pthread_t g_watcher{};
+
+extern "C" void forward_to_watcher(int sig) { pthread_kill(g_watcher, sig); }
+
+/// Run in a thread that a library started before main() (OpenBLAS' pool): blocks
+/// SIGINT/SIGTERM there too, by editing the signal mask the thread returns to.
+extern "C" void block_stop_signals_here(int, siginfo_t*, void* context) {
+  auto* uc = static_cast<ucontext_t*>(context);
+  sigaddset(&uc->uc_sigmask, SIGINT);
+  sigaddset(&uc->uc_sigmask, SIGTERM);
+}
+
+/// Makes every thread that exists now block SIGINT/SIGTERM, so that only the
+/// watcher takes them. Needed because METIS (through CHOLMOD's analysis) traps
+/// SIGTERM with a longjmp handler and, when two analyses run at once, can leave
+/// it installed with a stale jump buffer: a SIGTERM delivered to any thread that
+/// does not block it then crashes the process (SIGSEGV; seen with or without
+/// this file's handlers).
+void block_stop_signals_in_all_threads() {
+  const int sig = SIGRTMIN + 3;
+  struct sigaction sa {};
+  sa.sa_sigaction = block_stop_signals_here;
+  sa.sa_flags = SA_SIGINFO | SA_RESTART;
+  sigemptyset(&sa.sa_mask);
+  if (sigaction(sig, &sa, nullptr) != 0) return;
+  const pid_t self = static_cast<pid_t>(::syscall(SYS_gettid));
+  std::error_code ec;
+  for (fs::directory_iterator it("/proc/self/task", ec), end; !ec && it != end; it.increment(ec)) {
+    const pid_t tid = static_cast<pid_t>(std::atol(it->path().filename().c_str()));
+    if (tid <= 0 || tid == self) continue;
+    ::syscall(SYS_tgkill, ::getpid(), tid, sig);
+  }
+  // The handler stays installed: a thread may take the signal later (restoring
+  // the default would let that signal end the process).
+}
+
+/// The stop-signal thread: SIGINT and SIGTERM are blocked in every other thread,
+/// so no computation is ever interrupted (no EINTR, nothing async-signal-unsafe
+/// runs in a handler); this thread takes them with sigwait, waits for a commit in
+/// progress, removes what is registered and exits.
+void wait_for_stop_signal(sigset_t signals) {
+  int sig = 0;
+  while (sigwait(&signals, &sig) != 0) {
+  }
+  const std::lock_guard<std::mutex> lock(g_commit_mutex);  // held until _exit
+  clean_up_and_exit(sig);
+}
+
+/// Removes staging folders and temporary files (`NAME.tmp-PID-...`) in `folder`
+/// left by runs that were killed (SIGKILL): those whose process is gone.
+void remove_stale_staging(const std::string& folder) {
+  std::error_code ec;
+  const std::string prefix = staging_prefix;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    std::string owner;
+    if (name.compare(0, prefix.size(), prefix) == 0) {
+      owner = name.substr(prefix.size());
+    } else if (const auto tmp = name.rfind(atomic_temp_marker); tmp != std::string::npos) {
+      owner = name.substr(tmp + std::strlen(atomic_temp_marker));
+    } else {
+      continue;
+    }
+    if (owner_process_is_gone(owner)) {
+      std::error_code rm;
+      fs::remove_all(it->path(), rm);
+    }
+  }
+}
 
 std::string errno_text(int err) { return std::strerror(err); }
 
@@ -33,9 +122,48 @@ std::string path_key(const std::string& path) {
 
 }  // namespace
 
+void install_cleanup_on_signals() {
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  // Before any other thread exists (TBB, OpenMP, BLAS): they all inherit the mask.
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  block_stop_signals_in_all_threads();
+  std::thread watcher(wait_for_stop_signal, signals);
+  g_watcher = watcher.native_handle();
+  watcher.detach();
+  // Threads that libraries started before main() (OpenBLAS' pool) do not block
+  // the signals; one delivered to them is passed on to the watcher.
+  struct sigaction sa {};
+  sa.sa_handler = forward_to_watcher;
+  sa.sa_flags = SA_RESTART;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+void prepare_run(int argc, char** argv) {
+  // pick takes SIGINT/SIGTERM itself (sigtimedwait) and stops with exit 0; it
+  // too needs them blocked in the threads libraries started (see above).
+  if (argc > 1 && std::string(argv[1]) == "pick") {
+    sigset_t signals;
+    sigemptyset(&signals);
+    sigaddset(&signals, SIGINT);
+    sigaddset(&signals, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+    block_stop_signals_in_all_threads();
+  } else {
+    install_cleanup_on_signals();
+  }
+  set_input_tracking(true);
+}
+
 OutputStage::~OutputStage() { clean_up(); }
 
 void OutputStage::clean_up() noexcept {
+  for (const int h : cleanup_handles_) unregister_cleanup(h);
+  cleanup_handles_.clear();
   std::error_code ec;
   for (const auto& [folder, staging] : staging_) fs::remove_all(staging, ec);
   staging_.clear();
@@ -60,7 +188,10 @@ void OutputStage::create_folder(const std::string& folder) {
   }
   fs::create_directories(folder, ec);
   for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
-    if (fs::is_directory(*it)) created_folders_.push_back(*it);
+    if (fs::is_directory(*it)) {
+      created_folders_.push_back(*it);
+      cleanup_handles_.push_back(register_cleanup(*it, CleanupKind::empty_folder));
+    }
   }
   if (ec || !fs::is_directory(folder)) {
     throw_input_error(folder, "",
@@ -71,6 +202,7 @@ void OutputStage::create_folder(const std::string& folder) {
 
 std::string OutputStage::path_for(const std::string& destination) {
   if (committed_) throw UsageError("OutputStage::path_for: the stage was committed already");
+  refuse_output_over_input(destination);
   const std::string key = path_key(destination);
   for (const Entry& e : entries_) {
     if (path_key(e.destination) == key) {
@@ -80,15 +212,20 @@ std::string OutputStage::path_for(const std::string& destination) {
   const std::string folder = folder_of(destination);
   auto it = staging_.find(folder);
   if (it == staging_.end()) {
-    std::string name = folder + "/.lsmap-staging-XXXXXX";
+    remove_stale_staging(folder);
+    // The pid lets a later run tell a killed run's folder from a live one's.
+    std::string name = folder + "/" + staging_prefix + std::to_string(::getpid()) + "-XXXXXX";
     std::vector<char> buffer(name.begin(), name.end());
     buffer.push_back('\0');
+    // Registered under its final name right after mkdtemp; a signal in between
+    // would leave an empty folder, which the next run removes.
     if (::mkdtemp(buffer.data()) == nullptr) {
       const int err = errno;
       throw_input_error(folder, "",
-                        "cannot create a staging folder for the outputs (" + errno_text(err) +
+                        "cannot write into the output folder (" + errno_text(err) +
                             "); expected a writable folder");
     }
+    cleanup_handles_.push_back(register_cleanup(buffer.data(), CleanupKind::flat_folder));
     it = staging_.emplace(folder, std::string(buffer.data())).first;
   }
   Entry e;
@@ -131,7 +268,8 @@ void OutputStage::commit() {
     const std::string backup = staging_[folder_of(e.destination)] + "/.backup-" + std::to_string(i);
     if (::link(e.destination.c_str(), backup.c_str()) == 0) e.backup = backup;
   }
-  // 3. Move everything into place.
+  // 3. Move everything into place; a stop signal waits until this is done.
+  const std::lock_guard<std::mutex> committing(g_commit_mutex);
   for (Entry& e : entries_) {
     if (std::rename(e.staged.c_str(), e.destination.c_str()) != 0) {
       const int err = errno;

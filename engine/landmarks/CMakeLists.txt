@@ -18,4 +18,5 @@ lsmap_add_module(landmarks
 # std::istream (docs/formats.md, "Where the reading lives").
 lsmap_add_module(landmark_files
   SOURCES src/landmark_files.cpp
-  PUBLIC_DEPS lsmap::landmarks)
+  PUBLIC_DEPS lsmap::landmarks
+  PRIVATE_DEPS lsmap::io)

@@ -6,15 +6,14 @@
 #include <fstream>
 
 #include "lsmap/core/error.h"
+#include "lsmap/io/input_file.h"
 #include "lsmap/landmarks/validate.h"
 
 namespace lsmap {
 namespace {
 
 std::ifstream open_input(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error(path, "", "cannot open the landmark file");
-  return in;
+  return open_text_input(path, "a landmark file", kMaxLandmarkFileBytes);
 }
 
 }  // namespace

@@ -42,6 +42,8 @@ class SurfaceMapper {
 
   /// Iterations done so far.
   int iterations() const;
+  /// Landmarks plus the pairs enrichment added so far.
+  std::size_t pair_count() const;
   /// The current result (positions, correspondences, statistics). Metrics are
   /// computed on request here (they need closest-point queries on both meshes).
   MapResult result(bool with_metrics) const;
@@ -54,8 +56,9 @@ class SurfaceMapper {
   std::unique_ptr<Impl> impl_;
 };
 
-/// One-call mapping: construct a SurfaceMapper, run options.iterations
-/// iterations, the registration stage if the resolved register_mode is arap,
+/// One-call mapping: construct a SurfaceMapper, run up to options.iterations
+/// iterations, stopping after one that adds no pair (the next would add none
+/// either), then the registration stage if the resolved register_mode is arap,
 /// and return the result (with metrics if options.compute_metrics).
 MapResult map_surfaces(const Mesh& m1, const Mesh& m2, const Landmarks& landmarks,
                        const MapOptions& options = {},
