@@ -9,6 +9,7 @@
 
 #include "lsmap/core/error.h"
 #include "lsmap/mesh/topology.h"
+#include "lsmap/spatial/closest_point_triangle.h"
 
 namespace lsmap {
 
@@ -46,6 +47,7 @@ TargetSurface::TargetSurface(const Mesh& m, const SurfaceIndex& i, bool flip_nor
   for (Index e = 0; e < topo.num_edges(); ++e)
     total += (m.vertex(topo.endpoints(e, 0)) - m.vertex(topo.endpoints(e, 1))).norm();
   mean_edge_length = topo.num_edges() > 0 ? total / topo.num_edges() : 0;
+  faces_of_vertex = vertex_faces(m);
   boundary_sides.assign(static_cast<std::size_t>(m.num_faces()), 0);
   for (Index f = 0; f < m.num_faces(); ++f)
     for (int c = 0; c < 3; ++c) {
@@ -82,16 +84,41 @@ Correspondences find_correspondences(const TargetSurface& target, const Points& 
   std::vector<SurfacePoint>& hits = out.hits;
   hits.resize(static_cast<std::size_t>(n));
   const bool bounded = previous != nullptr && static_cast<Index>(previous->hits.size()) == n;
+  out.queried_at = bounded && previous->queried_at.rows() == n
+                       ? previous->queried_at
+                       : Points::Constant(n, 3, std::numeric_limits<Scalar>::quiet_NaN());
+  const Scalar local_limit = options.local_search_edges * target.mean_edge_length;
+  const Triangles& TF = target.mesh->faces();
+  std::vector<std::uint8_t> exact(static_cast<std::size_t>(n), 0);
   auto query = [&](Index i) {
     const std::size_t s = static_cast<std::size_t>(i);
     if (!flags.empty() && (flags[s] & kSkipVertex)) return;  // no query: left out anyway
     const Vec3 q = P.row(i).transpose();
+    const bool known = bounded && previous->hits[s].found();
+    if (known && local_limit > 0 && (q - out.queried_at.row(i).transpose()).norm() < local_limit) {
+      // Local re-projection onto the faces around the previous closest face.
+      SurfacePoint best;
+      const Index f0 = previous->hits[s].face;
+      for (int c = 0; c < 3; ++c)
+        for (Index f : target.faces_of_vertex.row(TF(f0, c))) {
+          const TrianglePoint tp = closest_point_on_triangle(q, target.mesh->vertex(TF(f, 0)),
+                                                             target.mesh->vertex(TF(f, 1)),
+                                                             target.mesh->vertex(TF(f, 2)));
+          const Scalar d = std::sqrt(tp.squared_distance);
+          if (d < best.distance || (d == best.distance && f < best.face))
+            best = {f, tp.weights, tp.point, d};
+        }
+      hits[s] = best;
+      return;
+    }
     Scalar radius = std::numeric_limits<Scalar>::infinity();
-    if (bounded && previous->hits[s].found())
+    if (known)
       radius = (q - previous->hits[s].point).norm() * (1 + 1e-9) + 1e-12 * target.mean_edge_length;
     hits[s] = target.index->closest_point(q, radius);
     // Round-off at the bound itself: fall back to the unbounded search.
     if (!hits[s].found() && std::isfinite(radius)) hits[s] = target.index->closest_point(q);
+    out.queried_at.row(i) = q.transpose();
+    exact[s] = 1;
   };
   if (parallel) {
     tbb::parallel_for(tbb::blocked_range<Index>(0, n, 256),
@@ -101,10 +128,10 @@ Correspondences find_correspondences(const TargetSurface& target, const Points& 
   } else {
     for (Index i = 0; i < n; ++i) query(i);
   }
+  for (std::uint8_t e : exact) out.exact_queries += e;
   out.targets = P;
   out.accepted.assign(static_cast<std::size_t>(n), 0);
   const Scalar min_cos = std::cos(options.max_normal_angle_degrees * M_PI / 180);
-  const Triangles& TF = target.mesh->faces();
   // 0 skipped / not found, 1 passed the normal test, 2 rejected by it, 3 on the boundary.
   std::vector<std::uint8_t> state(static_cast<std::size_t>(n), 0);
   auto classify = [&](Index i) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "lsmap/mesh/mesh.h"
+#include "lsmap/mesh/topology.h"
 #include "lsmap/spatial/surface_index.h"
 
 namespace lsmap {
@@ -29,6 +30,7 @@ struct TargetSurface {
   /// Per face, bit c set when side c (corner c -> c+1) lies on a boundary (or non-manifold) edge.
   std::vector<std::uint8_t> boundary_sides;
   Scalar mean_edge_length = 0;  ///< over the target's unique edges
+  Adjacency faces_of_vertex;    ///< the target's vertex -> faces
 };
 
 /// When a closest-point pair is rejected.
@@ -46,12 +48,20 @@ struct CorrespondenceOptions {
   /// Rejected when the closest point lies on the target's boundary (a hole's rim: the true
   /// partner is missing, not there).
   bool reject_boundary = true;
+  /// A vertex that moved less than this many mean target edges since its last exact (Embree)
+  /// query is re-projected onto the target faces around its previous closest face only (the
+  /// faces of that face's corners): exact there, ~5x cheaper than a BVH query, and it only
+  /// differs from the global answer when the surface comes back within one ring. 0: always
+  /// the exact query.
+  Scalar local_search_edges = 0.5;
 };
 
 /// The pairs of one iteration.
 struct Correspondences {
   std::vector<SurfacePoint> hits;  ///< per vertex: its closest point on the target (raw)
-  Points targets;                  ///< per vertex: its closest point (accepted) or its own position
+  Points queried_at;        ///< per vertex: its position at its last exact query (NaN: never)
+  Index exact_queries = 0;  ///< BVH queries of this call (the others were local)
+  Points targets;           ///< per vertex: its closest point (accepted) or its own position
   std::vector<std::uint8_t> accepted;  ///< per vertex: 1 if the pair is used
   Index rejected_normal = 0;           ///< pairs rejected by the normal test
   Index rejected_distance = 0;         ///< ... by the distance test
