@@ -68,6 +68,7 @@ FoldRepairResult repair_folds(const Mesh& source, const EdgeTopology& topo, cons
   std::vector<std::uint8_t> moved(static_cast<std::size_t>(n), 0);
 
   for (int round = 0; round < options.max_rounds && !folds.folded_faces.empty(); ++round) {
+    const Points before = P;  // a round that leaves more folds is undone
     // The region: folded faces' vertices, grown ring by ring through the edges.
     std::vector<std::uint8_t> in(static_cast<std::size_t>(n), 0);
     std::vector<Index> front;
@@ -187,12 +188,15 @@ FoldRepairResult repair_folds(const Mesh& source, const EdgeTopology& topo, cons
       solver.solve(rhs, x);
       for (Index k = 0; k < m; ++k) P.row(free[static_cast<std::size_t>(k)]) = x.row(k);
     }
-    for (Index i : free) {
-      moved[static_cast<std::size_t>(i)] = 1;
-      local[static_cast<std::size_t>(i)] = -1;
-    }
+    for (Index i : free) local[static_cast<std::size_t>(i)] = -1;
     ++result.rounds;
-    folds = find_folds(source, topo, P);
+    FoldReport now = find_folds(source, topo, P);
+    if (now.folded_faces.size() > folds.folded_faces.size()) {
+      P = before;  // worse: keep the previous state and try a larger region next round
+      continue;
+    }
+    for (Index i : free) moved[static_cast<std::size_t>(i)] = 1;
+    folds = std::move(now);
     result.folds_after = static_cast<Index>(folds.folded_faces.size());
   }
   for (std::uint8_t m : moved) result.vertices_moved += m;

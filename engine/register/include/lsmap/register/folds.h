@@ -52,7 +52,9 @@ struct FoldRepairResult {
 /// data term: the closest points are what folded it). The first round starts from the current
 /// positions; later ones from the rest shape of each region rigidly fitted (fit_similarity,
 /// without scale) to the vertices around it, which is fold-free by construction. Stops when no
-/// fold is left, after max_rounds, or when a region would exceed max_region_share.
+/// fold is left, after max_rounds, or when a region would exceed max_region_share. A round that
+/// leaves more folded faces than it started with is undone (the next one tries a larger
+/// region), so the repair never adds folds.
 /// One small CHOLMOD factorization per round (CholeskySolver).
 /// @param locked  one entry per vertex (or empty): 1 = never moved.
 /// @throws InputError for row counts that do not match the source.
