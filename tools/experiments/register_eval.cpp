@@ -181,7 +181,7 @@ void run_register_eval(const RegisterEvalOptions& o) {
                         ro.coverage_weight = coverage;
                         ro.presmooth_iterations = presmooth;
                         ro.correspondences.local_search_edges = local;
-                        const RegistrationOptions shown = ro.resolved();
+                        const RegistrationOptions shown = ro.resolved(m1.num_vertices());
                         SideResult a, b;
                         a.positions = s.m1_as_m2;
                         a.stats =

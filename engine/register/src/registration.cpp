@@ -12,10 +12,20 @@
 
 namespace lsmap {
 
-RegistrationOptions RegistrationOptions::resolved() const {
+RegistrationOptions RegistrationOptions::resolved() const { return resolved(0); }
+
+RegistrationOptions RegistrationOptions::resolved(Index vertices) const {
   RegistrationOptions o = *this;
-  if (o.iterations <= 0) o.iterations = kDefaultRegistrationIterations;
-  if (o.stages <= 0) o.stages = kDefaultRegistrationStages;
+  const bool large = vertices > kRegistrationFullBudgetVertices;
+  if (o.iterations <= 0) {
+    o.iterations = kDefaultRegistrationIterations;
+    if (large)  // the time budget: fewer iterations on large meshes (see registration.h)
+      o.iterations = std::max(
+          12, static_cast<int>(std::lround(
+                  kDefaultRegistrationIterations *
+                  std::pow(static_cast<double>(kRegistrationFullBudgetVertices) / vertices, 0.6))));
+  }
+  if (o.stages <= 0) o.stages = large ? 2 : kDefaultRegistrationStages;
   o.stages = std::min(o.stages, o.iterations);
   if (o.data_weight_start <= 0) o.data_weight_start = kDefaultDataWeightStart;
   if (o.data_weight_end <= 0) o.data_weight_end = kDefaultDataWeightEnd;
@@ -100,7 +110,7 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
                                    Points& positions, const RegistrationOptions& given) {
   Timer total;
   validate(source, target, fixed, fixed_targets, positions);
-  const RegistrationOptions o = given.resolved();
+  const RegistrationOptions o = given.resolved(source.num_vertices());
   RegistrationStats stats;
   stats.stages = o.stages;
   Timer setup;

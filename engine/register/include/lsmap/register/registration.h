@@ -62,12 +62,19 @@ struct RegistrationOptions {
   ArapWeightOptions weights;
   FoldRepairOptions fold_repair;
 
-  /// These options with every default filled in.
+  /// These options with every default filled in (for a mesh of at most
+  /// kRegistrationFullBudgetVertices vertices).
   RegistrationOptions resolved() const;
+  /// ... for a source mesh of this many vertices: above kRegistrationFullBudgetVertices the
+  /// default iterations fall as 40 (30000 / n)^0.6 (at least 12; E3's 173k vertices: 14) and the
+  /// default stages to 2, to keep the registration of both sides within half of fast mode's
+  /// time (issue 12: total at most 1.5x); register_surface() uses this one.
+  RegistrationOptions resolved(Index vertices) const;
 };
 
 /// The tuned defaults (docs/registration.md).
 inline constexpr int kDefaultRegistrationIterations = 40;
+inline constexpr Index kRegistrationFullBudgetVertices = 30000;
 inline constexpr int kDefaultRegistrationStages = 4;
 inline constexpr Scalar kDefaultDataWeightStart = 1;
 inline constexpr Scalar kDefaultDataWeightEnd = 3000;
