@@ -48,9 +48,9 @@ TEST(Registration, RecoversAnIsometricBendFromASmoothStart) {
             << max << ", folds " << stats.folds_before << " -> " << stats.folds_after << ", "
             << stats.seconds << " s\n";
   EXPECT_GT(start_mean, 0.03);  // the start is far off (a third of a grid spacing)
-  EXPECT_LT(mean, 0.005);       // 5 % of the grid spacing
+  EXPECT_LT(mean, 0.002);       // 2 % of the grid spacing (measured 0.00085)
   EXPECT_LT(mean, start_mean / 10);
-  EXPECT_LT(max, 0.01);  // measured 0.0012
+  EXPECT_LT(max, 0.01);  // measured 0.0022
   EXPECT_EQ(stats.iterations, kDefaultRegistrationIterations);
   EXPECT_EQ(static_cast<int>(stats.iteration_seconds.size()), stats.iterations);
   EXPECT_EQ(stats.folds_after, 0);
