@@ -158,8 +158,7 @@ TEST(SymmetricSorting, GuardDropsThePairsItRejects) {
     SortingOptions opt;
     opt.batch = 4;
     opt.guard = &guard;
-    const SortingStats st =
-        symmetric_sorting(fx.sides, {{c1, c2}}, pairs, opt);
+    const SortingStats st = symmetric_sorting(fx.sides, {{c1, c2}}, pairs, opt);
     EXPECT_EQ(st.added + st.dropped + st.rejected, static_cast<Index>(c1.size() + c2.size()));
     if (shift == 0) {
       EXPECT_EQ(st.rejected, 0);
