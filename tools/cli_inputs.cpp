@@ -31,12 +31,7 @@ LoadedLandmarks load_landmarks(const std::vector<std::string>& paths, const Mesh
   out.landmarks = report.landmarks;
   out.notes = resolve_report.notes;
   out.notes.insert(out.notes.end(), report.notes.begin(), report.notes.end());
-  for (const auto& c : report.m1_unconstrained) {
-    out.pins[0].insert(out.pins[0].end(), c.vertex_list.begin(), c.vertex_list.end());
-  }
-  for (const auto& c : report.m2_unconstrained) {
-    out.pins[1].insert(out.pins[1].end(), c.vertex_list.begin(), c.vertex_list.end());
-  }
+  out.pins = pinned_vertices(report);
   return out;
 }
 

@@ -2,7 +2,6 @@ lsmap_add_module(metrics
   SOURCES
     src/approximation.cpp
     src/quality.cpp
-    src/geodesic.cpp
     src/ground_truth.cpp
     src/transfer_error.cpp
   PUBLIC_DEPS lsmap::mesh

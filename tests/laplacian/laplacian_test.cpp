@@ -7,9 +7,9 @@
 #include <random>
 #include <vector>
 
+#include "generated_meshes.h"
 #include "lsmap/core/error.h"
 #include "test_data.h"
-#include "test_meshes.h"
 
 #if __has_include("lsmap/io/mesh_io.h")
 #include "lsmap/io/mesh_io.h"
@@ -358,7 +358,7 @@ TEST(Laplacian, TablePropertiesOnGeneratedMeshes) {
   check_table_properties(test::planar_grid(6, 6, 0.0, 1, false));
   check_table_properties(test::icosphere(3));
   check_table_properties(test::torus(24, 9, 1.0, 0.3));
-  check_table_properties(test::disjoint_union(test::icosphere(1), test::tetrahedron(), 5.0));
+  check_table_properties(test::disjoint_union(test::icosphere(1), test::skew_tetrahedron(), 5.0));
   check_table_properties(degenerate_mesh());
 }
 
@@ -395,7 +395,7 @@ TEST(Laplacian, SignPatternWithObtuseTriangles) {
 }
 
 TEST(Laplacian, CombinatorialNullSpaceCountsComponents) {
-  const Mesh two = test::disjoint_union(test::icosahedron(), test::tetrahedron(), 4.0);
+  const Mesh two = test::disjoint_union(test::icosahedron(), test::skew_tetrahedron(), 4.0);
   EXPECT_EQ(count_small_eigenvalues(combinatorial_laplacian(two), 1e-9), 2);
   const Mesh three = test::disjoint_union(two, test::icosphere(1), 8.0);
   EXPECT_EQ(count_small_eigenvalues(combinatorial_laplacian(three), 1e-9), 3);
@@ -503,7 +503,7 @@ void check_real_mesh(const std::string& name, Index expected_vertices) {
 #ifdef LSMAP_LAPLACIAN_TEST_HAS_IO
   const Mesh m = read_mesh(test::cgal_mesh(name));
 #else
-  const Mesh m = test::read_off(test::cgal_mesh(name));
+  const Mesh m = test::read_plain_off(test::cgal_mesh(name));
 #endif
   ASSERT_EQ(m.num_vertices(), expected_vertices);
   check_table_properties(m);

@@ -4,6 +4,7 @@
 #include <Eigen/SparseCholesky>
 #include <cmath>
 
+#include "generated_meshes.h"
 #include "lsmap/core/error.h"
 #include "lsmap/io/mesh_io.h"
 #include "lsmap/lsmesh/least_squares_mesh.h"
@@ -13,26 +14,7 @@
 namespace lsmap {
 namespace {
 
-Mesh torus(int nu, int nv) {
-  Points v(nu * nv, 3);
-  for (int i = 0; i < nu; ++i) {
-    for (int j = 0; j < nv; ++j) {
-      const double u = 2 * M_PI * i / nu, w = 2 * M_PI * j / nv;
-      v.row(i * nv + j) << (1 + 0.3 * std::cos(w)) * std::cos(u),
-          (1 + 0.3 * std::cos(w)) * std::sin(u), 0.3 * std::sin(w);
-    }
-  }
-  Triangles f(2 * nu * nv, 3);
-  for (int i = 0; i < nu; ++i) {
-    for (int j = 0; j < nv; ++j) {
-      const int a = i * nv + j, b = ((i + 1) % nu) * nv + j, c = ((i + 1) % nu) * nv + (j + 1) % nv,
-                d = i * nv + (j + 1) % nv;
-      f.row(2 * (i * nv + j)) << a, b, c;
-      f.row(2 * (i * nv + j) + 1) << a, c, d;
-    }
-  }
-  return Mesh(v, f, {}, {}, "torus");
-}
+using test::torus;
 
 std::vector<MeshPoint> vertex_points(const std::vector<Index>& ids) {
   std::vector<MeshPoint> out;

@@ -7,59 +7,17 @@
 #include <cmath>
 #include <vector>
 
+#include "generated_meshes.h"
 #include "lsmap/core/error.h"
 #include "lsmap/mesh/topology.h"
 
 namespace lsmap {
 namespace {
 
-Mesh make_mesh(const std::vector<Vec3>& v, const std::vector<std::array<Index, 3>>& f) {
-  Points p(static_cast<Index>(v.size()), 3);
-  for (size_t i = 0; i < v.size(); ++i) p.row(static_cast<Index>(i)) = v[i].transpose();
-  Triangles t(static_cast<Index>(f.size()), 3);
-  for (size_t i = 0; i < f.size(); ++i) t.row(static_cast<Index>(i)) << f[i][0], f[i][1], f[i][2];
-  return Mesh(p, t, {}, {}, "test");
-}
-
-Mesh tetrahedron() {
-  return make_mesh({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)},
-                   {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}});
-}
-
-/// n x m grid of quads in the plane z = 0, split into triangles (one boundary loop).
-Mesh plane_grid(int n, int m) {
-  std::vector<Vec3> v;
-  std::vector<std::array<Index, 3>> f;
-  for (int j = 0; j <= m; ++j)
-    for (int i = 0; i <= n; ++i) v.emplace_back(i + 0.3 * std::sin(j), j + 0.2 * std::cos(i), 0);
-  auto id = [n](int i, int j) { return static_cast<Index>(j * (n + 1) + i); };
-  for (int j = 0; j < m; ++j)
-    for (int i = 0; i < n; ++i) {
-      f.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      f.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  return make_mesh(v, f);
-}
-
-/// Torus as an n x m periodic grid (genus 1, closed).
-Mesh torus(int n, int m) {
-  std::vector<Vec3> v;
-  std::vector<std::array<Index, 3>> f;
-  const double pi = 3.14159265358979323846;
-  for (int j = 0; j < m; ++j)
-    for (int i = 0; i < n; ++i) {
-      const double u = 2 * pi * i / n, w = 2 * pi * j / m;
-      v.emplace_back((1 + 0.4 * std::cos(w)) * std::cos(u), (1 + 0.4 * std::cos(w)) * std::sin(u),
-                     0.4 * std::sin(w));
-    }
-  auto id = [n, m](int i, int j) { return static_cast<Index>(((j + m) % m) * n + (i + n) % n); };
-  for (int j = 0; j < m; ++j)
-    for (int i = 0; i < n; ++i) {
-      f.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      f.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  return make_mesh(v, f);
-}
+using test::corner_tetrahedron;
+using test::mesh_from;
+using test::thick_torus;
+using test::wavy_plane_grid;
 
 /// Checks the counts and topology invariants of one subdivision step.
 void expect_topology_kept(const Mesh& in, const Mesh& out) {
@@ -85,7 +43,7 @@ void expect_topology_kept(const Mesh& in, const Mesh& out) {
 }
 
 TEST(Subdivide, MidpointCountsAndTopologyClosed) {
-  for (const Mesh& m : {tetrahedron(), torus(7, 5)}) {
+  for (const Mesh& m : {corner_tetrahedron(), thick_torus(7, 5)}) {
     const Mesh s = midpoint_subdivide(m);
     expect_topology_kept(m, s);
     EXPECT_TRUE(check_mesh(s).is_closed_manifold());
@@ -93,7 +51,7 @@ TEST(Subdivide, MidpointCountsAndTopologyClosed) {
 }
 
 TEST(Subdivide, LoopCountsAndTopologyClosed) {
-  for (const Mesh& m : {tetrahedron(), torus(7, 5)}) {
+  for (const Mesh& m : {corner_tetrahedron(), thick_torus(7, 5)}) {
     const Mesh s = loop_subdivide(m);
     expect_topology_kept(m, s);
     EXPECT_TRUE(check_mesh(s).is_closed_manifold());
@@ -103,11 +61,11 @@ TEST(Subdivide, LoopCountsAndTopologyClosed) {
 }
 
 TEST(Subdivide, BoundaryLoopsKept) {
-  const Mesh g = plane_grid(5, 4);
+  const Mesh g = wavy_plane_grid(5, 4);
   expect_topology_kept(g, midpoint_subdivide(g));
   expect_topology_kept(g, loop_subdivide(g));
   // Two holes: remove two interior quads of a larger grid.
-  const Mesh big = plane_grid(8, 8);
+  const Mesh big = wavy_plane_grid(8, 8);
   std::vector<Index> keep;
   for (Index f = 0; f < big.num_faces(); ++f) {
     const Index quad = f / 2, i = quad % 8, j = quad / 8;
@@ -122,7 +80,7 @@ TEST(Subdivide, BoundaryLoopsKept) {
 }
 
 TEST(Subdivide, MidpointPositionsAndOrder) {
-  const Mesh m = torus(6, 4);
+  const Mesh m = thick_torus(6, 4);
   const Mesh s = midpoint_subdivide(m);
   const EdgeTopology e = edges(m);
   for (Index v = 0; v < m.num_vertices(); ++v) EXPECT_EQ(s.vertex(v), m.vertex(v));
@@ -142,13 +100,13 @@ TEST(Subdivide, MidpointPositionsAndOrder) {
 }
 
 TEST(Subdivide, LoopOnPlaneStaysPlanar) {
-  Mesh g = plane_grid(6, 5);
+  Mesh g = wavy_plane_grid(6, 5);
   for (int step = 0; step < 2; ++step) {
     g = loop_subdivide(g);
     for (Index v = 0; v < g.num_vertices(); ++v) EXPECT_EQ(g.vertices()(v, 2), 0.0);
   }
   // Tilted plane: an affine stencil keeps points on the plane to rounding.
-  Mesh t = plane_grid(4, 4);
+  Mesh t = wavy_plane_grid(4, 4);
   Points p = t.vertices();
   for (Index v = 0; v < p.rows(); ++v) p(v, 2) = 0.3 * p(v, 0) - 0.7 * p(v, 1) + 2;
   Mesh s = loop_subdivide(t.with_vertices(p));
@@ -159,7 +117,7 @@ TEST(Subdivide, LoopOnPlaneStaysPlanar) {
 
 TEST(Subdivide, LoopBoundaryCurveDependsOnlyOnBoundary) {
   // Boundary vertices follow the cubic B-spline rule 1/8, 3/4, 1/8.
-  const Mesh g = plane_grid(3, 3);
+  const Mesh g = wavy_plane_grid(3, 3);
   const Mesh s = loop_subdivide(g);
   // Vertex 1 lies on the bottom edge (j = 0) with boundary neighbours 0 and 2.
   const Vec3 expect = 0.75 * g.vertex(1) + 0.125 * (g.vertex(0) + g.vertex(2));
@@ -171,7 +129,7 @@ TEST(Subdivide, LoopBoundaryCurveDependsOnlyOnBoundary) {
 
 TEST(Subdivide, LoopShrinksSphereSlightlyAndSmooths) {
   // Regular valence-6 interior on the torus: vertices move inward but stay close.
-  const Mesh m = torus(12, 8);
+  const Mesh m = thick_torus(12, 8);
   const Mesh s = loop_subdivide(m);
   for (Index v = 0; v < m.num_vertices(); ++v) {
     EXPECT_LT((s.vertex(v) - m.vertex(v)).norm(), 0.2);
@@ -179,7 +137,7 @@ TEST(Subdivide, LoopShrinksSphereSlightlyAndSmooths) {
 }
 
 TEST(Subdivide, AttributesFollowStencil) {
-  Mesh m = tetrahedron();
+  Mesh m = corner_tetrahedron();
   VertexAttributes a;
   a.colors.resize(4, 3);
   a.colors << 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1;
@@ -193,14 +151,14 @@ TEST(Subdivide, AttributesFollowStencil) {
 }
 
 TEST(Subdivide, Deterministic) {
-  const Mesh m = torus(9, 6);
+  const Mesh m = thick_torus(9, 6);
   const Mesh a = loop_subdivide(m), b = loop_subdivide(m);
   EXPECT_EQ(a.vertices(), b.vertices());
   EXPECT_EQ(a.faces(), b.faces());
 }
 
 TEST(Subdivide, RepeatedIndexRejected) {
-  const Mesh m = make_mesh({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)}, {{0, 1, 1}});
+  const Mesh m = mesh_from({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)}, {{0, 1, 1}});
   EXPECT_THROW(midpoint_subdivide(m), InputError);
   EXPECT_THROW(loop_subdivide(m), InputError);
 }

@@ -10,90 +10,18 @@
 #include <utility>
 #include <vector>
 
+#include "generated_meshes.h"
+
 namespace lsmap {
 namespace {
 
-Mesh make_mesh(const std::vector<Vec3>& v, const std::vector<std::array<Index, 3>>& f) {
-  Points p(static_cast<Index>(v.size()), 3);
-  for (size_t i = 0; i < v.size(); ++i) p.row(static_cast<Index>(i)) = v[i].transpose();
-  Triangles t(static_cast<Index>(f.size()), 3);
-  for (size_t i = 0; i < f.size(); ++i) {
-    t.row(static_cast<Index>(i)) << f[i][0], f[i][1], f[i][2];
-  }
-  return Mesh(p, t, {}, {}, "test");
-}
-
-std::vector<Vec3> tetra_points(Scalar shift = 0) {
-  return {Vec3(shift, 0, 0), Vec3(shift + 1, 0, 0), Vec3(shift, 1, 0), Vec3(shift, 0, 1)};
-}
-
-const std::vector<std::array<Index, 3>> kTetraFaces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
-
-Mesh tetrahedron() { return make_mesh(tetra_points(), kTetraFaces); }
-
-Mesh icosahedron() {
-  const Scalar t = (1 + std::sqrt(5.0)) / 2;
-  const std::vector<Vec3> v = {Vec3(-1, t, 0), Vec3(1, t, 0), Vec3(-1, -t, 0), Vec3(1, -t, 0),
-                               Vec3(0, -1, t), Vec3(0, 1, t), Vec3(0, -1, -t), Vec3(0, 1, -t),
-                               Vec3(t, 0, -1), Vec3(t, 0, 1), Vec3(-t, 0, -1), Vec3(-t, 0, 1)};
-  const std::vector<std::array<Index, 3>> f = {
-      {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-      {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-      {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
-  return make_mesh(v, f);
-}
-
-/// An m x n grid of quads split into triangles; `wrap` glues opposite sides into a torus.
-Mesh grid(Index m, Index n, bool wrap) {
-  const Index rows = wrap ? m : m + 1, cols = wrap ? n : n + 1;
-  std::vector<Vec3> v;
-  v.reserve(static_cast<size_t>(rows * cols));
-  for (Index i = 0; i < rows; ++i) {
-    for (Index j = 0; j < cols; ++j) {
-      if (wrap) {
-        const Scalar u = 2 * M_PI * i / m, w = 2 * M_PI * j / n;
-        v.emplace_back((2 + std::cos(w)) * std::cos(u), (2 + std::cos(w)) * std::sin(u),
-                       std::sin(w));
-      } else {
-        v.emplace_back(i, j, 0);
-      }
-    }
-  }
-  auto id = [&](Index i, Index j) { return (i % rows) * cols + (j % cols); };
-  std::vector<std::array<Index, 3>> f;
-  for (Index i = 0; i < m; ++i) {
-    for (Index j = 0; j < n; ++j) {
-      f.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      f.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  }
-  return make_mesh(v, f);
-}
-
-/// A Möbius strip of n quads (2n vertices, 2n triangles).
-Mesh moebius(Index n) {
-  std::vector<Vec3> v;
-  for (Index i = 0; i < n; ++i) {
-    const Scalar a = M_PI * i / n;  // half a turn of the strip's direction over the loop
-    const Scalar u = 2 * M_PI * i / n;
-    for (int s : {-1, 1}) {
-      const Scalar r = 2 + 0.5 * s * std::cos(a);
-      v.emplace_back(r * std::cos(u), r * std::sin(u), 0.5 * s * std::sin(a));
-    }
-  }
-  std::vector<std::array<Index, 3>> f;
-  for (Index i = 0; i < n; ++i) {
-    const Index t0 = 2 * i, b0 = 2 * i + 1;
-    Index t1 = 2 * (i + 1), b1 = 2 * (i + 1) + 1;
-    if (i == n - 1) {
-      t1 = 1;  // the twist: top meets bottom
-      b1 = 0;
-    }
-    f.push_back({t0, b0, b1});
-    f.push_back({t0, b1, t1});
-  }
-  return make_mesh(v, f);
-}
+using test::corner_tetrahedron;
+using test::golden_icosahedron;
+using test::kTetraFaces;
+using test::mesh_from;
+using test::moebius;
+using test::quad_grid;
+using test::tetra_points;
 
 /// True if (a -> b) is a side of some face.
 bool is_side(const Mesh& m, Index a, Index b) {
@@ -108,7 +36,7 @@ bool is_side(const Mesh& m, Index a, Index b) {
 }  // namespace
 
 TEST(Topology, TetrahedronEdges) {
-  const Mesh m = tetrahedron();
+  const Mesh m = corner_tetrahedron();
   const EdgeTopology t = edges(m);
   ASSERT_EQ(t.num_edges(), 6);
   for (Index e = 0; e < 6; ++e) {
@@ -134,7 +62,7 @@ TEST(Topology, TetrahedronEdges) {
 }
 
 TEST(Topology, AdjacencyIsSortedAndSymmetric) {
-  const Mesh m = icosahedron();
+  const Mesh m = golden_icosahedron();
   const Adjacency vv = vertex_vertices(m);
   ASSERT_EQ(vv.rows(), 12);
   for (Index v = 0; v < 12; ++v) {
@@ -168,7 +96,7 @@ TEST(Topology, AdjacencyIsSortedAndSymmetric) {
 }
 
 TEST(Topology, ClosedTetrahedronAndIcosahedron) {
-  for (const Mesh& m : {tetrahedron(), icosahedron()}) {
+  for (const Mesh& m : {corner_tetrahedron(), golden_icosahedron()}) {
     const MeshCheck c = check_mesh(m);
     ASSERT_EQ(c.components.size(), 1u);
     EXPECT_EQ(c.components[0].euler_characteristic, 2);
@@ -188,11 +116,11 @@ TEST(Topology, ClosedTetrahedronAndIcosahedron) {
     EXPECT_TRUE(c.is_closed_manifold());
     EXPECT_TRUE(c.is_clean_single_surface());
   }
-  EXPECT_EQ(check_mesh(icosahedron()).edges, 30);
+  EXPECT_EQ(check_mesh(golden_icosahedron()).edges, 30);
 }
 
 TEST(Topology, TorusHasGenusOne) {
-  const MeshCheck c = check_mesh(grid(12, 7, true));
+  const MeshCheck c = check_mesh(quad_grid(12, 7, true));
   ASSERT_EQ(c.components.size(), 1u);
   EXPECT_EQ(c.components[0].euler_characteristic, 0);
   EXPECT_EQ(c.components[0].genus, 1);
@@ -203,7 +131,7 @@ TEST(Topology, TorusHasGenusOne) {
 
 TEST(Topology, GridHasOneBoundaryLoop) {
   const Index m = 5, n = 3;
-  const Mesh g = grid(m, n, false);
+  const Mesh g = quad_grid(m, n, false);
   const MeshCheck c = check_mesh(g);
   ASSERT_EQ(c.components.size(), 1u);
   EXPECT_EQ(c.components[0].euler_characteristic, 1);
@@ -233,7 +161,7 @@ TEST(Topology, TwoDisjointTetrahedraAreTwoComponents) {
   for (const Vec3& p : tetra_points(5)) v.push_back(p);
   std::vector<std::array<Index, 3>> f = kTetraFaces;
   for (auto t : kTetraFaces) f.push_back({t[0] + 4, t[1] + 4, t[2] + 4});
-  const Mesh m = make_mesh(v, f);
+  const Mesh m = mesh_from(v, f);
 
   const Components comps = connected_components(m);
   EXPECT_EQ(comps.count, 2);
@@ -260,7 +188,7 @@ TEST(Topology, TwoDisjointTetrahedraAreTwoComponents) {
 
 TEST(Topology, BowtieHasOneNonManifoldVertex) {
   const Mesh m =
-      make_mesh({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(-1, 0, 0), Vec3(-1, -1, 0)},
+      mesh_from({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(-1, 0, 0), Vec3(-1, -1, 0)},
                 {{0, 1, 2}, {0, 3, 4}});
   EXPECT_EQ(non_manifold_vertices(m), std::vector<Index>{0});
   const IndexVector fans = vertex_fan_counts(m, vertex_faces(m));
@@ -279,7 +207,7 @@ TEST(Topology, BowtieHasOneNonManifoldVertex) {
 
 TEST(Topology, ThreeFacesOnOneEdgeIsNonManifold) {
   const Mesh m =
-      make_mesh({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1)},
+      mesh_from({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1)},
                 {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}});
   const EdgeTopology t = edges(m);
   Index non_manifold = 0;
@@ -318,7 +246,7 @@ TEST(Topology, ThreeFacesOnOneEdgeIsNonManifold) {
 TEST(Topology, FlippedFaceIsInconsistentButOrientable) {
   std::vector<std::array<Index, 3>> f = kTetraFaces;
   std::swap(f[3][1], f[3][2]);
-  const Mesh m = make_mesh(tetra_points(), f);
+  const Mesh m = mesh_from(tetra_points(), f);
   const EdgeTopology t = edges(m);
   EXPECT_EQ(inconsistent_orientation_edges(m, t).size(), 3u);
   const MeshCheck c = check_mesh(m);
@@ -347,7 +275,7 @@ TEST(Topology, DuplicateFaces) {
   std::vector<std::array<Index, 3>> f = kTetraFaces;
   f.push_back({2, 1, 0});  // face 0 again, rotated
   f.push_back({0, 1, 2});  // face 0 reversed
-  const Mesh m = make_mesh(tetra_points(), f);
+  const Mesh m = mesh_from(tetra_points(), f);
   EXPECT_EQ(duplicate_faces(m), (std::vector<Index>{4, 5}));
   const MeshCheck c = check_mesh(m);
   EXPECT_EQ(c.duplicate_faces, (std::vector<Index>{4, 5}));
@@ -363,7 +291,7 @@ TEST(Topology, DegenerateFaces) {
   std::vector<std::array<Index, 3>> f = kTetraFaces;
   f.push_back({5, 5, 2});  // repeated index
   f.push_back({0, 4, 1});  // collinear
-  const Mesh m = make_mesh(v, f);
+  const Mesh m = mesh_from(v, f);
   EXPECT_TRUE(has_repeated_index(m, 4));
   EXPECT_FALSE(has_repeated_index(m, 5));
   EXPECT_EQ(degenerate_faces(m), (std::vector<Index>{4, 5}));
@@ -377,7 +305,7 @@ TEST(Topology, DegenerateFaces) {
   EXPECT_GE(t.face_edges(4, 1), 0);
   // A tolerance of zero keeps a needle that is only nearly flat.
   v[4] = Vec3(0.5, 1e-9, 0);
-  const Mesh needle = make_mesh(v, f);
+  const Mesh needle = mesh_from(v, f);
   EXPECT_EQ(degenerate_faces(needle, 0.0), std::vector<Index>{4});
   EXPECT_EQ(degenerate_faces(needle, 1e-6), (std::vector<Index>{4, 5}));
 }
@@ -385,7 +313,7 @@ TEST(Topology, DegenerateFaces) {
 TEST(Topology, UnreferencedVertex) {
   std::vector<Vec3> v = tetra_points();
   v.emplace_back(7, 7, 7);
-  const Mesh m = make_mesh(v, kTetraFaces);
+  const Mesh m = mesh_from(v, kTetraFaces);
   EXPECT_EQ(unreferenced_vertices(m), std::vector<Index>{4});
   const Components comps = connected_components(m);
   EXPECT_EQ(comps.count, 1);
@@ -417,7 +345,7 @@ TEST(Topology, EmptyMesh) {
 
 TEST(Topology, LargeTorusIsFast) {
   // 300k vertices, 600k faces: well under a second in a release build.
-  const Mesh m = grid(600, 500, true);
+  const Mesh m = quad_grid(600, 500, true);
   const MeshCheck c = check_mesh(m);
   ASSERT_EQ(c.components.size(), 1u);
   EXPECT_EQ(c.components[0].genus, 1);

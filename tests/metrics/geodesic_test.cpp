@@ -1,19 +1,21 @@
 // Edge-graph geodesics, the ground-truth map error and the dense map parser.
-#include "lsmap/metrics/geodesic.h"
+#include "lsmap/mesh/geodesic.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 
+#include "generated_meshes.h"
 #include "lsmap/core/error.h"
 #include "lsmap/io/mesh_io.h"
 #include "lsmap/mesh/topology.h"
 #include "lsmap/metrics/ground_truth.h"
-#include "shapes.h"
 #include "test_data.h"
 
 namespace lsmap {
@@ -87,6 +89,36 @@ TEST(EdgeGraphGeodesics, SurfacePointsJoinTheirCorners) {
                                     *std::make_unique<EdgeGraphGeodesics::Workspace>(), 1.0)));
   EXPECT_THROW(g.distance(MeshPoint::at_vertex(-1), c), InputError);
   EXPECT_THROW(g.distance(c, MeshPoint::at_vertex(grid.num_vertices())), InputError);
+}
+
+// The field of a Dijkstra Voronoi site: from a point inside a face, each
+// corner is at its straight-line distance, and every vertex at the smallest
+// corner offset plus that corner's edge-path distance.
+TEST(EdgeGraphGeodesics, DistancesFromASurfacePoint) {
+  const int nx = 6, ny = 4;
+  const Mesh grid = flat_grid(nx, ny);
+  const EdgeGraphGeodesics g(grid);
+  const MeshPoint p = MeshPoint::on_face(grid, 5, Vec3(0.5, 0.3, 0.2));
+  const Vec3 pp = p.position(grid.vertices());
+  EdgeGraphGeodesics::Workspace workspace;
+  const Vector d = g.distances_from(p, workspace);
+  ASSERT_EQ(d.size(), grid.num_vertices());
+  std::array<Vector, 3> from_corner;
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_DOUBLE_EQ(d[p.vertices[c]], (grid.vertex(p.vertices[c]) - pp).norm());
+    from_corner[c] = g.distances_from(p.vertices[c]);
+  }
+  for (Index v = 0; v < grid.num_vertices(); ++v) {
+    double expected = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < 3; ++c) {
+      expected = std::min(expected, (grid.vertex(p.vertices[c]) - pp).norm() + from_corner[c][v]);
+    }
+    EXPECT_NEAR(d[v], expected, 1e-12) << "vertex " << v;
+  }
+  // The workspace is left clean: a second query gives the vertex field exactly.
+  const Vector again = g.distances_from(MeshPoint::at_vertex(3), workspace);
+  EXPECT_EQ(again, g.distances_from(3));
+  EXPECT_THROW(g.distances_from(MeshPoint::at_vertex(-1), workspace), InputError);
 }
 
 TEST(EdgeGraphGeodesics, EarlyTerminationAgreesWithFullDijkstra) {

@@ -4,11 +4,11 @@
 
 #include <cmath>
 
+#include "generated_meshes.h"
 #include "lsmap/core/error.h"
 #include "lsmap/metrics/approximation.h"
 #include "lsmap/metrics/quality.h"
 #include "lsmap/metrics/transfer_error.h"
-#include "shapes.h"
 
 namespace lsmap {
 namespace {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "generated_meshes.h"
 #include "lsmap/core/error.h"
 #include "lsmap/io/mesh_io.h"
 #include "lsmap/render/camera.h"
@@ -20,41 +21,7 @@
 namespace lsmap {
 namespace {
 
-// A latitude-longitude sphere of radius r around c, poles on the y axis; with
-// `segments` divisible by 4 it has vertices at c +- (0, 0, r).
-Mesh uv_sphere(int rings = 24, int segments = 48, Scalar r = 1, Vec3 c = Vec3::Zero()) {
-  const Scalar pi = std::acos(Scalar(-1));
-  std::vector<Vec3> v;
-  v.push_back(c + Vec3(0, r, 0));
-  for (int i = 1; i < rings; ++i) {
-    const Scalar th = pi * i / rings;
-    for (int k = 0; k < segments; ++k) {
-      const Scalar ph = 2 * pi * k / segments;
-      v.push_back(c +
-                  r * Vec3(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph)));
-    }
-  }
-  v.push_back(c + Vec3(0, -r, 0));
-  const Index south = static_cast<Index>(v.size()) - 1;
-  auto ring = [&](int i, int k) {
-    return static_cast<Index>(1 + (i - 1) * segments + (k % segments));
-  };
-  std::vector<std::array<Index, 3>> f;
-  for (int k = 0; k < segments; ++k) f.push_back({0, ring(1, k + 1), ring(1, k)});
-  for (int i = 1; i + 1 < rings; ++i) {
-    for (int k = 0; k < segments; ++k) {
-      f.push_back({ring(i, k), ring(i, k + 1), ring(i + 1, k + 1)});
-      f.push_back({ring(i, k), ring(i + 1, k + 1), ring(i + 1, k)});
-    }
-  }
-  for (int k = 0; k < segments; ++k)
-    f.push_back({south, ring(rings - 1, k), ring(rings - 1, k + 1)});
-  Points P(v.size(), 3);
-  for (size_t i = 0; i < v.size(); ++i) P.row(i) = v[i].transpose();
-  Triangles T(f.size(), 3);
-  for (size_t i = 0; i < f.size(); ++i) T.row(i) << f[i][0], f[i][1], f[i][2];
-  return Mesh(P, T, {}, {}, "sphere");
-}
+using test::uv_sphere;
 
 Index extreme_vertex(const Mesh& m, int axis, bool max) {
   Index best = 0;

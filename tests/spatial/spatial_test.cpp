@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "generated_meshes.h"
 #include "lsmap/spatial/closest_point_triangle.h"
 #include "lsmap/spatial/point_index.h"
 #include "lsmap/spatial/surface_index.h"
@@ -12,28 +13,7 @@
 namespace lsmap {
 namespace {
 
-// A bumpy torus grid: irregular enough that nearest answers are not trivial.
-Mesh bumpy_torus(int nu, int nv) {
-  Points v(nu * nv, 3);
-  for (int i = 0; i < nu; ++i) {
-    for (int j = 0; j < nv; ++j) {
-      const double u = 2 * M_PI * i / nu, w = 2 * M_PI * j / nv;
-      const double r = 0.3 + 0.05 * std::sin(5 * u) * std::cos(3 * w);
-      v.row(i * nv + j) << (1 + r * std::cos(w)) * std::cos(u), (1 + r * std::cos(w)) * std::sin(u),
-          r * std::sin(w);
-    }
-  }
-  Triangles f(2 * nu * nv, 3);
-  for (int i = 0; i < nu; ++i) {
-    for (int j = 0; j < nv; ++j) {
-      const int a = i * nv + j, b = ((i + 1) % nu) * nv + j, c = ((i + 1) % nu) * nv + (j + 1) % nv,
-                d = i * nv + (j + 1) % nv;
-      f.row(2 * (i * nv + j)) << a, b, c;
-      f.row(2 * (i * nv + j) + 1) << a, c, d;
-    }
-  }
-  return Mesh(v, f);
-}
+using test::bumpy_torus;
 
 }  // namespace
 

@@ -16,7 +16,7 @@
 #include "lsmap/io/mesh_io.h"
 #include "lsmap/mesh/subdivide.h"
 #include "lsmap/mesh/topology.h"
-#include "lsmap/metrics/geodesic.h"
+#include "lsmap/mesh/geodesic.h"
 #include "mesh_ops.h"
 
 namespace lsmap::experiments {

@@ -50,13 +50,10 @@ int main(int argc, char** argv) {
   gt_sub->callback([&which] { which = "gt-landmarks"; });
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return static_cast<int>(lsmap::ExitCode::usage);
+    // --help is a ParseError with exit code 0: print it and succeed; any other
+    // parse error prints its message and is a usage error.
+    return app.exit(e) == 0 ? 0 : static_cast<int>(lsmap::ExitCode::usage);
   }
   options.verbose = !quiet;
   try {

@@ -8,8 +8,9 @@
 #include <utility>
 
 #include "lsmap/core/error.h"
+#include "lsmap/lsmesh/sampling.h"
+#include "lsmap/mesh/geodesic.h"
 #include "lsmap/mesh/topology.h"
-#include "lsmap/metrics/geodesic.h"
 #include "lsmap/spatial/point_index.h"
 
 namespace lsmap::experiments {
@@ -17,30 +18,10 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-void require_proper_faces(const Mesh& mesh, const EdgeTopology& topo, const std::string& what) {
-  for (Index f = 0; f < mesh.num_faces(); ++f) {
-    for (int c = 0; c < 3; ++c) {
-      if (topo.face_edges(f, c) < 0) {
-        throw_input_error(mesh.source(), "face " + std::to_string(f),
-                          what + " needs three distinct vertex indices per face");
-      }
-    }
-  }
-}
-
-/// Side of face f that lies on edge e (0..2), or -1.
-int side_on_edge(const EdgeTopology& topo, Index f, Index e) {
-  for (int c = 0; c < 3; ++c) {
-    if (topo.face_edges(f, c) == e) return c;
-  }
-  return -1;
-}
-
 }  // namespace
 
 Mesh sqrt3_subdivide(const Mesh& mesh) {
-  const EdgeTopology topo = edges(mesh);
-  require_proper_faces(mesh, topo, "sqrt(3) subdivision");
+  const EdgeTopology topo = edges_with_distinct_corners(mesh, "sqrt(3) subdivision");
   const Index nv = mesh.num_vertices();
   const Index nf = mesh.num_faces();
   const Triangles& F = mesh.faces();
@@ -85,8 +66,7 @@ Mesh sqrt3_subdivide(const Mesh& mesh) {
 }
 
 Mesh matched_bisect(const Mesh& mesh) {
-  const EdgeTopology topo = edges(mesh);
-  require_proper_faces(mesh, topo, "matched bisection");
+  const EdgeTopology topo = edges_with_distinct_corners(mesh, "matched bisection");
   const Triangles adj = face_adjacency(topo);
   const Index nf = mesh.num_faces();
   const Index nv = mesh.num_vertices();
@@ -269,26 +249,9 @@ std::vector<Index> farthest_point_sample(const Mesh& mesh, Index k,
       first = v;
     }
   }
-  std::vector<Index> chosen;
-  if (first < 0 || k <= 0) return chosen;
-  chosen.push_back(first);
   const EdgeGraphGeodesics graph(mesh);
-  // d[v]: edge-graph distance from v to the nearest chosen vertex.
-  Vector d = graph.distances_from(first);
-  while (static_cast<Index>(chosen.size()) < k) {
-    Index far = -1;
-    Scalar fd = -1;
-    for (Index v = 0; v < n; ++v) {
-      if (ok(v) && std::isfinite(d[v]) && d[v] > fd) {
-        fd = d[v];
-        far = v;
-      }
-    }
-    if (far < 0 || fd <= 0) break;
-    chosen.push_back(far);
-    d = d.cwiseMin(graph.distances_from(far));
-  }
-  return chosen;
+  return farthest_point_sampling(
+      n, first, k, [&](Index v) { return graph.distances_from(v); }, allowed);
 }
 
 std::vector<Index> nearest_vertices(const Mesh& mesh, const Points& queries) {

@@ -1,10 +1,10 @@
 #pragma once
 /// @file mesh_ops.h
-/// Mesh operations the experiment generator needs beyond lsmap::mesh: √3
+/// Mesh operations the experiment generator needs beyond the engine: √3
 /// subdivision, a 1-to-2 bisection that roughly doubles the vertex count, face
 /// removal with vertex compaction, geodesic (edge-graph) farthest-point
 /// sampling and a smooth space warp. All deterministic. Edge-graph distances
-/// are lsmap::EdgeGraphGeodesics' (lsmap/metrics/geodesic.h), nearest vertices
+/// are lsmap::EdgeGraphGeodesics' (lsmap/mesh/geodesic.h), nearest vertices
 /// lsmap::PointIndex's (lsmap/spatial/point_index.h).
 
 #include <functional>
@@ -41,14 +41,11 @@ Mesh keep_faces(const Mesh& mesh, const std::vector<bool>& keep,
                 std::vector<Index>* old_index = nullptr);
 
 /// k vertices by farthest-point sampling in edge-graph (approximately geodesic)
-/// distance, EdgeGraphGeodesics::distances_from(): the first is the vertex
-/// farthest in space from the bounding-box centre, each next one the vertex
-/// farthest from all chosen so far (lowest id on ties). Vertices with
-/// allowed[v] false are never chosen (empty = all allowed). Fewer than k when
-/// no reachable allowed vertex is left at a positive distance. (Not
-/// lsmap::farthest_point_sampling() of lsmap/lsmesh/sampling.h, which samples
-/// in Euclidean distance from the lowest referenced vertex, without a mask,
-/// and would give other landmarks.)
+/// distance: lsmap::farthest_point_sampling() (lsmap/lsmesh/sampling.h) with
+/// EdgeGraphGeodesics::distances_from(), starting at the vertex farthest in
+/// space from the bounding-box centre. Vertices with allowed[v] false are never
+/// chosen (empty = all allowed). Fewer than k when no reachable allowed vertex
+/// is left at a positive distance.
 std::vector<Index> farthest_point_sample(const Mesh& mesh, Index k,
                                          const std::vector<bool>& allowed = {});
 

@@ -260,13 +260,7 @@ nlohmann::json PickSession::bake(const nlohmann::json& request) {
   Timer timer;
   LandmarkReport report;
   resolve_pairs(member(request, "pairs"), &report);
-  std::array<std::vector<Index>, 2> pins;
-  for (const auto& c : report.m1_unconstrained) {
-    pins[0].insert(pins[0].end(), c.vertex_list.begin(), c.vertex_list.end());
-  }
-  for (const auto& c : report.m2_unconstrained) {
-    pins[1].insert(pins[1].end(), c.vertex_list.begin(), c.vertex_list.end());
-  }
+  const std::array<std::vector<Index>, 2> pins = pinned_vertices(report);
   const std::string key = pairs_to_json(report.landmarks).dump();
   const bool rebuild = !mapper_ || key != mapper_key_;
   if (rebuild) {

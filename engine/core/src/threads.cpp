@@ -2,12 +2,14 @@
 
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <string>
 #include <thread>
 
-// OpenBLAS exports this at run time; declared weak so that a build against
-// another BLAS still links (then only the environment variables apply).
+// OpenBLAS exports these at run time; declared weak so that a build against
+// another BLAS still links (then only the environment variables apply). The
+// only place lsmap names them: the rest asks blas_threads().
 extern "C" void openblas_set_num_threads(int) __attribute__((weak));
 extern "C" int openblas_get_num_threads(void) __attribute__((weak));
 
@@ -34,7 +36,9 @@ ThreadLimit::ThreadLimit(int threads) : threads_(threads <= 0 ? hardware_threads
 
 ThreadLimit::~ThreadLimit() = default;
 
-int blas_threads() { return openblas_get_num_threads ? openblas_get_num_threads() : 1; }
+int blas_threads() {
+  return openblas_get_num_threads ? std::max(1, openblas_get_num_threads()) : 1;
+}
 
 ScopedBlasThreads::ScopedBlasThreads(int threads) : previous_(blas_threads()) {
   if (openblas_set_num_threads) openblas_set_num_threads(threads < 1 ? 1 : threads);

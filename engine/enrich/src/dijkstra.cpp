@@ -4,51 +4,16 @@
 
 #include <algorithm>
 #include <limits>
-#include <queue>
 
 #include "lsmap/enrich/voronoi.h"
-#include "lsmap/mesh/topology.h"
+#include "lsmap/mesh/geodesic.h"
 
 namespace lsmap {
-namespace {
-
-constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
-
-// Shortest edge-path distances from one site over the mesh's edge graph.
-void dijkstra(const Mesh& mesh, const Adjacency& vv, const MeshPoint& site,
-              std::vector<Scalar>& d) {
-  std::fill(d.begin(), d.end(), kInf);
-  using Item = std::pair<Scalar, Index>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
-  const Vec3 origin = site.position(mesh.vertices());
-  for (int c = 0; c < (site.is_vertex() ? 1 : 3); ++c) {
-    const Index v = site.vertices[c];
-    const Scalar start = site.is_vertex() ? 0 : (mesh.vertex(v) - origin).norm();
-    if (start < d[static_cast<size_t>(v)]) {
-      d[static_cast<size_t>(v)] = start;
-      heap.emplace(start, v);
-    }
-  }
-  while (!heap.empty()) {
-    const auto [dv, v] = heap.top();
-    heap.pop();
-    if (dv > d[static_cast<size_t>(v)]) continue;
-    const Vec3 pv = mesh.vertex(v);
-    for (Index u : vv.row(v)) {
-      const Scalar du = dv + (mesh.vertex(u) - pv).norm();
-      if (du < d[static_cast<size_t>(u)]) {
-        d[static_cast<size_t>(u)] = du;
-        heap.emplace(du, u);
-      }
-    }
-  }
-}
-
-}  // namespace
 
 VoronoiDiagram dijkstra_voronoi(const Mesh& mesh, const std::vector<MeshPoint>& sites,
                                 const VoronoiOptions& options) {
-  const Adjacency vv = vertex_vertices(mesh);
+  const EdgeGraphGeodesics graph(mesh);
+  constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
   const Index m = mesh.num_faces(), k = static_cast<Index>(sites.size());
   const auto& F = mesh.faces();
   std::vector<Scalar> best(static_cast<size_t>(m), kInf);
@@ -56,15 +21,14 @@ VoronoiDiagram dijkstra_voronoi(const Mesh& mesh, const std::vector<MeshPoint>& 
   tbb::spin_mutex merge;
   // A chunk of sites per task, with its own distance buffer and local winners.
   auto run = [&](Index first, Index last) {
-    std::vector<Scalar> d(static_cast<size_t>(mesh.num_vertices()));
+    EdgeGraphGeodesics::Workspace workspace;
     std::vector<Scalar> lb(static_cast<size_t>(m), kInf);
     std::vector<Index> lc(static_cast<size_t>(m), -1);
     for (Index s = first; s < last; ++s) {
-      dijkstra(mesh, vv, sites[static_cast<size_t>(s)], d);
+      // Shortest edge-path distances from the site over the mesh's edge graph.
+      const Vector d = graph.distances_from(sites[static_cast<size_t>(s)], workspace);
       for (Index f = 0; f < m; ++f) {
-        const Scalar value = (d[static_cast<size_t>(F(f, 0))] + d[static_cast<size_t>(F(f, 1))] +
-                              d[static_cast<size_t>(F(f, 2))]) /
-                             3;
+        const Scalar value = (d[F(f, 0)] + d[F(f, 1)] + d[F(f, 2)]) / 3;
         if (value < lb[static_cast<size_t>(f)]) {
           lb[static_cast<size_t>(f)] = value;
           lc[static_cast<size_t>(f)] = s;

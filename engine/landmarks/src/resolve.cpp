@@ -36,36 +36,41 @@ std::string range_text(Index count, Index base) {
   return "expected " + std::to_string(base) + ".." + std::to_string(count - 1 + base);
 }
 
+// Throws for a vertex or face index (`noun`, counted in `nouns`) past the
+// `count` elements of the target mesh, in the file's index base.
+[[noreturn]] void throw_out_of_range(const std::string& source, const std::string& element,
+                                     const std::string& what, const char* noun, const char* nouns,
+                                     Index value, Index count, const RawLandmark& r,
+                                     const Target& target) {
+  const std::string base_note =
+      r.index_base == 0 ? "" : " (" + std::to_string(r.index_base) + "-based)";
+  throw_input_error(
+      source, element,
+      what + noun + " " + std::to_string(static_cast<long long>(value) + r.index_base) + base_note +
+          " is out of range for " + mesh_label(target.which, target.mesh) + " with " +
+          std::to_string(count) + " " + nouns + "; " + range_text(count, r.index_base));
+}
+
 MeshPoint resolve_point(const RawPoint& p, Target& target, const RawLandmark& r,
                         std::size_t landmark, const std::string& source, const std::string& element,
                         const ResolveOptions& options, ResolveReport* report) {
   const Mesh& mesh = target.mesh;
   const std::string what = std::string(target.side) + " ";
-  const std::string base_note =
-      r.index_base == 0 ? "" : " (" + std::to_string(r.index_base) + "-based)";
   switch (p.kind) {
     case RawPoint::Kind::vertex: {
       if (p.vertex < 0 || p.vertex >= mesh.num_vertices()) {
-        throw_input_error(source, element,
-                          what + "vertex " +
-                              std::to_string(static_cast<long long>(p.vertex) + r.index_base) +
-                              base_note + " is out of range for " + mesh_label(target.which, mesh) +
-                              " with " + std::to_string(mesh.num_vertices()) + " vertices; " +
-                              range_text(mesh.num_vertices(), r.index_base));
+        throw_out_of_range(source, element, what, "vertex", "vertices", p.vertex,
+                           mesh.num_vertices(), r, target);
       }
       return MeshPoint::at_vertex(p.vertex);
     }
     case RawPoint::Kind::face: {
       if (p.face < 0 || p.face >= mesh.num_faces()) {
-        throw_input_error(source, element,
-                          what + "face " +
-                              std::to_string(static_cast<long long>(p.face) + r.index_base) +
-                              base_note + " is out of range for " + mesh_label(target.which, mesh) +
-                              " with " + std::to_string(mesh.num_faces()) + " faces; " +
-                              range_text(mesh.num_faces(), r.index_base));
+        throw_out_of_range(source, element, what, "face", "faces", p.face, mesh.num_faces(), r,
+                           target);
       }
       const Vec3& w = p.weights;
-      if (!w.allFinite() || w.minCoeff() < -1e-9 || std::abs(w.sum() - 1) > 1e-6) {
+      if (!valid_barycentric_weights(w)) {
         throw_input_error(
             source, element,
             what + "face " + std::to_string(static_cast<long long>(p.face) + r.index_base) +

@@ -275,4 +275,15 @@ LandmarkReport validate_landmarks(const Landmarks& landmarks, const Mesh& m1, co
   return report;
 }
 
+std::array<std::vector<Index>, 2> pinned_vertices(const LandmarkReport& report) {
+  std::array<std::vector<Index>, 2> pins;
+  for (const auto& c : report.m1_unconstrained) {
+    pins[0].insert(pins[0].end(), c.vertex_list.begin(), c.vertex_list.end());
+  }
+  for (const auto& c : report.m2_unconstrained) {
+    pins[1].insert(pins[1].end(), c.vertex_list.begin(), c.vertex_list.end());
+  }
+  return pins;
+}
+
 }  // namespace lsmap

@@ -3,19 +3,12 @@
 #include <string>
 #include <utility>
 
+#include "lsmap/core/disjoint_sets.h"
 #include "lsmap/core/error.h"
 #include "lsmap/core/timer.h"
 
 namespace lsmap {
 namespace {
-
-Index find_root(std::vector<Index>& parent, Index i) {
-  while (parent[static_cast<size_t>(i)] != i) {
-    parent[static_cast<size_t>(i)] = parent[static_cast<size_t>(parent[static_cast<size_t>(i)])];
-    i = parent[static_cast<size_t>(i)];
-  }
-  return i;
-}
 
 // K is singular exactly when some connected component of L's graph holds no
 // constraint; CHOLMOD cannot be relied on to notice (the last pivot of such a
@@ -23,26 +16,21 @@ Index find_root(std::vector<Index>& parent, Index i) {
 void check_every_component_constrained(const SparseMatrix& L, const std::vector<MeshPoint>& points,
                                        const std::string& source) {
   const Index n = static_cast<Index>(L.rows());
-  std::vector<Index> parent(static_cast<size_t>(n));
-  for (Index i = 0; i < n; ++i) parent[static_cast<size_t>(i)] = i;
+  DisjointSets sets(n);
   for (Index c = 0; c < L.outerSize(); ++c) {
     for (SparseMatrix::InnerIterator it(L, c); it; ++it) {
-      if (it.value() == 0) continue;
-      const Index a = find_root(parent, static_cast<Index>(it.row())), b = find_root(parent, c);
-      if (a != b) parent[static_cast<size_t>(a)] = b;
+      if (it.value() != 0) sets.unite(static_cast<Index>(it.row()), c);
     }
   }
   std::vector<char> constrained(static_cast<size_t>(n), 0);
   for (const MeshPoint& p : points) {
     for (int c = 0; c < (p.is_vertex() ? 1 : 3); ++c) {
-      if (p.weights[c] != 0) constrained[static_cast<size_t>(find_root(parent, p.vertices[c]))] = 1;
+      if (p.weights[c] != 0) constrained[static_cast<size_t>(sets.find(p.vertices[c]))] = 1;
     }
   }
   for (Index v = 0; v < n; ++v) {
-    const Index r = find_root(parent, v);
-    if (!constrained[static_cast<size_t>(r)]) {
-      Index size = 0;
-      for (Index u = 0; u < n; ++u) size += find_root(parent, u) == r;
+    if (!constrained[static_cast<size_t>(sets.find(v))]) {
+      const Index size = sets.size_of(v);
       throw_input_error(source, "vertex " + std::to_string(v),
                         "its connected component (" + std::to_string(size) +
                             " vertices) has no constraint; expected at least one per component "

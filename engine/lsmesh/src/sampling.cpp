@@ -1,6 +1,7 @@
 #include "lsmap/lsmesh/sampling.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <random>
 
@@ -21,23 +22,44 @@ std::vector<Index> referenced_vertices(const Mesh& mesh) {
 
 }  // namespace
 
+std::vector<Index> farthest_point_sampling(Index num_vertices, Index first, Index k,
+                                           const std::function<Vector(Index)>& distances_from,
+                                           const std::vector<bool>& allowed) {
+  const auto ok = [&](Index v) { return allowed.empty() || allowed[static_cast<size_t>(v)]; };
+  std::vector<Index> chosen;
+  if (first < 0 || k <= 0) return chosen;
+  chosen.push_back(first);
+  // d[v]: distance from v to the nearest chosen vertex.
+  Vector d = distances_from(first);
+  while (static_cast<Index>(chosen.size()) < k) {
+    Index far = -1;
+    Scalar fd = -1;
+    for (Index v = 0; v < num_vertices; ++v) {
+      if (ok(v) && std::isfinite(d[v]) && d[v] > fd) {
+        fd = d[v];
+        far = v;
+      }
+    }
+    if (far < 0 || fd <= 0) break;
+    chosen.push_back(far);
+    d = d.cwiseMin(distances_from(far));
+  }
+  return chosen;
+}
+
 std::vector<Index> farthest_point_sampling(const Mesh& mesh, Index k) {
   const std::vector<Index> pool = referenced_vertices(mesh);
-  std::vector<Index> out;
-  if (pool.empty() || k <= 0) return out;
-  std::vector<Scalar> dist(pool.size(), std::numeric_limits<Scalar>::infinity());
-  size_t next = 0;
-  while (static_cast<Index>(out.size()) < std::min<Index>(k, static_cast<Index>(pool.size()))) {
-    const Index v = pool[next];
-    out.push_back(v);
-    const Vec3 p = mesh.vertex(v);
-    Scalar best = -1;
-    for (size_t i = 0; i < pool.size(); ++i) {
-      dist[i] = std::min(dist[i], (mesh.vertex(pool[i]) - p).squaredNorm());
-      if (dist[i] > best) best = dist[i], next = i;
-    }
-  }
-  return out;
+  if (pool.empty()) return {};
+  std::vector<bool> referenced(static_cast<size_t>(mesh.num_vertices()), false);
+  for (const Index v : pool) referenced[static_cast<size_t>(v)] = true;
+  const auto squared_distances = [&](Index from) {
+    const Vec3 p = mesh.vertex(from);
+    Vector d(mesh.num_vertices());
+    for (Index v = 0; v < mesh.num_vertices(); ++v) d[v] = (mesh.vertex(v) - p).squaredNorm();
+    return d;
+  };
+  return farthest_point_sampling(mesh.num_vertices(), pool.front(), k, squared_distances,
+                                 referenced);
 }
 
 std::vector<Index> random_sampling(const Mesh& mesh, Index k, std::uint64_t seed) {

@@ -14,12 +14,16 @@ MeshPoint MeshPoint::at_vertex(Index v) {
   return p;
 }
 
+bool valid_barycentric_weights(const Vec3& w) {
+  return w.allFinite() && w.minCoeff() >= -1e-9 && std::abs(w.sum() - 1) <= 1e-6;
+}
+
 MeshPoint MeshPoint::on_face(const Mesh& mesh, Index f, const Vec3& w) {
   if (f < 0 || f >= mesh.num_faces()) {
     throw_input_error(mesh.source(), "face " + std::to_string(f),
                       "out of range; expected 0.." + std::to_string(mesh.num_faces() - 1));
   }
-  if (!w.allFinite() || w.minCoeff() < -1e-9 || std::abs(w.sum() - 1) > 1e-6) {
+  if (!valid_barycentric_weights(w)) {
     throw_input_error(mesh.source(), "face " + std::to_string(f),
                       "barycentric weights must be finite, non-negative and sum to 1");
   }

@@ -17,18 +17,6 @@ namespace {
 using RowMatrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using RowSparse = Eigen::SparseMatrix<Scalar, Eigen::RowMajor, Index>;
 
-/// Throws if some face has a repeated index (such a side belongs to no edge).
-void require_proper_faces(const Mesh& mesh, const EdgeTopology& topo, const char* what) {
-  for (Index f = 0; f < mesh.num_faces(); ++f) {
-    for (int c = 0; c < 3; ++c) {
-      if (topo.face_edges(f, c) < 0) {
-        throw_input_error(mesh.source(), "face " + std::to_string(f),
-                          std::string(what) + " needs three distinct vertex indices per face");
-      }
-    }
-  }
-}
-
 /// The 4F faces of the split (see subdivide.h for the order).
 Triangles split_faces(const Mesh& mesh, const EdgeTopology& topo) {
   const Index nv = mesh.num_vertices();
@@ -60,17 +48,14 @@ Mesh apply_stencil(const Mesh& mesh, const RowSparse& S, Triangles faces) {
 
 /// The vertex opposite edge e in face f (the corner not on side c where face_edges(f, c) == e).
 Index opposite_vertex(const Mesh& mesh, const EdgeTopology& topo, Index f, Index e) {
-  for (int c = 0; c < 3; ++c) {
-    if (topo.face_edges(f, c) == e) return mesh.faces()(f, (c + 2) % 3);
-  }
-  return -1;
+  const int c = side_on_edge(topo, f, e);
+  return c < 0 ? -1 : mesh.faces()(f, (c + 2) % 3);
 }
 
 }  // namespace
 
 Mesh midpoint_subdivide(const Mesh& mesh) {
-  const EdgeTopology topo = edges(mesh);
-  require_proper_faces(mesh, topo, "midpoint subdivision");
+  const EdgeTopology topo = edges_with_distinct_corners(mesh, "midpoint subdivision");
   const Index nv = mesh.num_vertices();
   const Index ne = topo.num_edges();
   std::vector<Triplet> t;
@@ -86,8 +71,7 @@ Mesh midpoint_subdivide(const Mesh& mesh) {
 }
 
 Mesh loop_subdivide(const Mesh& mesh) {
-  const EdgeTopology topo = edges(mesh);
-  require_proper_faces(mesh, topo, "Loop subdivision");
+  const EdgeTopology topo = edges_with_distinct_corners(mesh, "Loop subdivision");
   const Index nv = mesh.num_vertices();
   const Index ne = topo.num_edges();
   const double pi = 3.14159265358979323846;

@@ -1,58 +1,17 @@
 #include "lsmap/mesh/topology.h"
 
 #include <algorithm>
-#include <numeric>
 #include <utility>
+
+#include "lsmap/core/disjoint_sets.h"
+#include "lsmap/core/error.h"
 
 namespace lsmap {
 namespace {
 
-/// Union-find with path halving and union by size.
-class DisjointSets {
- public:
-  explicit DisjointSets(Index n)
-      : parent_(static_cast<size_t>(n)), size_(static_cast<size_t>(n), 1) {
-    std::iota(parent_.begin(), parent_.end(), Index{0});
-  }
-  Index find(Index x) {
-    while (parent_[x] != x) {
-      parent_[x] = parent_[parent_[x]];
-      x = parent_[x];
-    }
-    return x;
-  }
-  void unite(Index a, Index b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
-    if (size_[a] < size_[b]) std::swap(a, b);
-    parent_[b] = a;
-    size_[a] += size_[b];
-  }
-  /// Re-initialises the first n sets (n <= capacity) for reuse.
-  void reset(Index n) {
-    for (Index i = 0; i < n; ++i) {
-      parent_[i] = i;
-      size_[i] = 1;
-    }
-  }
-
- private:
-  std::vector<Index> parent_;
-  std::vector<Index> size_;
-};
-
 /// True if side c of face f runs from the lower to the higher vertex index.
 bool side_is_forward(const Triangles& faces, Index f, int c) {
   return faces(f, c) < faces(f, (c + 1) % 3);
-}
-
-/// The corner c of face f whose side lies on edge e (the first one), or -1.
-int side_on_edge(const Triangles& face_edges, Index f, Index e) {
-  for (int c = 0; c < 3; ++c) {
-    if (face_edges(f, c) == e) return c;
-  }
-  return -1;
 }
 
 /// Sorts [first, last): insertion sort for the short ranges of per-vertex
@@ -83,7 +42,7 @@ std::pair<Index, int> across(const EdgeTopology& t, Index f, Index e) {
   const IndexRange r = t.edge_faces.row(e);
   const Index g = r[0] == f ? r[1] : r[0];
   if (g == f) return {-1, -1};
-  return {g, side_on_edge(t.face_edges, g, e)};
+  return {g, side_on_edge(t, g, e)};
 }
 
 struct LoopResult {
@@ -104,7 +63,7 @@ LoopResult walk_boundary(const Mesh& mesh, const EdgeTopology& t) {
   for (Index e = 0; e < ne; ++e) {
     if (!t.is_boundary(e)) continue;
     const Index f = t.edge_faces.row(e)[0];
-    const int c = side_on_edge(t.face_edges, f, e);
+    const int c = side_on_edge(t, f, e);
     tail[e] = faces(f, c);
     ++inc.offsets[t.endpoints(e, 0) + 1];
     ++inc.offsets[t.endpoints(e, 1) + 1];
@@ -309,6 +268,26 @@ Triangles face_adjacency(const EdgeTopology& topology) {
 
 Triangles face_adjacency(const Mesh& mesh) { return face_adjacency(edges(mesh)); }
 
+int side_on_edge(const EdgeTopology& topology, Index f, Index e) {
+  for (int c = 0; c < 3; ++c) {
+    if (topology.face_edges(f, c) == e) return c;
+  }
+  return -1;
+}
+
+EdgeTopology edges_with_distinct_corners(const Mesh& mesh, const std::string& what) {
+  EdgeTopology topology = edges(mesh);
+  for (Index f = 0; f < mesh.num_faces(); ++f) {
+    for (int c = 0; c < 3; ++c) {
+      if (topology.face_edges(f, c) < 0) {
+        throw_input_error(mesh.source(), "face " + std::to_string(f),
+                          what + " needs three distinct vertex indices per face");
+      }
+    }
+  }
+  return topology;
+}
+
 Components connected_components(const Mesh& mesh) {
   const Index n = mesh.num_vertices();
   const Index nf = mesh.num_faces();
@@ -469,8 +448,8 @@ std::vector<Index> inconsistent_orientation_edges(const Mesh& mesh, const EdgeTo
     if (topology.face_count[e] != 2) continue;
     const IndexRange r = topology.edge_faces.row(e);
     if (r[0] == r[1]) continue;
-    const int c0 = side_on_edge(topology.face_edges, r[0], e);
-    const int c1 = side_on_edge(topology.face_edges, r[1], e);
+    const int c0 = side_on_edge(topology, r[0], e);
+    const int c1 = side_on_edge(topology, r[1], e);
     if (side_is_forward(faces, r[0], c0) == side_is_forward(faces, r[1], c1)) out.push_back(e);
   }
   return out;

@@ -10,7 +10,7 @@
 #include <limits>
 
 #include "lsmap/core/error.h"
-#include "lsmap/metrics/geodesic.h"
+#include "lsmap/mesh/geodesic.h"
 #include "lsmap/spatial/surface_index.h"
 
 namespace lsmap {

@@ -14,10 +14,8 @@
 #include <vector>
 
 #include "lsmap/core/error.h"
+#include "lsmap/core/threads.h"
 #include "lsmap/core/timer.h"
-
-// OpenBLAS exports this; weak so that a build against another BLAS still links.
-extern "C" int openblas_get_num_threads(void) __attribute__((weak));
 
 namespace lsmap {
 namespace {
@@ -785,10 +783,7 @@ double CholeskySolver::factorize_seconds() const {
   return impl("factorize_seconds").factorize_seconds;
 }
 
-int CholeskySolver::threads() const {
-  if (openblas_get_num_threads != nullptr) return std::max(1, openblas_get_num_threads());
-  return 1;
-}
+int CholeskySolver::threads() const { return blas_threads(); }
 
 SolverInfo CholeskySolver::info() const {
   SolverInfo info;

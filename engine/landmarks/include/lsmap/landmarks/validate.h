@@ -5,6 +5,7 @@
 /// landmark on every connected component (or a record of which components the
 /// caller must pin in place).
 
+#include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -81,5 +82,11 @@ LandmarkReport validate_landmarks(const Landmarks& landmarks, const Mesh& m1, co
                                   const std::string& source,
                                   ComponentPolicy policy = ComponentPolicy::require,
                                   const std::vector<std::string>& elements = {});
+
+/// The vertices a mapping keeps in place under ComponentPolicy::pin: every
+/// vertex of M1's (index 0) and of M2's (index 1) components without a
+/// landmark, in the report's order; the `pins` argument of SurfaceMapper.
+/// Never throws (beyond std::bad_alloc).
+std::array<std::vector<Index>, 2> pinned_vertices(const LandmarkReport& report);
 
 }  // namespace lsmap

@@ -22,8 +22,9 @@ struct MeshPoint {
   /// The vertex v itself.
   static MeshPoint at_vertex(Index v);
   /// The point with barycentric weights w (corner order of mesh.faces().row(f)) on face f.
-  /// Throws InputError if f is out of range or w is not finite, non-negative (to 1e-9) and
-  /// summing to 1 (to 1e-6); w is renormalised to sum exactly 1.
+  /// w is renormalised to sum exactly 1.
+  /// @throws InputError naming the mesh and the face if f is out of range or w fails
+  ///         valid_barycentric_weights().
   static MeshPoint on_face(const Mesh& mesh, Index f, const Vec3& w);
 
   bool is_vertex() const { return face < 0; }
@@ -32,6 +33,11 @@ struct MeshPoint {
   /// The corner with the largest weight (the vertex itself for a vertex point).
   Index nearest_vertex() const;
 };
+
+/// True if w can be the barycentric weights of a point on a face: finite,
+/// non-negative to 1e-9 and summing to 1 to 1e-6 (the tolerances of
+/// MeshPoint::on_face and of landmark files). Never throws.
+bool valid_barycentric_weights(const Vec3& w);
 
 /// One landmark pair: a point of M1 and the point of M2 it corresponds to.
 struct LandmarkPair {

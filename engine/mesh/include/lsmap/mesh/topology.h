@@ -16,6 +16,7 @@
 /// inconsistently oriented input is described, never rejected.
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include "lsmap/core/types.h"
@@ -81,6 +82,17 @@ EdgeTopology edges(const Mesh& mesh);
 /// Vertex -> faces: row v lists, in ascending order and once each, the faces that
 /// reference v. Unreferenced vertices have empty rows. O(V + F).
 Adjacency vertex_faces(const Mesh& mesh);
+
+/// The side c (0..2, from corner c to corner c + 1) of face f that lies on edge
+/// e (the first such side), or -1 if none does. Never throws.
+int side_on_edge(const EdgeTopology& topology, Index f, Index e);
+
+/// edges(mesh), for an algorithm (`what`, e.g. "Loop subdivision") that needs
+/// every face to have three distinct vertex indices (a side with a repeated
+/// index lies on no edge), as subdivision schemes do.
+/// @throws InputError naming the mesh and the first such face: "<what> needs
+///         three distinct vertex indices per face".
+EdgeTopology edges_with_distinct_corners(const Mesh& mesh, const std::string& what);
 
 /// Vertex -> vertices joined to it by an edge: row v lists its neighbours in
 /// ascending order, once each. O(V + E) given the edges.

@@ -1,4 +1,4 @@
-#include "lsmap/metrics/geodesic.h"
+#include "lsmap/mesh/geodesic.h"
 
 #include <algorithm>
 #include <array>
@@ -196,9 +196,16 @@ Vector EdgeGraphGeodesics::distances_from(Index source) const {
                           std::to_string(mesh_->num_vertices()) + " vertices)");
   }
   Workspace workspace;
+  return distances_from(MeshPoint::at_vertex(source), workspace);
+}
+
+Vector EdgeGraphGeodesics::distances_from(const MeshPoint& source, Workspace& workspace) const {
+  const Anchors start = anchors_of(*mesh_, source, "source");
   Workspace::Impl& ws = *workspace.impl_;
   ws.prepare(mesh_->num_vertices());
-  ws.relax(source, 0);
+  for (int i = 0; i < start.count; ++i) {
+    ws.relax(start.vertex[static_cast<std::size_t>(i)], start.offset[static_cast<std::size_t>(i)]);
+  }
   Scalar d = 0;
   Index u = -1;
   while (ws.pop(d, u)) {
@@ -215,6 +222,7 @@ Vector EdgeGraphGeodesics::distances_from(Index source) const {
   for (Index v = 0; v < mesh_->num_vertices(); ++v) {
     result[v] = ws.distance[static_cast<std::size_t>(v)];
   }
+  ws.reset();
   return result;
 }
 
