@@ -18,6 +18,7 @@
 #include "lsmap/mesh/topology.h"
 #include "lsmap/spatial/surface_index.h"
 #include "output_stage.h"
+#include "text_table.h"
 
 namespace lsmap::cli {
 namespace {
@@ -42,26 +43,10 @@ bool parse_counts(const std::string& text, std::vector<Index>& counts) {
 }
 
 std::vector<Index> read_index_file(const std::string& path, Index n) {
-  std::ifstream in(path);
-  if (!in) throw_input_error(path, "", "cannot open the constraint file");
   std::vector<Index> ids;
-  std::string line;
-  for (int lineno = 1; std::getline(in, line); ++lineno) {
-    const auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    std::stringstream ls(line);
-    long long v;
-    while (ls >> v) {
-      if (v < 0 || v >= n) {
-        throw_input_error(
-            path, "line " + std::to_string(lineno),
-            "vertex " + std::to_string(v) + " out of range; expected 0.." + std::to_string(n - 1));
-      }
-      ids.push_back(static_cast<Index>(v));
-    }
-    if (!ls.eof()) {
-      throw_input_error(path, "line " + std::to_string(lineno),
-                        "expected whitespace-separated vertex indices");
+  for (const TableRow& row : read_table(path, Separators::commas_or_blanks)) {
+    for (const std::string& field : row.fields) {
+      ids.push_back(parse_vertex(path, row.line, field, n, "the mesh"));
     }
   }
   if (ids.empty()) throw_input_error(path, "", "no vertex indices; expected at least one");

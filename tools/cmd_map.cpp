@@ -4,17 +4,16 @@
 // failed run leaves no half-written result.
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "cli_common.h"
 #include "cli_inputs.h"
 #include "lsmap/core/error.h"
 #include "lsmap/core/threads.h"
 #include "lsmap/core/timer.h"
-#include "lsmap/io/atomic_file.h"
 #include "lsmap/io/mesh_io.h"
 #include "lsmap/pipeline/surface_mapper.h"
 #include "lsmap/render/figures.h"
+#include "map_folder.h"
 #include "mapping_args.h"
 #include "output_stage.h"
 
@@ -30,11 +29,6 @@ struct MapArgs {
   double group_separation = -1;
   bool no_metrics = false, pictures = false;
 };
-
-nlohmann::json point_json(const MeshPoint& p) {
-  if (p.is_vertex()) return {{"vertex", p.vertices[0]}};
-  return {{"face", p.face}, {"w", {p.weights[0], p.weights[1], p.weights[2]}}};
-}
 
 int run_map(const MapArgs& a) {
   const ThreadLimit limit(a.threads);
@@ -55,20 +49,6 @@ int run_map(const MapArgs& a) {
 
   const MapResult r = map_surfaces(m1, m2, lm.landmarks, opt, lm.pins);
   const MapOptions used = opt.resolved();
-
-  // Outputs, built in memory.
-  std::ostringstream csv, corr;
-  csv << "# final correspondences: vertex of M1, vertex of M2 (0-based); points on\n"
-         "# triangles are given by their nearest corner here and exactly in correspondences.json\n";
-  nlohmann::json pairs = nlohmann::json::array();
-  for (const LandmarkPair& p : r.correspondences) {
-    csv << p.src.nearest_vertex() << "," << p.dst.nearest_vertex() << "\n";
-    nlohmann::json j = {{"src", point_json(p.src)}, {"dst", point_json(p.dst)}};
-    if (!p.name.empty()) j["name"] = p.name;
-    pairs.push_back(j);
-  }
-  const nlohmann::json corr_json = {
-      {"format", "landmark-pairs"}, {"version", 1}, {"index_base", 0}, {"pairs", pairs}};
 
   nlohmann::json iterations = nlohmann::json::array();
   for (size_t i = 0; i < r.sorting.size(); ++i) {
@@ -113,7 +93,6 @@ int run_map(const MapArgs& a) {
         {"enrich", r.timings.enrich},
         {"pair", r.timings.pair},
         {"solve", r.timings.solve},
-        {"transfer", 0.0},
         {"metrics", r.timings.metrics},
         {"map", r.timings.total}}},
       {"notes", lm.notes}};
@@ -138,21 +117,13 @@ int run_map(const MapArgs& a) {
     report["timings_s"]["pictures"] = tp.seconds();
   }
 
-  OutputStage stage;
-  stage.create_folder(a.out);
-  const std::string dir = a.out + "/";
-  write_mesh(stage.path_for(dir + "m1_as_m2." + a.format), m1.with_vertices(r.m1_as_m2));
-  write_mesh(stage.path_for(dir + "m2_as_m1." + a.format), m2.with_vertices(r.m2_as_m1));
-  write_text(stage.path_for(dir + "correspondences.csv"), csv.str());
-  write_text(stage.path_for(dir + "correspondences.json"), corr_json.dump(1) + "\n");
-  if (a.pictures) {
-    write_file_atomically(stage.path_for(dir + "figure_6_2.png"), [&](std::ostream& os) {
-      os.write(reinterpret_cast<const char*>(figure.data()),
-               static_cast<std::streamsize>(figure.size()));
-    });
-  }
+  OutputStage stage;  // outputs are built in memory, then staged and moved into place together
+  MapFolderWriter folder(stage, a.out);
+  folder.mapped_meshes(m1.with_vertices(r.m1_as_m2), m2.with_vertices(r.m2_as_m1), a.format);
+  folder.correspondences(r.correspondences);
+  if (a.pictures) folder.figure(figure);
   report["timings_s"]["total"] = total.seconds();
-  write_text(stage.path_for(dir + "report.json"), report.dump(2) + "\n");
+  folder.report(report);
   stage.commit();
 
   std::cout << "lsmap map (" << to_string(opt.mode) << ", " << limit.threads()

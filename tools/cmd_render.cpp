@@ -6,10 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "cli_common.h"
 #include "lsmap/core/error.h"
@@ -19,6 +16,8 @@
 #include "lsmap/render/figures.h"
 #include "lsmap/render/png.h"
 #include "lsmap/render/render.h"
+#include "map_folder.h"
+#include "text_table.h"
 
 namespace lsmap::cli {
 namespace {
@@ -66,79 +65,12 @@ void parse_range(const std::string& text, Scalar& lo, Scalar& hi) {
   throw UsageError("--range '" + text + "': expected LO,HI with LO < HI");
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error(path, "", "cannot be opened for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Lines of a text file with `#` comments and surrounding blanks removed;
-// `number` receives the 1-based line number of each.
-std::vector<std::pair<int, std::string>> content_lines(const std::string& path) {
-  std::istringstream in(read_text(path));
-  std::vector<std::pair<int, std::string>> out;
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    const size_t hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    const size_t b = line.find_first_not_of(" \t\r");
-    if (b == std::string::npos) continue;
-    const size_t e = line.find_last_not_of(" \t\r");
-    out.emplace_back(number, line.substr(b, e - b + 1));
-  }
-  return out;
-}
-
-// Fields of a line separated by commas and/or blanks.
-std::vector<std::string> fields(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (const char ch : line) {
-    if (ch == ',' || ch == ' ' || ch == '\t') {
-      if (!cur.empty()) out.push_back(cur);
-      cur.clear();
-    } else {
-      cur.push_back(ch);
-    }
-  }
-  if (!cur.empty()) out.push_back(cur);
-  return out;
-}
-
-Index parse_index(const std::string& path, int line, const std::string& s, Index n,
-                  const std::string& what) {
-  char* end = nullptr;
-  errno = 0;
-  const long long v = std::strtoll(s.c_str(), &end, 10);
-  const std::string where = "line " + std::to_string(line);
-  if (s.empty() || *end != '\0' || errno != 0) {
-    throw_input_error(path, where,
-                      "'" + s + "' is not an integer; expected a vertex index of " + what);
-  }
-  if (v < 0 || v >= n) {
-    throw_input_error(path, where,
-                      "vertex " + s + " out of range; expected 0 to " + std::to_string(n - 1) +
-                          " (" + what + " has " + std::to_string(n) + " vertices)");
-  }
-  return static_cast<Index>(v);
-}
-
 // One value per vertex: numbers separated by blanks, commas or newlines.
 Vector read_scalar(const std::string& path, Index n) {
   std::vector<Scalar> values;
-  for (const auto& [line, text] : content_lines(path)) {
-    for (const std::string& f : fields(text)) {
-      char* end = nullptr;
-      const Scalar v = std::strtod(f.c_str(), &end);
-      if (*end != '\0') {
-        throw_input_error(path, "line " + std::to_string(line),
-                          "'" + f + "' is not a number; expected one value per vertex");
-      }
-      values.push_back(v);
+  for (const TableRow& row : read_table(path, Separators::commas_or_blanks)) {
+    for (const std::string& f : row.fields) {
+      values.push_back(parse_number(path, row.line, f, false, "; expected one value per vertex"));
     }
   }
   if (static_cast<Index>(values.size()) != n) {
@@ -153,14 +85,13 @@ Vector read_scalar(const std::string& path, Index n) {
 std::vector<Index> read_vertex_column(const std::string& path, int column, Index n,
                                       const std::string& what) {
   std::vector<Index> out;
-  for (const auto& [line, text] : content_lines(path)) {
-    const std::vector<std::string> f = fields(text);
-    if (static_cast<int>(f.size()) <= column) {
-      throw_input_error(path, "line " + std::to_string(line),
-                        "has " + std::to_string(f.size()) + " fields; expected at least " +
+  for (const TableRow& row : read_table(path, Separators::commas_or_blanks)) {
+    if (static_cast<int>(row.fields.size()) <= column) {
+      throw_input_error(path, "line " + std::to_string(row.line),
+                        "has " + std::to_string(row.fields.size()) + " fields; expected at least " +
                             std::to_string(column + 1));
     }
-    out.push_back(parse_index(path, line, f[column], n, what));
+    out.push_back(parse_vertex(path, row.line, row.fields[static_cast<size_t>(column)], n, what));
   }
   return out;
 }
@@ -172,71 +103,13 @@ void write_png(const std::string& path, const std::vector<unsigned char>& bytes)
   });
 }
 
-// The mesh DIR/<stem>.{obj,off,ply}.
-std::string find_output_mesh(const std::string& dir, const std::string& stem) {
-  for (const char* ext : {".obj", ".off", ".ply"}) {
-    const fs::path p = fs::path(dir) / (stem + ext);
-    if (fs::exists(p)) return p.string();
-  }
-  throw_input_error((fs::path(dir) / (stem + ".obj")).string(), "",
-                    "not found (nor ." + stem + ".off / .ply); expected the output of lsmap map");
-}
-
-// An input path recorded in report.json: as given, else relative to the folder.
-std::string input_path(const nlohmann::json& report, const std::string& report_path,
-                       const std::string& dir, const char* which) {
-  std::string path;
-  try {
-    path = report.at("inputs").at(which).at("path").get<std::string>();
-  } catch (const nlohmann::json::exception&) {
-    throw_input_error(report_path, std::string("inputs.") + which + ".path",
-                      "missing or not a string; expected the path of the input mesh");
-  }
-  if (fs::exists(path)) return path;
-  const fs::path alt = fs::path(dir) / path;
-  if (fs::path(path).is_relative() && fs::exists(alt)) return alt.string();
-  throw_input_error(report_path, std::string("inputs.") + which + ".path",
-                    "'" + path +
-                        "' does not exist (relative paths are tried from the current "
-                        "folder and from " +
-                        dir + ")");
-}
-
-std::vector<Index> unique_sorted(std::vector<Index> v) {
-  std::sort(v.begin(), v.end());
-  v.erase(std::unique(v.begin(), v.end()), v.end());
-  return v;
-}
-
 int run_map_figure(const RenderArgs& a, const FigureOptions& fo) {
-  const std::string report_path = (fs::path(a.map_dir) / "report.json").string();
-  nlohmann::json report;
-  try {
-    report = nlohmann::json::parse(read_text(report_path));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw_input_error(report_path, "", std::string("is not valid JSON: ") + e.what());
-  }
-  const std::string p1 = input_path(report, report_path, a.map_dir, "m1");
-  const std::string p2 = input_path(report, report_path, a.map_dir, "m2");
-  const Mesh m1 = read_mesh(p1);
-  const Mesh m2 = read_mesh(p2);
-  const std::string q1 = find_output_mesh(a.map_dir, "m1_as_m2");
-  const std::string q2 = find_output_mesh(a.map_dir, "m2_as_m1");
-  const Mesh m1_as_m2 = read_mesh(q1);
-  const Mesh m2_as_m1 = read_mesh(q2);
-  if (m1_as_m2.num_vertices() != m1.num_vertices()) {
-    throw_input_error(q1, "",
-                      "has " + std::to_string(m1_as_m2.num_vertices()) + " vertices; expected " +
-                          std::to_string(m1.num_vertices()) + " like M1 (" + p1 + ")");
-  }
-  if (m2_as_m1.num_vertices() != m2.num_vertices()) {
-    throw_input_error(q2, "",
-                      "has " + std::to_string(m2_as_m1.num_vertices()) + " vertices; expected " +
-                          std::to_string(m2.num_vertices()) + " like M2 (" + p2 + ")");
-  }
-  const std::string csv = (fs::path(a.map_dir) / "correspondences.csv").string();
-  const std::vector<Index> c1 = unique_sorted(read_vertex_column(csv, 0, m1.num_vertices(), "M1"));
-  const std::vector<Index> c2 = unique_sorted(read_vertex_column(csv, 1, m2.num_vertices(), "M2"));
+  const MapFolder folder(a.map_dir);
+  const Mesh m1 = read_mesh(folder.input_path(1));
+  const Mesh m2 = read_mesh(folder.input_path(2));
+  const Mesh m1_as_m2 = folder.read_mapped(MapDirection::m1_to_m2, m1);
+  const Mesh m2_as_m1 = folder.read_mapped(MapDirection::m2_to_m1, m2);
+  const auto [c1, c2] = folder.read_correspondence_vertices(m1.num_vertices(), m2.num_vertices());
   write_png(a.out, figure_6_2_png(m1, m1_as_m2, m2, m2_as_m1, c1, c2, fo));
   std::cout << "lsmap render: Fig. 6.2 of " << a.map_dir << " (" << c1.size() << " + " << c2.size()
             << " constrained vertices) -> " << a.out << "\n";
@@ -250,17 +123,21 @@ int run_render(const RenderArgs& a) {
   int w = 0, h = 0;
   parse_size(a.size, w, h);
   const View view = parse_view(a.view);
+  // What a single render and a map figure share: size (when given), view, shading.
+  const auto set_look = [&](int& width, int& height, View& v, bool& smooth) {
+    if (w > 0) {
+      width = w;
+      height = h;
+    }
+    v = view;
+    smooth = !a.flat;
+  };
   if (!a.map_dir.empty()) {
     if (!a.scalar.empty() || !a.dots.empty()) {
       throw UsageError("render --map: --scalar and --dots apply to a single MESH only");
     }
     FigureOptions fo;
-    if (w > 0) {
-      fo.panel_width = w;
-      fo.panel_height = h;
-    }
-    fo.view = view;
-    fo.smooth = !a.flat;
+    set_look(fo.panel_width, fo.panel_height, fo.view, fo.smooth);
     if (!a.range.empty()) {
       Scalar lo = 0, hi = 0;
       parse_range(a.range, lo, hi);
@@ -271,12 +148,7 @@ int run_render(const RenderArgs& a) {
 
   const Mesh mesh = read_mesh(a.mesh);
   RenderStyle style;
-  if (w > 0) {
-    style.width = w;
-    style.height = h;
-  }
-  style.view = view;
-  style.smooth = !a.flat;
+  set_look(style.width, style.height, style.view, style.smooth);
   if (!a.scalar.empty()) {
     style.color_source = ColorSource::scalar;
     style.scalar = read_scalar(a.scalar, mesh.num_vertices());

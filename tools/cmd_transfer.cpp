@@ -1,14 +1,14 @@
 // lsmap transfer: detail transfer between the meshes of a `lsmap map` result
 // (thesis §5.3.3 basis change, or pointwise through M1'/M2').
+#include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
+#include <functional>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "cli_common.h"
 #include "cli_inputs.h"
@@ -17,14 +17,15 @@
 #include "lsmap/core/timer.h"
 #include "lsmap/io/atomic_file.h"
 #include "lsmap/io/mesh_io.h"
-#include "lsmap/landmarks/landmark_file.h"
-#include "lsmap/lsmesh/least_squares_mesh.h"
+#include "lsmap/laplacian/laplacian.h"
 #include "lsmap/metrics/transfer_error.h"
 #include "lsmap/render/figures.h"
 #include "lsmap/render/png.h"
 #include "lsmap/transfer/basis_transfer.h"
 #include "lsmap/transfer/pointwise_transfer.h"
+#include "map_folder.h"
 #include "output_stage.h"
+#include "text_table.h"
 
 namespace lsmap::cli {
 namespace {
@@ -40,57 +41,128 @@ struct TransferArgs {
   std::vector<std::string> panels;
 };
 
-/// Reads a field CSV: one row per vertex, the same number of comma-separated
-/// numbers on every row; `#` lines and blank lines are skipped.
-Matrix read_field_csv(const std::string& path, Index expected_rows) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error(path, "", "cannot open the field file");
-  std::vector<std::vector<Scalar>> rows;
-  std::string line;
-  Index line_no = 0;
-  size_t cols = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const size_t first = line.find_first_not_of(" \t");
-    if (first == std::string::npos || line[first] == '#') continue;
-    std::vector<Scalar> row;
-    std::stringstream ss(line);
-    std::string tok;
-    while (std::getline(ss, tok, ',')) {
-      const size_t b = tok.find_first_not_of(" \t"), e = tok.find_last_not_of(" \t");
-      const std::string t = b == std::string::npos ? "" : tok.substr(b, e - b + 1);
-      char* end = nullptr;
-      const Scalar v = t.empty() ? 0 : std::strtod(t.c_str(), &end);
-      const std::string where = "line " + std::to_string(line_no);
-      if (t.empty() || end != t.c_str() + t.size()) {
-        throw_input_error(path, where, "'" + t + "' is not a number");
-      }
-      if (!std::isfinite(v)) throw_input_error(path, where, "'" + t + "' is not a finite number");
-      row.push_back(v);
-    }
-    if (!line.empty() && line.back() == ',') {
-      throw_input_error(path, "line " + std::to_string(line_no),
-                        "empty value after the last comma");
-    }
-    if (rows.empty()) cols = row.size();
-    if (row.size() != cols) {
-      throw_input_error(path, "line " + std::to_string(line_no),
-                        std::to_string(row.size()) + " values, expected " + std::to_string(cols) +
-                            " as on the first row");
-    }
-    rows.push_back(std::move(row));
+/// What --out receives.
+enum class OutKind {
+  field_csv,  ///< the field as CSV, one row per target vertex
+  field_ply,  ///< the target mesh with the field as PLY vertex properties field_0, field_1, ...
+  mesh        ///< the target mesh with the transferred attributes (.obj/.off/.ply)
+};
+
+std::string extension_of(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+/// The options and the --out extension, before anything is read.
+/// @throws UsageError for a missing or doubled choice of what to transfer, or an
+///         --out format that cannot hold it.
+OutKind check_arguments(const TransferArgs& a) {
+  const bool attributes = a.colors || a.uv || a.normals;
+  if (attributes == !a.field.empty()) {
+    throw UsageError(
+        "transfer: give either --field FILE or one or more of --colors, --uv, --normals");
   }
-  if (static_cast<Index>(rows.size()) != expected_rows) {
-    throw_input_error(path, "",
-                      std::to_string(rows.size()) + " rows, expected one per vertex of " +
-                          "the source mesh (" + std::to_string(expected_rows) + ")");
+  const std::string ext = extension_of(a.out);
+  if (!a.field.empty()) {
+    if (ext == ".ply") return OutKind::field_ply;
+    if (ext == ".obj" || ext == ".off" || ext == ".stl") {
+      throw UsageError("transfer --field: --out " + a.out + ": " + ext.substr(1) +
+                       " cannot hold a per-vertex field; expected .csv (one row per target "
+                       "vertex) or .ply (the target mesh with the field as vertex properties)");
+    }
+    return OutKind::field_csv;
   }
-  Matrix f(expected_rows, static_cast<Index>(cols));
-  for (Index i = 0; i < expected_rows; ++i)
-    for (Index j = 0; j < static_cast<Index>(cols); ++j)
-      f(i, j) = rows[static_cast<size_t>(i)][static_cast<size_t>(j)];
-  return f;
+  if (ext != ".obj" && ext != ".off" && ext != ".ply") {
+    throw UsageError("transfer --colors/--uv/--normals: --out " + a.out +
+                     ": expected a mesh file (.obj, .off or .ply) to hold the target with the "
+                     "transferred attributes");
+  }
+  return OutKind::mesh;
+}
+
+/// The map's meshes and which one is the source.
+struct Inputs {
+  MapFolder folder;
+  Mesh m1, m2;
+  bool forward;  ///< M1 -> M2
+  const Mesh& source() const { return forward ? m1 : m2; }
+  const Mesh& target() const { return forward ? m2 : m1; }
+};
+
+Inputs load_inputs(const TransferArgs& a) {
+  MapFolder folder(a.map_dir);
+  Mesh m1 = read_mesh(a.m1.empty() ? folder.input_path(1) : a.m1);
+  Mesh m2 = read_mesh(a.m2.empty() ? folder.input_path(2) : a.m2);
+  return Inputs{std::move(folder), std::move(m1), std::move(m2), a.from == 1};
+}
+
+/// What the loaded source can give: refuses, before computing, an attribute the
+/// source lacks and UVs that --out cannot keep (per-corner UVs into OFF).
+/// @throws InputError for a missing attribute; UsageError for UVs OFF cannot hold.
+void check_source_has(const TransferArgs& a, const Mesh& src) {
+  if (a.colors && src.attributes().colors.rows() == 0)
+    throw_input_error(src.source(), "", "has no vertex colours to transfer");
+  if (a.normals && src.attributes().normals.rows() == 0)
+    throw_input_error(src.source(), "", "has no vertex normals to transfer");
+  if (a.uv && a.method == "pointwise" && !src.corner_uvs().empty() &&
+      extension_of(a.out) == ".off") {
+    throw UsageError("transfer --uv: --out " + a.out + ": " + src.source() +
+                     " has per-corner UVs, which pointwise transfer keeps and OFF cannot hold; "
+                     "expected .obj or .ply (or --method basis for per-vertex UVs)");
+  }
+}
+
+/// The chosen method, set up and ready to apply to fields on the source.
+struct Method {
+  std::unique_ptr<MapBasisTransfer> basis;
+  std::unique_ptr<PointwiseTransfer> pointwise;
+  std::function<Matrix(const Matrix&)> apply;
+};
+
+Method prepare_basis(const TransferArgs& a, const Inputs& in, std::size_t memory_cap,
+                     nlohmann::json& info) {
+  const Landmarks pairs = in.folder.read_correspondences(in.m1, in.m2);
+  LsMeshOptions system;
+  system.laplacian = parse_laplacian_type(in.folder.laplacian());
+  system.alpha = in.folder.alpha();
+  system.solver.memory_limit_bytes = memory_cap;
+  BasisTransferOptions options;
+  options.block_columns = a.block;
+  options.memory_limit_bytes = memory_cap;
+  Method m;
+  m.basis = std::make_unique<MapBasisTransfer>(in.m1, in.m2, pairs, system, options);
+  MapBasisTransfer* basis = m.basis.get();
+  const bool forward = in.forward;
+  m.apply = [basis, forward](const Matrix& x) {
+    return forward ? basis->transfer_1_to_2(x) : basis->transfer_2_to_1(x);
+  };
+  info["constraints"] = pairs.size();
+  return m;
+}
+
+Method prepare_pointwise(const TransferArgs& a, const Inputs& in, nlohmann::json& info) {
+  const Mesh mapped = in.folder.read_mapped(
+      in.forward ? MapDirection::m1_to_m2 : MapDirection::m2_to_m1, in.source());
+  PointwiseOptions options;
+  options.max_distance_fraction = a.max_dist;
+  options.fill = a.fill;
+  Method m;
+  m.pointwise = std::make_unique<PointwiseTransfer>(in.source().with_vertices(mapped.vertices()),
+                                                    in.target(), options);
+  PointwiseTransfer* pointwise = m.pointwise.get();
+  m.apply = [pointwise](const Matrix& x) { return pointwise->transfer(x); };
+  const auto& unmatched = pointwise->match().unmatched;
+  info["unmatched"] = unmatched.size();
+  if (!unmatched.empty()) {
+    std::cerr << "lsmap transfer: note: " << unmatched.size() << " of "
+              << in.target().num_vertices() << " target vertices found no source within "
+              << a.max_dist << " of the diagonal (rows filled with " << a.fill << ")";
+    if (a.unmatched.empty()) std::cerr << "; list them with --unmatched FILE";
+    std::cerr << "\n";
+  }
+  return m;
 }
 
 std::string field_csv(const Matrix& g) {
@@ -112,20 +184,64 @@ std::string field_csv(const Matrix& g) {
   return s;
 }
 
-/// The mapped mesh `stem`.{obj,off,ply} of a map folder.
-std::string mapped_path(const std::string& dir, const std::string& stem) {
-  for (const char* ext : {".obj", ".off", ".ply"}) {
-    const std::string p = dir + "/" + stem + ext;
-    if (std::filesystem::exists(p)) return p;
-  }
-  throw_input_error(dir, "", "holds no " + stem + ".obj/.off/.ply (an lsmap map output folder?)");
+/// g with its non-finite entries (unmatched rows) replaced by zero.
+Matrix finite_or_zero(Matrix g) {
+  for (Index i = 0; i < g.rows(); ++i)
+    for (Index j = 0; j < g.cols(); ++j)
+      if (!std::isfinite(g(i, j))) g(i, j) = 0;
+  return g;
 }
 
-std::string input_path(const std::string& given, const std::string& dir) {
-  if (std::filesystem::exists(given)) return given;
-  const std::string alt = dir + "/" + given;
-  if (std::filesystem::exists(alt)) return alt;
-  return given;  // read_mesh names it in its error
+/// --truth: the relative L2 errors of g against the ground-truth field.
+void compare_with_truth(const std::string& truth_path, const Matrix& g, const Mesh& tgt,
+                        nlohmann::json& info) {
+  const Matrix truth =
+      read_matrix_csv(truth_path, tgt.num_vertices(), "one per vertex of the target mesh");
+  if (truth.cols() != g.cols())
+    throw_input_error(
+        truth_path, "",
+        "has " + std::to_string(truth.cols()) + " columns, expected " + std::to_string(g.cols()));
+  const Matrix gg = finite_or_zero(g);  // unmatched rows count as zero
+  const TransferError e = transfer_error(gg, truth);
+  const TransferError ea = transfer_error(gg, truth, tgt);
+  info["error_l2"] = e.overall;
+  info["error_l2_area"] = ea.overall;
+  std::cout << "lsmap transfer: relative L2 error " << e.overall << " (area-weighted " << ea.overall
+            << ")\n";
+}
+
+/// --picture: column 0 of f on the source, of g (and of each --panel) on the target.
+std::vector<unsigned char> field_picture(const TransferArgs& a, const Inputs& in, const Matrix& f,
+                                         const Matrix& g) {
+  std::vector<FieldPanel> panels;
+  panels.push_back({&in.source(), f.col(0), {}, "f on M" + std::to_string(a.from)});
+  panels.push_back({&in.target(),
+                    Vector(finite_or_zero(g.col(0))),
+                    {},
+                    a.method + " on M" + std::to_string(in.forward ? 2 : 1)});
+  for (const std::string& extra : a.panels) {
+    const Matrix e =
+        read_matrix_csv(extra, in.target().num_vertices(), "one per vertex of the target mesh");
+    panels.push_back({&in.target(), e.col(0), {}, std::filesystem::path(extra).stem().string()});
+  }
+  FigureOptions options;
+  options.panel_width = options.panel_height = 360;
+  return encode_png(transfer_picture(panels, options));
+}
+
+/// Stages --out for a field: CSV, or the target mesh with the field's columns
+/// as PLY vertex properties field_0, field_1, ...
+void stage_field(const std::string& out, OutKind kind, const Mesh& tgt, const Matrix& g,
+                 OutputStage& stage) {
+  if (kind == OutKind::field_csv) {
+    write_text(stage.path_for(out), field_csv(g));
+    return;
+  }
+  WriteOptions options;
+  for (Index j = 0; j < g.cols(); ++j) {
+    options.ply_vertex_properties.emplace_back("field_" + std::to_string(j), g.col(j));
+  }
+  write_ply(stage.path_for(out), tgt, options);
 }
 
 /// Per-vertex UVs of a mesh: its own, or the average of its corner UVs (seams lost).
@@ -148,203 +264,93 @@ Matrix vertex_uvs(const Mesh& m, std::vector<std::string>& notes) {
   return uv;
 }
 
+/// The target mesh with the asked attributes carried over from the source.
+Mesh transferred_attributes(const TransferArgs& a, const Inputs& in, const Method& method,
+                            std::vector<std::string>& notes) {
+  const Mesh& src = in.source();
+  const Mesh& tgt = in.target();
+  VertexAttributes attr = tgt.attributes();
+  CornerUVs corner = tgt.corner_uvs();
+  if (a.colors) {
+    Matrix g = method.apply(src.attributes().colors);
+    for (Index i = 0; i < g.rows(); ++i)
+      for (Index j = 0; j < g.cols(); ++j)
+        g(i, j) = std::isfinite(g(i, j)) ? std::clamp(g(i, j), 0.0, 1.0) : 0.5;
+    attr.colors = g;
+  }
+  if (a.normals) {
+    attr.normals = renormalize(Points(method.apply(src.attributes().normals)), vertex_normals(tgt));
+  }
+  if (a.uv) {
+    if (method.pointwise && !src.corner_uvs().empty()) {
+      corner = method.pointwise->transfer_corner_uvs();
+      corner.uv = finite_or_zero(corner.uv);
+      attr.uvs.resize(0, 2);
+    } else {
+      attr.uvs = finite_or_zero(method.apply(vertex_uvs(src, notes)));
+      corner = CornerUVs{};
+    }
+  }
+  return Mesh(tgt.vertices(), tgt.faces(), attr, corner, a.out);
+}
+
+void stage_bytes(const std::string& path, const std::vector<unsigned char>& bytes,
+                 OutputStage& stage) {
+  write_file_atomically(stage.path_for(path), [&](std::ostream& os) {
+    os.write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
+  });
+}
+
+/// --unmatched: the target vertices the pointwise method found no source for.
+void stage_unmatched(const std::string& path, const PointwiseTransfer& pointwise,
+                     OutputStage& stage) {
+  std::string s = "# target vertices without a source (0-based)\n";
+  for (Index v : pointwise.match().unmatched) s += std::to_string(v) + "\n";
+  write_text(stage.path_for(path), s);
+}
+
 int run_transfer(const TransferArgs& a) {
   const ThreadLimit limit(a.threads);
-  const bool attributes = a.colors || a.uv || a.normals;
-  if (attributes == !a.field.empty()) {
-    throw UsageError(
-        "transfer: give either --field FILE or one or more of --colors, --uv, --normals");
-  }
+  const OutKind out_kind = check_arguments(a);
   const std::size_t memory_cap = resolve_memory_cap(a.memory_cap);
   Timer total, t;
-  // The map: its inputs, options and final correspondences.
-  const std::string dir = a.map_dir;
-  const std::string report_path = dir + "/report.json";
-  std::ifstream rin(report_path);
-  if (!rin) throw_input_error(report_path, "", "cannot open (an lsmap map output folder?)");
-  nlohmann::json report;
-  try {
-    report = nlohmann::json::parse(rin);
-  } catch (const nlohmann::json::exception& e) {
-    throw_input_error(report_path, "", std::string("invalid JSON: ") + e.what());
-  }
-  std::string p1 = a.m1, p2 = a.m2, lap = "combinatorial";
-  double alpha = 1e6;
-  try {
-    if (p1.empty())
-      p1 = input_path(report.at("inputs").at("m1").at("path").get<std::string>(), dir);
-    if (p2.empty())
-      p2 = input_path(report.at("inputs").at("m2").at("path").get<std::string>(), dir);
-    if (report.contains("options")) {
-      lap = report["options"].value("laplacian", lap);
-      alpha = report["options"].value("alpha", alpha);
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw_input_error(report_path, "", std::string("lacks the inputs' paths: ") + e.what());
-  }
-  const Mesh m1 = read_mesh(p1);
-  const Mesh m2 = read_mesh(p2);
-  const bool forward = a.from == 1;
-  const Mesh& src = forward ? m1 : m2;
-  const Mesh& tgt = forward ? m2 : m1;
+  const Inputs in = load_inputs(a);
+  const Matrix f = a.field.empty() ? Matrix()
+                                   : read_matrix_csv(a.field, in.source().num_vertices(),
+                                                     "one per vertex of the source mesh");
+  if (a.field.empty()) check_source_has(a, in.source());
   const double load_s = t.seconds();
-
-  std::vector<std::string> notes;
-  Matrix f;
-  if (!a.field.empty()) {
-    f = read_field_csv(a.field, src.num_vertices());
-  } else {
-    // Attribute columns: colours, then UVs (per vertex), then normals.
-    if (a.colors) {
-      if (src.attributes().colors.rows() == 0)
-        throw_input_error(src.source(), "", "has no vertex colours to transfer");
-    }
-    if (a.normals && src.attributes().normals.rows() == 0)
-      throw_input_error(src.source(), "", "has no vertex normals to transfer");
-  }
 
   t = Timer();
   nlohmann::json info = {{"method", a.method}, {"from", a.from}, {"threads", limit.threads()}};
-  std::function<Matrix(const Matrix&)> apply;
-  std::unique_ptr<LeastSquaresMesh> sys1, sys2;
-  std::unique_ptr<BasisTransfer> basis;
-  std::unique_ptr<PointwiseTransfer> pointwise;
-  if (a.method == "basis") {
-    const std::string cpath = dir + "/correspondences.json";
-    std::ifstream cin(cpath);
-    if (!cin) throw_input_error(cpath, "", "cannot open (an lsmap map output folder?)");
-    const Landmarks pairs = resolve_landmarks(read_landmarks_json(cin, cpath), m1, m2, cpath);
-    LsMeshOptions lo;
-    lo.laplacian = parse_laplacian_type(lap);
-    lo.alpha = alpha;
-    lo.solver.memory_limit_bytes = memory_cap;
-    std::vector<MeshPoint> c1, c2;
-    for (const LandmarkPair& p : pairs) {
-      c1.push_back(p.src);
-      c2.push_back(p.dst);
-    }
-    sys1 = std::make_unique<LeastSquaresMesh>(m1, lo);
-    sys2 = std::make_unique<LeastSquaresMesh>(m2, lo);
-    sys1->set_constraints(c1);
-    sys2->set_constraints(c2);
-    BasisTransferOptions bo;
-    bo.block_columns = a.block;
-    bo.memory_limit_bytes = memory_cap;
-    basis = std::make_unique<BasisTransfer>(*sys1, *sys2, bo);
-    info["constraints"] = pairs.size();
-    apply = [&](const Matrix& x) {
-      return forward ? basis->transfer_1_to_2(x) : basis->transfer_2_to_1(x);
-    };
-  } else {
-    const Mesh mapped = read_mesh(mapped_path(dir, forward ? "m1_as_m2" : "m2_as_m1"));
-    if (mapped.num_vertices() != src.num_vertices() || mapped.faces() != src.faces()) {
-      throw_input_error(mapped.source(), "", "does not have the connectivity of " + src.source());
-    }
-    PointwiseOptions po;
-    po.max_distance_fraction = a.max_dist;
-    po.fill = a.fill;
-    pointwise = std::make_unique<PointwiseTransfer>(src.with_vertices(mapped.vertices()), tgt, po);
-    apply = [&](const Matrix& x) { return pointwise->transfer(x); };
-    const auto& un = pointwise->match().unmatched;
-    info["unmatched"] = un.size();
-    if (!un.empty()) {
-      std::cerr << "lsmap transfer: note: " << un.size() << " of " << tgt.num_vertices()
-                << " target vertices found no source within " << a.max_dist
-                << " of the diagonal (rows filled with " << a.fill << ")";
-      if (a.unmatched.empty()) std::cerr << "; list them with --unmatched FILE";
-      std::cerr << "\n";
-    }
-  }
+  const Method method =
+      a.method == "basis" ? prepare_basis(a, in, memory_cap, info) : prepare_pointwise(a, in, info);
 
+  std::vector<std::string> notes;
   std::vector<unsigned char> png;
   OutputStage stage;  // every output appears, or none (docs/robustness.md row 32)
   if (!a.field.empty()) {
-    const Matrix g = apply(f);
+    const Matrix g = method.apply(f);
     info["transfer_s"] = t.seconds();
-    if (!a.truth.empty()) {
-      const Matrix truth = read_field_csv(a.truth, tgt.num_vertices());
-      if (truth.cols() != g.cols())
-        throw_input_error(a.truth, "",
-                          "has " + std::to_string(truth.cols()) + " columns, expected " +
-                              std::to_string(g.cols()));
-      Matrix gg = g;
-      for (Index i = 0; i < gg.rows(); ++i)  // unmatched rows count as zero
-        for (Index j = 0; j < gg.cols(); ++j)
-          if (!std::isfinite(gg(i, j))) gg(i, j) = 0;
-      const TransferError e = transfer_error(gg, truth);
-      const TransferError ea = transfer_error(gg, truth, tgt);
-      info["error_l2"] = e.overall;
-      info["error_l2_area"] = ea.overall;
-      std::cout << "lsmap transfer: relative L2 error " << e.overall << " (area-weighted "
-                << ea.overall << ")\n";
-    }
-    if (!a.picture.empty()) {
-      Vector fg = g.col(0);
-      for (Index i = 0; i < fg.size(); ++i)
-        if (!std::isfinite(fg[i])) fg[i] = 0;
-      std::vector<FieldPanel> panels;
-      panels.push_back({&src, f.col(0), {}, "f on M" + std::to_string(a.from)});
-      panels.push_back({&tgt, fg, {}, a.method + " on M" + std::to_string(forward ? 2 : 1)});
-      for (const std::string& extra : a.panels) {
-        const Matrix e = read_field_csv(extra, tgt.num_vertices());
-        panels.push_back({&tgt, e.col(0), {}, std::filesystem::path(extra).stem().string()});
-      }
-      FigureOptions fo;
-      fo.panel_width = fo.panel_height = 360;
-      png = encode_png(transfer_picture(panels, fo));
-    }
-    write_text(stage.path_for(a.out), field_csv(g));
+    if (!a.truth.empty()) compare_with_truth(a.truth, g, in.target(), info);
+    if (!a.picture.empty()) png = field_picture(a, in, f, g);
+    stage_field(a.out, out_kind, in.target(), g, stage);
   } else {
-    VertexAttributes attr = tgt.attributes();
-    CornerUVs corner = tgt.corner_uvs();
-    if (a.colors) {
-      Matrix g = apply(src.attributes().colors);
-      for (Index i = 0; i < g.rows(); ++i)
-        for (Index j = 0; j < g.cols(); ++j)
-          g(i, j) = std::isfinite(g(i, j)) ? std::clamp(g(i, j), 0.0, 1.0) : 0.5;
-      attr.colors = g;
-    }
-    if (a.normals) {
-      const Points own = vertex_normals(tgt);
-      const Matrix g = apply(src.attributes().normals);
-      attr.normals = renormalize(Points(g), own);
-    }
-    if (a.uv) {
-      if (pointwise && !src.corner_uvs().empty()) {
-        corner = pointwise->transfer_corner_uvs();
-        for (Index i = 0; i < corner.uv.rows(); ++i)
-          for (int j = 0; j < 2; ++j)
-            if (!std::isfinite(corner.uv(i, j))) corner.uv(i, j) = 0;
-        attr.uvs.resize(0, 2);
-      } else {
-        Matrix g = apply(vertex_uvs(src, notes));
-        for (Index i = 0; i < g.rows(); ++i)
-          for (Index j = 0; j < 2; ++j)
-            if (!std::isfinite(g(i, j))) g(i, j) = 0;
-        attr.uvs = g;
-        corner = CornerUVs{};
-      }
-    }
+    const Mesh result = transferred_attributes(a, in, method, notes);
     info["transfer_s"] = t.seconds();
-    write_mesh(stage.path_for(a.out), Mesh(tgt.vertices(), tgt.faces(), attr, corner, a.out));
+    write_mesh(stage.path_for(a.out), result);
   }
   for (const std::string& n : notes) std::cerr << "lsmap transfer: note: " << n << "\n";
-  if (pointwise && !a.unmatched.empty()) {
-    std::string s = "# target vertices without a source (0-based)\n";
-    for (Index v : pointwise->match().unmatched) s += std::to_string(v) + "\n";
-    write_text(stage.path_for(a.unmatched), s);
-  }
-  if (!png.empty()) {
-    write_file_atomically(stage.path_for(a.picture), [&](std::ostream& os) {
-      os.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-    });
-  }
+  if (method.pointwise && !a.unmatched.empty())
+    stage_unmatched(a.unmatched, *method.pointwise, stage);
+  if (!png.empty()) stage_bytes(a.picture, png, stage);
   info["load_s"] = load_s;
   info["total_s"] = total.seconds();
   if (!a.report.empty()) write_text(stage.path_for(a.report), info.dump(2) + "\n");
   stage.commit();
-  std::cout << "lsmap transfer (" << a.method << ", M" << a.from << " -> M" << (forward ? 2 : 1)
-            << "): " << tgt.num_vertices() << " rows in " << info["total_s"].get<double>()
+  std::cout << "lsmap transfer (" << a.method << ", M" << a.from << " -> M" << (in.forward ? 2 : 1)
+            << "): " << in.target().num_vertices() << " rows in " << info["total_s"].get<double>()
             << " s -> " << a.out << "\n";
   return 0;
 }
@@ -367,7 +373,8 @@ const Register reg{Command{
       app.add_option("--method", a->method, "pointwise (default: closest point on M1') or basis")
           ->check(CLI::IsMember({"basis", "pointwise"}));
       app.add_option("--out,-o", a->out,
-                     "Output: a CSV (with --field, one row per target vertex) or a mesh "
+                     "Output: with --field a CSV (one row per target vertex) or a .ply (the "
+                     "target with vertex properties field_0, field_1, ...); else a mesh "
                      "(.obj/.off/.ply, the target with the transferred attributes)")
           ->required();
       app.add_option("--max-dist", a->max_dist,

@@ -33,7 +33,7 @@ done
 for key in '["mode"]' '["threads"]' '["inputs"]["m1"]["vertices"]' '["inputs"]["landmarks"]' \
   '["constraints"]["initial"]' '["constraints"]["total"]' '["constraints"]["per_iteration"]' \
   '["timings_s"]["total"]' '["timings_s"]["factorize"]' '["timings_s"]["enrich"]' '["timings_s"]["pair"]' \
-  '["timings_s"]["solve"]' '["timings_s"]["transfer"]' '["timings_s"]["load"]' \
+  '["timings_s"]["solve"]' '["timings_s"]["load"]' \
   '["metrics"]["m1_as_m2"]["error_mean"]' '["metrics"]["m2_as_m1"]["flipped_share"]' \
   '["metrics"]["m1_as_m2"]["quality_min"]'; do
   json_get "$out/report.json" "$key" >/dev/null 2>&1 || fail "report.json lacks $key"

@@ -101,6 +101,43 @@ for i in range(n):
     assert abs(v[5] - 1) < 1e-12 and abs(v[3]) < 1e-12, v
 PY
 
+# --out must be able to hold what was asked (refused before computing, exit 2,
+# nothing written); a field into .ply becomes vertex properties of the target.
+expect_exit 2 "obj cannot hold a per-vertex field" "$lsmap" transfer --map "$map" --field "$tmp/const.csv" -o "$tmp/f.obj"
+[[ ! -e "$tmp/f.obj" ]] || fail "f.obj written after a refused --out"
+expect_exit 2 "expected a mesh file" "$lsmap" transfer --map "$map" --normals -o "$tmp/n.csv"
+expect_exit 0 "" "$lsmap" transfer --map "$map" --field "$tmp/const.csv" -o "$tmp/f.ply"
+python3 - "$tmp/f.ply" <<'PY' || fail "--field into .ply: not the target with field_0/field_1 vertex properties"
+import sys
+lines = open(sys.argv[1]).read().split('\n')
+end = lines.index('end_header')
+header = lines[:end]
+assert 'element vertex 1000' in header, header
+props = [l.split()[-1] for l in header if l.startswith('property double')]
+assert props[:3] == ['x', 'y', 'z'] and props[-2:] == ['field_0', 'field_1'], props
+for row in lines[end + 1:end + 1001]:
+    v = row.split()
+    assert abs(float(v[-2]) - 1.5) < 1e-8 and abs(float(v[-1]) + 2) < 1e-8, row
+PY
+# Per-corner UVs that pointwise transfer keeps cannot go into OFF.
+python3 - "$e2/m1.off" "$tmp/m1uv.obj" <<'PY'
+import sys
+lines = [l for l in open(sys.argv[1]) if l.strip() and not l.startswith('#')]
+n, f = int(lines[1].split()[0]), int(lines[1].split()[1])
+out = ['v ' + ' '.join(lines[2 + i].split()[:3]) + '\n' for i in range(n)]
+out += ['vt 0 0\n', 'vt 1 0\n', 'vt 0 1\n']
+for k in range(f):
+    a, b, c = (int(x) + 1 for x in lines[2 + n + k].split()[1:4])
+    out.append(f'f {a}/1 {b}/2 {c}/3\n')
+open(sys.argv[2], 'w').write(''.join(out))
+PY
+expect_exit 2 "OFF cannot hold" "$lsmap" transfer --map "$map" --m1 "$tmp/m1uv.obj" --uv -o "$tmp/uv.off"
+expect_exit 0 "" "$lsmap" transfer --map "$map" --m1 "$tmp/m1uv.obj" --uv -o "$tmp/uv.obj"
+grep -q '^vt ' "$tmp/uv.obj" || fail "--uv into .obj wrote no texture coordinates"
+# A map folder without its mapped mesh: exit 3 naming the file.
+cp -r "$map" "$tmp/map-no-mesh" && rm "$tmp/map-no-mesh/m1_as_m2.obj"
+expect_exit 3 "m1_as_m2.obj: not found" "$lsmap" transfer --map "$tmp/map-no-mesh" --field "$tmp/const.csv" -o "$tmp/g.csv"
+
 if [[ $failures -gt 0 ]]; then
   echo "$failures failure(s)" >&2
   exit 1

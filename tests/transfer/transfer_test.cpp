@@ -101,6 +101,21 @@ TEST(BasisTransfer, BlockedGramMatchesTheExplicitBasis) {
   EXPECT_LT((a - b).norm() / b.norm(), 1e-7);
 }
 
+// The set-up from a map's correspondences gives the transfer of systems built
+// by hand from the same points, and still carries constants exactly.
+TEST(MapBasisTransfer, MatchesSystemsBuiltFromTheCorrespondences) {
+  const IdentityPair& p = pair();
+  Systems s(p);
+  BasisTransfer by_hand(s.s1, s.s2);
+  MapBasisTransfer from_map(p.m1, p.m2, p.map.correspondences, LsMeshOptions{});
+  EXPECT_EQ(from_map.basis().num_constraints(), static_cast<Index>(p.map.correspondences.size()));
+  const Matrix f = p.m1.vertices();
+  EXPECT_EQ(from_map.transfer_1_to_2(f), by_hand.transfer_1_to_2(f));
+  const Matrix one = Matrix::Constant(p.m2.num_vertices(), 1, 4.0);
+  EXPECT_LT((from_map.transfer_2_to_1(one).array() - 4.0).abs().maxCoeff(), 1e-8);
+  EXPECT_THROW(MapBasisTransfer(p.m1, p.m2, {}, LsMeshOptions{}), UsageError);
+}
+
 TEST(BasisTransfer, RejectsMismatchedInputs) {
   const IdentityPair& p = pair();
   Systems s(p);

@@ -6,8 +6,10 @@
 #include <cstring>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "detail.h"
+#include "lsmap/core/error.h"
 #include "lsmap/io/atomic_file.h"
 
 namespace lsmap {
@@ -191,6 +193,9 @@ void write_ply_stream(std::ostream& os, const Mesh& mesh, const WriteOptions& op
     }
   }
   if (uvs) h += "property double u\nproperty double v\n";
+  for (const auto& [name, values] : options.ply_vertex_properties) {
+    h += "property double " + name + "\n";
+  }
   h += "element face ";
   append_int(h, mesh.num_faces());
   h += "\nproperty list uchar int vertex_indices\n";
@@ -240,6 +245,7 @@ void write_ply_stream(std::ostream& os, const Mesh& mesh, const WriteOptions& op
     if (uvs) {
       for (int a = 0; a < 2; ++a) scalar(attr.uvs(i, a));
     }
+    for (const auto& property : options.ply_vertex_properties) scalar(property.second[i]);
     if (!binary) out.text += '\n';
     out.maybe_flush();
   }
@@ -283,6 +289,21 @@ void write_off(const std::string& path, const Mesh& mesh, const WriteOptions&) {
 }
 
 void write_ply(const std::string& path, const Mesh& mesh, const WriteOptions& options) {
+  std::vector<std::string> names;
+  for (const auto& [name, values] : options.ply_vertex_properties) {
+    if (name.empty() || name.find_first_of(" \t\r\n") != std::string::npos) {
+      throw UsageError("PLY vertex property name '" + name + "': expected a name without blanks");
+    }
+    if (std::find(names.begin(), names.end(), name) != names.end()) {
+      throw UsageError("PLY vertex property '" + name + "' given twice");
+    }
+    names.push_back(name);
+    if (values.size() != mesh.num_vertices()) {
+      throw UsageError("PLY vertex property '" + name + "' has " + std::to_string(values.size()) +
+                       " values; expected one per vertex (" + std::to_string(mesh.num_vertices()) +
+                       ")");
+    }
+  }
   write_file_atomically(path, [&](std::ostream& os) { write_ply_stream(os, mesh, options); });
 }
 

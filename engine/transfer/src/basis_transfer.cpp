@@ -92,8 +92,6 @@ BasisTransfer::BasisTransfer(BasisTransfer&&) noexcept = default;
 BasisTransfer& BasisTransfer::operator=(BasisTransfer&&) noexcept = default;
 
 Index BasisTransfer::num_constraints() const { return sides_[0]->system->num_constraints(); }
-Scalar BasisTransfer::ridge_1() const { return sides_[0]->ridge; }
-Scalar BasisTransfer::ridge_2() const { return sides_[1]->ridge; }
 bool BasisTransfer::materialized(int s) const { return sides_[s == 0 ? 0 : 1]->materialize; }
 
 BasisTransfer::Side& BasisTransfer::side(int s) {
@@ -176,8 +174,6 @@ Matrix BasisTransfer::synthesize(int s, const Matrix& x) {
   return sd.system->solve(x, options_.refine_steps);
 }
 
-Matrix BasisTransfer::coefficients_1(const Matrix& f) { return project(0, f); }
-Matrix BasisTransfer::coefficients_2(const Matrix& f) { return project(1, f); }
 Matrix BasisTransfer::transfer_1_to_2(const Matrix& f) { return synthesize(1, project(0, f)); }
 Matrix BasisTransfer::transfer_2_to_1(const Matrix& f) { return synthesize(0, project(1, f)); }
 
@@ -186,5 +182,32 @@ Matrix basis_transfer(const LeastSquaresMesh& from, const LeastSquaresMesh& to, 
   BasisTransfer t(from, to, options);
   return t.transfer_1_to_2(f);
 }
+
+MapBasisTransfer::MapBasisTransfer(const Mesh& m1, const Mesh& m2, const Landmarks& correspondences,
+                                   const LsMeshOptions& system,
+                                   const BasisTransferOptions& options) {
+  if (correspondences.empty()) {
+    throw UsageError("basis transfer: the map has no correspondences; expected at least one");
+  }
+  std::vector<MeshPoint> c1, c2;
+  c1.reserve(correspondences.size());
+  c2.reserve(correspondences.size());
+  for (const LandmarkPair& p : correspondences) {
+    c1.push_back(p.src);
+    c2.push_back(p.dst);
+  }
+  system1_ = std::make_unique<LeastSquaresMesh>(m1, system);
+  system2_ = std::make_unique<LeastSquaresMesh>(m2, system);
+  system1_->set_constraints(c1);
+  system2_->set_constraints(c2);
+  basis_ = std::make_unique<BasisTransfer>(*system1_, *system2_, options);
+}
+
+MapBasisTransfer::~MapBasisTransfer() = default;
+MapBasisTransfer::MapBasisTransfer(MapBasisTransfer&&) noexcept = default;
+MapBasisTransfer& MapBasisTransfer::operator=(MapBasisTransfer&&) noexcept = default;
+
+Matrix MapBasisTransfer::transfer_1_to_2(const Matrix& f) { return basis_->transfer_1_to_2(f); }
+Matrix MapBasisTransfer::transfer_2_to_1(const Matrix& f) { return basis_->transfer_2_to_1(f); }
 
 }  // namespace lsmap

@@ -12,6 +12,7 @@
 /// (text formats) or element (binary formats) and what was expected.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lsmap/mesh/mesh.h"
@@ -43,6 +44,11 @@ struct WriteOptions {
   enum class PlyColor { uchar8, float32, float64 };
   /// PLY colour type; uchar8 (0-255) is what most viewers expect.
   PlyColor ply_color = PlyColor::uchar8;
+  /// PLY only: extra `double` vertex properties after the standard ones, each a
+  /// name (no blanks) and one value per vertex, e.g. a transferred field (NaN
+  /// is written as `nan` in ASCII). write_ply throws UsageError for an empty or
+  /// blank-holding name, a name that repeats, or a wrong number of values.
+  std::vector<std::pair<std::string, Vector>> ply_vertex_properties;
 };
 
 /// Reads a mesh, choosing the format from the extension (case-insensitive):
@@ -55,12 +61,14 @@ Mesh read_mesh(const std::string& path, MeshReadInfo* info = nullptr);
 /// colours become vertex colours (0-255 values are scaled to [0, 1]); `vt` become
 /// CornerUVs (seams kept); `vn` become per-vertex normals when every corner of a vertex
 /// refers to the same normal, otherwise they are dropped with a note. Materials are ignored.
+/// @throws InputError naming the file and line for a missing, unreadable or malformed file.
 Mesh read_obj(const std::string& path, MeshReadInfo* info = nullptr);
 
 /// Reads OFF and its variants [ST][C][N]OFF (header keyword on its own line or
 /// followed by the counts; `#` comments; CRLF). Vertex lines are `x y z [nx ny nz]
 /// [r g b [a]] [s t]`; colours given as integers are 0-255, otherwise 0-1. Per-face
 /// colours are ignored with a note.
+/// @throws InputError naming the file and line for a missing, unreadable or malformed file.
 Mesh read_off(const std::string& path, MeshReadInfo* info = nullptr);
 
 /// Reads PLY (ascii, binary_little_endian, binary_big_endian), any scalar type. Reads
@@ -68,11 +76,15 @@ Mesh read_off(const std::string& path, MeshReadInfo* info = nullptr);
 /// `u v` / `s t` / `texture_u texture_v`; face list `vertex_indices` or `vertex_index`,
 /// and a face list `texcoord` (2 values per corner) as CornerUVs. Unknown elements
 /// and properties are skipped.
+/// @throws InputError naming the file and the line or element for a missing,
+///         unreadable or malformed file.
 Mesh read_ply(const std::string& path, MeshReadInfo* info = nullptr);
 
 /// Reads STL, ascii or binary (told apart by content: a binary file's size is
 /// 84 + 50 * triangle count). Exact duplicate positions are welded in first-occurrence
 /// order, and the count removed is reported in `info->welded_vertices`.
+/// @throws InputError naming the file and the line or triangle for a missing,
+///         unreadable or malformed file.
 Mesh read_stl(const std::string& path, MeshReadInfo* info = nullptr);
 
 /// Writes a mesh, choosing the format from the extension (case-insensitive): .obj,
@@ -84,16 +96,20 @@ void write_mesh(const std::string& path, const Mesh& mesh, const WriteOptions& o
 
 /// Writes OBJ: `v x y z [r g b]` (alpha is dropped), `vn` per vertex, `vt` from the
 /// CornerUVs if present, else from per-vertex UVs; faces 1-based.
+/// @throws InputError if the file cannot be written.
 void write_obj(const std::string& path, const Mesh& mesh, const WriteOptions& options = {});
 
 /// Writes OFF, as [ST][C][N]OFF when the mesh has per-vertex UVs, colours or normals
 /// (colours as 0-1 decimals with a decimal point). CornerUVs cannot be stored in OFF
 /// and are dropped.
+/// @throws InputError if the file cannot be written.
 void write_off(const std::string& path, const Mesh& mesh, const WriteOptions& options = {});
 
 /// Writes PLY (ascii unless `options.binary`): double `x y z`, `nx ny nz`, `u v`,
-/// colours as `options.ply_color`, face list `uchar int vertex_indices` and, with
-/// CornerUVs, a face list `uchar double texcoord`.
+/// colours as `options.ply_color`, then `options.ply_vertex_properties`, face
+/// list `uchar int vertex_indices` and, with CornerUVs, a face list `uchar
+/// double texcoord`. Throws UsageError for invalid extra properties (see
+/// WriteOptions) and InputError if the file cannot be written.
 void write_ply(const std::string& path, const Mesh& mesh, const WriteOptions& options = {});
 
 }  // namespace lsmap

@@ -28,7 +28,7 @@
 /// that sit on one vertex (or very close) are nearly equal. If the Cholesky
 /// factorization of the Gram matrix fails, a ridge ε·mean(diag)·I is added, with
 /// ε = 1e-12 and then multiplied by 100 until the factorization succeeds (at most
-/// ε = 1e-2); the ridge used is reported by ridge_1() / ridge_2().
+/// ε = 1e-2).
 
 #include <cstddef>
 #include <memory>
@@ -75,18 +75,13 @@ class BasisTransfer {
   ///         NumericalError if the Gram matrix cannot be factorized even with a ridge.
   Matrix transfer_1_to_2(const Matrix& f);
   /// The reverse direction: f on M2 (n2 rows) to M1 (n1 rows).
+  /// @throws as transfer_1_to_2(), with n2 in place of n1.
   Matrix transfer_2_to_1(const Matrix& f);
 
-  /// Coefficients x of the least-squares projection of f (n1 rows) onto B1: k x d.
-  Matrix coefficients_1(const Matrix& f);
-  /// Coefficients of f (n2 rows) in B2.
-  Matrix coefficients_2(const Matrix& f);
-
   /// The Gram matrix BᵢᵀBᵢ (k x k) of mesh side 0 (M1) or 1 (M2); computes it if needed.
+  /// @throws ResourceError past options.memory_limit_bytes; NumericalError or
+  ///         ResourceError from the solves.
   const Matrix& gram(int side);
-  /// Ridge added to the Gram matrix of M1 / M2 (0 when none was needed or not yet built).
-  Scalar ridge_1() const;
-  Scalar ridge_2() const;
   /// Number of constraints k (columns of the bases).
   Index num_constraints() const;
   /// Whether side 0 / 1 keeps its basis whole (materialize_bytes) rather than blocked.
@@ -101,7 +96,37 @@ class BasisTransfer {
   BasisTransferOptions options_;
 };
 
+/// The basis transfer of a finished map, set up from its final correspondences
+/// (what `lsmap transfer --method basis` runs): the least-squares systems of M1
+/// and M2 with `system` options, pair i constraining both (pair.src on M1,
+/// pair.dst on M2), factorized, and the BasisTransfer between them, owned
+/// together. The meshes must outlive the object.
+class MapBasisTransfer {
+ public:
+  /// @throws UsageError if `correspondences` is empty or the options are invalid;
+  ///         InputError for a point out of range or a component without a
+  ///         constraint; ResourceError past system.solver.memory_limit_bytes;
+  ///         NumericalError if a factorization fails.
+  MapBasisTransfer(const Mesh& m1, const Mesh& m2, const Landmarks& correspondences,
+                   const LsMeshOptions& system, const BasisTransferOptions& options = {});
+  ~MapBasisTransfer();
+  MapBasisTransfer(MapBasisTransfer&&) noexcept;
+  MapBasisTransfer& operator=(MapBasisTransfer&&) noexcept;
+
+  /// f on M1 (n1 rows) carried to M2; throws as BasisTransfer::transfer_1_to_2.
+  Matrix transfer_1_to_2(const Matrix& f);
+  /// f on M2 (n2 rows) carried to M1; throws as BasisTransfer::transfer_2_to_1.
+  Matrix transfer_2_to_1(const Matrix& f);
+  /// The transfer itself (Gram matrices, constraint count).
+  BasisTransfer& basis() { return *basis_; }
+
+ private:
+  std::unique_ptr<LeastSquaresMesh> system1_, system2_;
+  std::unique_ptr<BasisTransfer> basis_;
+};
+
 /// One-off transfer of f from `from` to `to` (both factorized, corresponding constraints).
+/// @throws what the BasisTransfer constructor and transfer_1_to_2() throw.
 Matrix basis_transfer(const LeastSquaresMesh& from, const LeastSquaresMesh& to, const Matrix& f,
                       const BasisTransferOptions& options = {});
 
