@@ -6,31 +6,77 @@
 
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "lsmap/core/error.h"
 #include "lsmap/core/types.h"
 
 namespace lsmap::detail {
 
+/// The name of an Embree error code, for messages.
+inline const char* embree_error_name(RTCError e) {
+  switch (e) {
+    case RTC_ERROR_NONE:
+      return "no error";
+    case RTC_ERROR_INVALID_ARGUMENT:
+      return "invalid argument";
+    case RTC_ERROR_INVALID_OPERATION:
+      return "invalid operation";
+    case RTC_ERROR_OUT_OF_MEMORY:
+      return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU:
+      return "unsupported CPU";
+    case RTC_ERROR_CANCELLED:
+      return "cancelled";
+    default:
+      return "unknown error";
+  }
+}
+
+/// Turns an Embree error into the lsmap error it is: running out of memory, or
+/// a CPU Embree cannot use, is a ResourceError (exit 3: the input is too big
+/// for this machine); anything else is an InputError (exit 3) naming `what`
+/// (the index and the mesh or point set it was built for).
+[[noreturn]] inline void throw_embree_error(RTCError e, const std::string& what) {
+  const std::string message = std::string("Embree: ") + embree_error_name(e) + " (error " +
+                              std::to_string(static_cast<int>(e)) + ") in " + what;
+  if (e == RTC_ERROR_OUT_OF_MEMORY || e == RTC_ERROR_UNSUPPORTED_CPU) throw ResourceError(message);
+  throw InputError(message);
+}
+
 /// The shared Embree device (created on first use, thread-safe).
+/// @throws ResourceError or InputError (throw_embree_error) if Embree cannot create it.
 inline RTCDevice embree_device() {
   static RTCDevice device = [] {
     RTCDevice d = rtcNewDevice("verbose=0");
-    if (!d) throw std::runtime_error("Embree: cannot create a device");
+    if (!d) throw_embree_error(rtcGetDeviceError(nullptr), "creating the Embree device");
     return d;
   }();
   return device;
 }
 
-/// Throws if the device reported an error since the last check.
-inline void check_embree(const char* what) {
+/// Throws (throw_embree_error) if the device reported an error since the last check.
+inline void check_embree(const std::string& what) {
   const RTCError e = rtcGetDeviceError(embree_device());
-  if (e != RTC_ERROR_NONE) {
-    throw std::runtime_error(std::string("Embree error ") + std::to_string(static_cast<int>(e)) +
-                             " in " + what);
-  }
+  if (e != RTC_ERROR_NONE) throw_embree_error(e, what);
+}
+
+/// The state of a nearest query over the primitives of `target` (a mesh's
+/// faces, a point set's points): the query point, the scale for widening, and
+/// the best answer so far.
+template <class Target, class Best>
+struct NearestQuery {
+  const Target* target;
+  Vec3 q;
+  double scale;
+  Best best;
+};
+
+/// Whether a candidate (index i at distance d) beats the best so far; ties go
+/// to the lowest index, so answers do not depend on Embree's traversal order.
+inline bool improves(double d, Index i, double best_distance, Index best_index) {
+  return d < best_distance || (d == best_distance && i < best_index);
 }
 
 /// Widening applied to single-precision culling radii so that double-precision

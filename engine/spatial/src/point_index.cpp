@@ -33,22 +33,15 @@ void point_bounds(const RTCBoundsFunctionArguments* args) {
   b->upper_z = std::nextafter(static_cast<float>(p(2)), INFINITY);
 }
 
-struct QueryState {
-  const Points* points;
-  Vec3 q;
-  double scale;
-  NearestPoint best;
-};
+using QueryState = detail::NearestQuery<Points, NearestPoint>;
 
 bool nearest_callback(RTCPointQueryFunctionArguments* args) {
   auto* s = static_cast<QueryState*>(args->userPtr);
   const Index i = static_cast<Index>(args->primID);
-  const double d = (s->points->row(i).transpose() - s->q).norm();
-  if (d < s->best.distance || (d == s->best.distance && i < s->best.index)) {
-    s->best = {i, d};
-    return detail::shrink_query(args, d, s->scale);
-  }
-  return false;
+  const double d = (s->target->row(i).transpose() - s->q).norm();
+  if (!detail::improves(d, i, s->best.distance, s->best.index)) return false;
+  s->best = {i, d};
+  return detail::shrink_query(args, d, s->scale);
 }
 
 struct WithinState {
@@ -83,7 +76,7 @@ PointIndex::PointIndex(const Points& points) : impl_(std::make_unique<Impl>()) {
   rtcAttachGeometry(impl_->scene, geom);
   rtcReleaseGeometry(geom);
   rtcCommitScene(impl_->scene);
-  detail::check_embree("PointIndex build");
+  detail::check_embree("the PointIndex of " + std::to_string(points.rows()) + " points");
 }
 
 PointIndex::~PointIndex() = default;

@@ -19,25 +19,19 @@ struct SurfaceIndex::Impl {
 
 namespace {
 
-struct QueryState {
-  const Mesh* mesh;
-  Vec3 q;
-  double scale;
-  SurfacePoint best;
-};
+using QueryState = detail::NearestQuery<Mesh, SurfacePoint>;
 
 bool closest_point_callback(RTCPointQueryFunctionArguments* args) {
   auto* s = static_cast<QueryState*>(args->userPtr);
   const Index f = static_cast<Index>(args->primID);
-  const auto& F = s->mesh->faces();
-  const TrianglePoint tp = closest_point_on_triangle(
-      s->q, s->mesh->vertex(F(f, 0)), s->mesh->vertex(F(f, 1)), s->mesh->vertex(F(f, 2)));
+  const Mesh& mesh = *s->target;
+  const auto& F = mesh.faces();
+  const TrianglePoint tp = closest_point_on_triangle(s->q, mesh.vertex(F(f, 0)),
+                                                     mesh.vertex(F(f, 1)), mesh.vertex(F(f, 2)));
   const double d = std::sqrt(tp.squared_distance);
-  if (d < s->best.distance || (d == s->best.distance && f < s->best.face)) {
-    s->best = {f, tp.weights, tp.point, d};
-    return detail::shrink_query(args, d, s->scale);
-  }
-  return false;
+  if (!detail::improves(d, f, s->best.distance, s->best.face)) return false;
+  s->best = {f, tp.weights, tp.point, d};
+  return detail::shrink_query(args, d, s->scale);
 }
 
 }  // namespace
@@ -58,7 +52,13 @@ SurfaceIndex::SurfaceIndex(const Mesh& mesh) : mesh_(&mesh), impl_(std::make_uni
                                                          RTC_FORMAT_FLOAT3, 3 * sizeof(float), n));
   auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
       geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m));
-  detail::check_embree("SurfaceIndex buffers");
+  const std::string what = "the SurfaceIndex of " + mesh.source() + " (" + std::to_string(n) +
+                           " vertices, " + std::to_string(m) + " faces)";
+  if (rtcGetDeviceError(device) != RTC_ERROR_NONE || !vb || !ib) {
+    const RTCError e = rtcGetDeviceError(device);
+    rtcReleaseGeometry(geom);
+    detail::throw_embree_error(e == RTC_ERROR_NONE ? RTC_ERROR_OUT_OF_MEMORY : e, what);
+  }
   for (Index i = 0; i < n; ++i) {
     for (int k = 0; k < 3; ++k) vb[3 * i + k] = static_cast<float>(mesh.vertices()(i, k));
   }
@@ -69,7 +69,7 @@ SurfaceIndex::SurfaceIndex(const Mesh& mesh) : mesh_(&mesh), impl_(std::make_uni
   rtcAttachGeometry(impl_->scene, geom);
   rtcReleaseGeometry(geom);
   rtcCommitScene(impl_->scene);
-  detail::check_embree("SurfaceIndex build");
+  detail::check_embree(what);
 }
 
 SurfaceIndex::~SurfaceIndex() = default;

@@ -28,6 +28,7 @@ namespace lsmap {
 enum class DistanceKind { laplace, dijkstra };
 
 /// "laplace" or "dijkstra"; UsageError otherwise.
+/// @throws UsageError naming the valid names for anything else.
 DistanceKind parse_distance_kind(const std::string& name);
 std::string to_string(DistanceKind kind);
 
@@ -61,18 +62,24 @@ struct VoronoiDiagram {
 
 /// Voronoi diagram with Laplace fields: the sites are all constraints of
 /// `system` (already factorized), in their order.
+/// @throws UsageError if `system` is not factorized; ResourceError or NumericalError
+///         from the solves (LeastSquaresMesh::hat_functions).
 VoronoiDiagram laplace_voronoi(const LeastSquaresMesh& system, const VoronoiOptions& options = {});
 
 /// laplace_voronoi() with options.group_separation > 0: sites in separated
 /// groups, one multi-site solve per group.
+/// @throws what laplace_voronoi() throws.
 VoronoiDiagram grouped_laplace_voronoi(const LeastSquaresMesh& system,
                                        const VoronoiOptions& options);
 
 /// Voronoi diagram with Dijkstra fields from the given sites.
+/// @throws InputError if a site's vertex or face is out of range or its weights
+///         are not finite (EdgeGraphGeodesics::distances_from).
 VoronoiDiagram dijkstra_voronoi(const Mesh& mesh, const std::vector<MeshPoint>& sites,
                                 const VoronoiOptions& options = {});
 
 /// The diagram of `options.distance` for the constraints of `system`.
+/// @throws what laplace_voronoi() or dijkstra_voronoi() throws.
 VoronoiDiagram voronoi_diagram(const LeastSquaresMesh& system, const VoronoiOptions& options = {});
 
 /// Vertices whose incident faces touch at least 3 distinct cells (-1 cells ignored).

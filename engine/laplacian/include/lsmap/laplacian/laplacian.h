@@ -117,6 +117,7 @@ SparseMatrix symmetrized_cotangent_laplacian(const Mesh& mesh);
 /// @param mesh  any triangle mesh.
 /// @return n x n symmetric matrix.
 /// @throws NumericalError if the geometry overflows.
+/// @throws NumericalError if the geometry overflows (non-finite cotangents).
 SparseMatrix dec_laplacian(const Mesh& mesh);
 
 /// The operator of the given type (dispatches to the functions above).

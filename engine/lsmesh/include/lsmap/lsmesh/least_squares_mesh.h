@@ -41,6 +41,8 @@ class LeastSquaresMesh {
  public:
   /// Builds L (the chosen Table 4.1 operator) and LᵀL for `mesh`. The mesh must
   /// outlive this object.
+  /// @throws UsageError if options.alpha is not positive and finite; NumericalError
+  ///         if the Laplacian overflows.
   explicit LeastSquaresMesh(const Mesh& mesh, const LsMeshOptions& options = {});
 
   /// Replaces all constraints and factorizes K = LᵀL + α² SᵀS (analyze + factorize).
@@ -51,33 +53,40 @@ class LeastSquaresMesh {
 
   /// Appends constraint points as one rank-(points.size()) update of the factor.
   /// Requires set_constraints() first.
+  /// @throws UsageError before set_constraints(); InputError naming a point out of
+  ///         range; ResourceError past the memory cap; NumericalError if the update fails.
   void add_constraints(const std::vector<MeshPoint>& points);
 
   /// Refactorizes K with all current constraints (numeric factorization on the
   /// existing symbolic analysis): a fresh supernodal factor after updates,
   /// which makes multi-column solves BLAS-3 again and clears update drift.
+  /// @throws UsageError before set_constraints(); ResourceError past the memory cap;
+  ///         NumericalError if K is not positive definite.
   void refactorize();
 
   /// Solves for positions (or any per-vertex field) given one target row per
   /// constraint, in constraint order: returns n x targets.cols().
   /// `refine_steps` steps of iterative refinement against the true K (useful
   /// after many updates, since α = 1e6 updates drift).
+  /// @throws UsageError without a factor or if targets.rows() is not the constraint
+  ///         count; NumericalError if the solution is not finite.
   Matrix solve(const Matrix& targets, int refine_steps = 0) const;
 
   /// Hat functions of constraints [first, first + count): column j is
   /// K⁻¹ α² Sᵀ e_(first+j), the field that is 1 at that constraint and 0 at all
   /// others (in the least-squares sense). One multi-RHS solve; n x count.
+  /// @throws UsageError without a factor or for a range outside the constraints;
+  ///         NumericalError if a solution is not finite.
   Matrix hat_functions(Index first, Index count, int refine_steps = 0) const;
 
   /// The right-hand side α² Sᵀ T for per-constraint values T (k x d): n x d.
+  /// @throws UsageError if targets.rows() is not the constraint count.
   Matrix right_hand_side(const Matrix& targets) const;
 
   const Mesh& mesh() const { return *mesh_; }
   const std::vector<MeshPoint>& constraints() const { return constraints_; }
   Index num_constraints() const { return static_cast<Index>(constraints_.size()); }
   const SparseMatrix& laplacian() const { return L_; }
-  /// The lower triangle of the current K = LᵀL + α² SᵀS (including updates); a copy.
-  SparseMatrix system_matrix() const { return solver_.matrix(); }
   const CholeskySolver& solver() const { return solver_; }
   const LsMeshOptions& options() const { return options_; }
   /// Wall seconds spent building L and LᵀL.
@@ -97,6 +106,7 @@ class LeastSquaresMesh {
 
 /// One-off least-squares mesh: the positions of `mesh` reshaped to meet
 /// `targets` (one row per point of `points`).
+/// @throws what the LeastSquaresMesh constructor, set_constraints() and solve() throw.
 Points least_squares_mesh(const Mesh& mesh, const std::vector<MeshPoint>& points,
                           const Points& targets, const LsMeshOptions& options = {});
 

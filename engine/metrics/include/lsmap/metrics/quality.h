@@ -29,6 +29,7 @@ Scalar triangle_quality(const Vec3& a, const Vec3& b, const Vec3& c);
 /// Quality of every face of `mesh` (faces with a repeated vertex index count as
 /// degenerate, q = 0) and its mean, minimum and share below 0.1.
 /// @param per_face  also fill TriangleQuality::per_face.
+/// Never throws (beyond std::bad_alloc); a mesh without faces gives the empty statistics.
 TriangleQuality triangle_quality(const Mesh& mesh, bool per_face = false);
 
 /// Share of the faces of `mapped` whose normal points more than 90° away from

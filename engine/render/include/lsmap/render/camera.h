@@ -61,10 +61,12 @@ struct Camera {
 /// and zoomed so that all eight box corners project inside the image with a
 /// margin of `margin` (a fraction of the image half-size) on the tighter side.
 /// A degenerate (empty or zero-size) box gets a unit view.
+/// @throws UsageError for an image size below 1 pixel.
 Camera fit_camera(const Vec3& lo, const Vec3& hi, View view, int width, int height,
                   Scalar margin = 0.06);
 
 /// fit_camera() on the mesh's bounding box.
+/// @throws UsageError for an image size below 1 pixel; what fit_camera() above throws.
 Camera fit_camera(const Mesh& mesh, View view, int width, int height, Scalar margin = 0.06);
 
 }  // namespace lsmap

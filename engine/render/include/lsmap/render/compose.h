@@ -44,6 +44,7 @@ Image compose_column(const std::vector<Image>& images, const ComposeOptions& opt
 /// A horizontal legend: a `width` x `height` viridis bar from lo (left) to hi
 /// (right) with a thin frame, the values of lo and hi written under its ends
 /// and `caption` centred under it.
+/// @throws UsageError if the bar with its labels is wider or higher than an Image allows.
 Image legend_bar(int width, int height, Scalar lo, Scalar hi, const std::string& caption,
                  const ComposeOptions& options = {});
 

@@ -50,6 +50,9 @@ Image figure_6_2(const Mesh& m1, const Mesh& m1_as_m2, const Mesh& m2, const Mes
 
 /// figure_6_2() with the errors computed by approximation_errors(), encoded as
 /// PNG: what `lsmap map --pictures` and `lsmap render --map` write.
+/// @throws UsageError if a mapped mesh's vertex count differs from its original's or
+///         a constrained vertex is out of range; InputError if a target mesh has no
+///         faces or a zero bounding-box diagonal; NumericalError if libpng fails.
 std::vector<unsigned char> figure_6_2_png(const Mesh& m1, const Mesh& m1_as_m2, const Mesh& m2,
                                           const Mesh& m2_as_m1,
                                           const std::vector<Index>& constrained1,
@@ -59,6 +62,7 @@ std::vector<unsigned char> figure_6_2_png(const Mesh& m1, const Mesh& m1_as_m2, 
 /// Thesis Fig. 6.4: the frames of a morph side by side, all through one camera
 /// fitted to the union of their bounding boxes, titled t = 0 ... 1 (frame k of
 /// n is t = k / (n - 1)) unless `titles` gives one per frame.
+/// @throws UsageError without frames or for a bad image size.
 Image morph_strip(const std::vector<Mesh>& frames, const FigureOptions& options = {},
                   const std::vector<std::string>& titles = {});
 
@@ -80,9 +84,12 @@ struct FieldPanel {
 /// Thesis Fig. 6.5: colour fields on meshes side by side (e.g. f on M1, its
 /// transfer g on M2, a pointwise transfer). Scalar panels share one colormap
 /// range (lo..hi of all of them, or [lo, options.range_max]) and get a legend.
+/// @throws UsageError without panels, for a panel without a mesh or with a field
+///         of the wrong length.
 Image transfer_picture(const std::vector<FieldPanel>& panels, const FigureOptions& options = {});
 
 /// transfer_picture() of f on M1 and g on M2, titled "f on M1" and "g on M2".
+/// @throws what the panel overload throws.
 Image transfer_picture(const Mesh& m1, const Vector& f, const Mesh& m2, const Vector& g,
                        const FigureOptions& options = {});
 

@@ -150,6 +150,7 @@ class CholeskySolver {
   void factorize(const SparseMatrix& A);
 
   /// analyze(A) followed by factorize(A).
+  /// @throws what analyze() and factorize() throw.
   void compute(const SparseMatrix& A);
 
   /// Solves A X = B for all columns of B at once (B: n x k, any k >= 0).
@@ -160,6 +161,8 @@ class CholeskySolver {
   /// Solves A X = B into caller-provided storage: `X` must already be
   /// n x B.cols() (InputError otherwise). When X is contiguous (a Matrix, or a
   /// block of whole columns of one) CHOLMOD writes into it directly; X may be B.
+  /// @throws UsageError without a factor; InputError for mismatched sizes;
+  ///         NumericalError if B or the solution is not finite.
   void solve(const Eigen::Ref<const Matrix>& B, Eigen::Ref<Matrix> X) const;
 
   /// Rank-k update of the factor: the matrix becomes A + C C^T, with C n x k
@@ -197,14 +200,18 @@ class CholeskySolver {
   /// X += solve(B - A X). X must be n x B.cols() (InputError otherwise). After
   /// hundreds of alpha = 1e6 updates one step restores the accuracy of a fresh
   /// factorization. Allocates two n x k temporaries.
+  /// @throws UsageError without a factor; InputError for mismatched sizes;
+  ///         NumericalError if a residual or correction is not finite.
   void refine(const Eigen::Ref<const Matrix>& B, Eigen::Ref<Matrix> X, int steps = 1) const;
 
   /// solve(B) followed by refine(B, X, steps).
+  /// @throws what solve() and refine() throw.
   Matrix solve_refined(const Eigen::Ref<const Matrix>& B, int steps = 1) const;
 
   /// The lower triangle of the current matrix, as used by refine(): the last
   /// factorized A plus the sum of all updates and downdates (kept apart from A
   /// so that an update followed by its downdate cancels exactly). A copy, O(nnz).
+  /// @throws UsageError before analyze() or on a moved-from solver.
   SparseMatrix matrix() const;
 
   /// Order n of the analyzed matrix (0 before analyze()).

@@ -22,6 +22,8 @@ struct NearestPoint {
 class PointIndex {
  public:
   /// Indexes all rows of `points` (copied).
+  /// @throws ResourceError if Embree runs out of memory or cannot use this CPU;
+  ///         InputError for any other Embree failure.
   explicit PointIndex(const Points& points);
   ~PointIndex();
   PointIndex(PointIndex&&) noexcept;

@@ -33,6 +33,9 @@ struct RayHit {
 /// Thread-safe for concurrent queries once constructed. The mesh must outlive the index.
 class SurfaceIndex {
  public:
+  /// Builds the BVH (Embree, single precision; answers are refined in double).
+  /// @throws ResourceError if Embree runs out of memory or cannot use this CPU;
+  ///         InputError for any other Embree failure, naming the mesh.
   explicit SurfaceIndex(const Mesh& mesh);
   ~SurfaceIndex();
   SurfaceIndex(SurfaceIndex&&) noexcept;
