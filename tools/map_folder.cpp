@@ -11,6 +11,7 @@
 #include "lsmap/io/atomic_file.h"
 #include "lsmap/io/mesh_io.h"
 #include "lsmap/landmarks/landmark_file.h"
+#include "lsmap/lsmesh/least_squares_mesh.h"
 #include "output_stage.h"
 #include "text_table.h"
 
@@ -175,9 +176,9 @@ std::string MapFolder::laplacian() const {
 
 double MapFolder::alpha() const {
   const auto options = report_.find("options");
-  if (options == report_.end() || !options->is_object()) return 1e6;
+  if (options == report_.end() || !options->is_object()) return kDefaultAlpha;
   const auto it = options->find("alpha");
-  if (it == options->end()) return 1e6;
+  if (it == options->end()) return kDefaultAlpha;
   if (!it->is_number()) fail(report_path(), "options.alpha", "expected a number");
   return it->get<double>();
 }

@@ -84,7 +84,7 @@ class MapFolder {
   std::string input_path(int mesh) const;
   /// report.json's options.laplacian (default "combinatorial").
   std::string laplacian() const;
-  /// report.json's options.alpha (default 1e6).
+  /// report.json's options.alpha (default kDefaultAlpha).
   /// @throws MapFolderError naming report.json if it is not a number.
   double alpha() const;
 

@@ -30,21 +30,11 @@
 #include <vector>
 
 #include "lsmap/core/progress.h"
-#include "lsmap/lsmesh/least_squares_mesh.h"
 #include "lsmap/pairing/batch_selection.h"
-#include "lsmap/spatial/point_index.h"
+#include "lsmap/pairing/mapping_side.h"
+#include "lsmap/pairing/pair_guard.h"
 
 namespace lsmap {
-
-/// One side of the mapping: a mesh, its least-squares system and its current
-/// least-squares approximation of the other mesh (M1' for side 1).
-struct MappingSide {
-  const Mesh* mesh = nullptr;
-  LeastSquaresMesh* system = nullptr;
-  Points* mapped = nullptr;                  ///< current M' positions (n x 3), updated in place
-  const PointIndex* vertices = nullptr;      ///< nearest-vertex index over mesh->vertices()
-  std::vector<char>* constrained = nullptr;  ///< per vertex: already constrained
-};
 
 /// Options of the sorting loop.
 struct SortingOptions {
@@ -65,6 +55,11 @@ struct SortingOptions {
   /// other surface: one-at-a-time sorting would re-solve first, which usually
   /// brings it closer and changes its partner, so it waits. 0 disables it.
   Scalar distance_ratio = 0;
+  /// Enrichment guard (null: accept all): a pair about to be taken that the
+  /// guard rejects (its landmark distances disagree, see pair_guard.h) is not
+  /// added; its candidate is dropped (counted in SortingStats::rejected). The
+  /// guard must be built over the same two meshes as side1 and side2.
+  const PairGuard* guard = nullptr;
   ProgressCallback progress;
 };
 
@@ -72,18 +67,21 @@ struct SortingOptions {
 struct SortingStats {
   Index added = 0;           ///< pairs added to both systems
   Index dropped = 0;         ///< candidates dropped (already constrained)
+  Index rejected = 0;        ///< candidates dropped by SortingOptions::guard
   Index rounds = 0;          ///< update + re-solve rounds
   double solve_seconds = 0;  ///< time in updates and re-solves
   double query_seconds = 0;  ///< time in nearest-vertex queries and selection
 };
 
-/// Targets of a side's constraints must be kept by the caller; this function
-/// appends to `targets1`/`targets2` (one row per constraint of each system)
-/// and to `pairs` as it adds pairs, and re-solves `mapped` after each round.
-SortingStats symmetric_sorting(MappingSide side1, MappingSide side2,
-                               const std::vector<Index>& candidates1,
-                               const std::vector<Index>& candidates2, Points& targets1,
-                               Points& targets2, std::vector<VertexPair>& pairs,
-                               const SortingOptions& options = {});
+/// Sorts `candidates` (per side: vertices of that side's mesh) into both
+/// sides' systems. Each added pair becomes a constraint of both systems (its
+/// target row appended to each side's `targets`, its vertices marked in
+/// `constrained`) and is appended to `pairs`; each side's `mapped` is re-solved
+/// after every round. Uses each side's `mesh`, `system`, `vertices` (nearest-
+/// vertex index), `targets`, `mapped` and `constrained`, which must be set
+/// (see MappingSide's invariant).
+/// @throws NumericalError from the factor updates or solves (CholeskySolver).
+SortingStats symmetric_sorting(MappingSides& sides, const Sides<std::vector<Index>>& candidates,
+                               std::vector<VertexPair>& pairs, const SortingOptions& options = {});
 
 }  // namespace lsmap

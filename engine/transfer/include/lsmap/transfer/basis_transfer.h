@@ -33,6 +33,7 @@
 #include <cstddef>
 #include <memory>
 
+#include "lsmap/core/side.h"
 #include "lsmap/lsmesh/least_squares_mesh.h"
 
 namespace lsmap {
@@ -78,21 +79,21 @@ class BasisTransfer {
   /// @throws as transfer_1_to_2(), with n2 in place of n1.
   Matrix transfer_2_to_1(const Matrix& f);
 
-  /// The Gram matrix BᵢᵀBᵢ (k x k) of mesh side 0 (M1) or 1 (M2); computes it if needed.
+  /// The Gram matrix BᵢᵀBᵢ (k x k) of M1's (Side::m1) or M2's basis; computes it if needed.
   /// @throws ResourceError past options.memory_limit_bytes; NumericalError or
   ///         ResourceError from the solves.
-  const Matrix& gram(int side);
+  const Matrix& gram(Side side);
   /// Number of constraints k (columns of the bases).
   Index num_constraints() const;
-  /// Whether side 0 / 1 keeps its basis whole (materialize_bytes) rather than blocked.
-  bool materialized(int side) const;
+  /// Whether M1's / M2's basis is kept whole (materialize_bytes) rather than blocked.
+  bool materialized(Side side) const;
 
  private:
-  struct Side;
-  Side& side(int s);
-  Matrix project(int s, const Matrix& f);
-  Matrix synthesize(int s, const Matrix& x);
-  std::unique_ptr<Side> sides_[2];
+  struct Basis;  // one mesh's system, Gram matrix and its factorization
+  Basis& basis(Side s);
+  Matrix project(Side s, const Matrix& f);
+  Matrix synthesize(Side s, const Matrix& x);
+  Sides<std::unique_ptr<Basis>> bases_;
   BasisTransferOptions options_;
 };
 
