@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "lsmap/core/error.h"
+#include "lsmap/mesh/volume.h"
 #include "lsmap/spatial/surface_index.h"
 
 namespace lsmap {
@@ -86,25 +87,6 @@ TriangleQuality triangle_quality(const Mesh& mesh, bool per_face) {
   return result;
 }
 
-namespace {
-
-// Six times the signed volume enclosed by the faces (sum of p0 . (p1 x p2)):
-// positive for outward-facing closed meshes, negative for inward-facing ones.
-Scalar signed_volume6(const Mesh& mesh) {
-  const Points& v = mesh.vertices();
-  const Triangles& f = mesh.faces();
-  const Vec3 c = mesh.vertices().colwise().mean().transpose();  // origin shift: less cancellation
-  Scalar s = 0;
-  for (Index i = 0; i < f.rows(); ++i) {
-    const Vec3 a = v.row(f(i, 0)).transpose() - c, b = v.row(f(i, 1)).transpose() - c,
-               d = v.row(f(i, 2)).transpose() - c;
-    s += a.dot(b.cross(d));
-  }
-  return s;
-}
-
-}  // namespace
-
 Scalar flipped_share(const Mesh& mapped, const Mesh& target) {
   if (target.num_faces() == 0) {
     throw_input_error(target.source(), "", "flipped share: the target mesh has no faces");
@@ -130,7 +112,10 @@ Scalar flipped_share(const Mesh& mapped, const Mesh& target, const SurfaceIndex&
   // Meshes wound in opposite directions (one facing inwards) are compared with
   // the target's normals reversed, so a global winding difference is not
   // counted as flips; only folds are.
-  const Scalar orientation = signed_volume6(mapped) * signed_volume6(target) < 0 ? -1 : 1;
+  const bool opposite = signed_volume6(mapped.vertices(), mapped.faces()) *
+                            signed_volume6(target.vertices(), target.faces()) <
+                        0;
+  const Scalar orientation = opposite ? -1 : 1;
   Index flipped = 0;
   for (Index i = 0; i < n; ++i) {
     const SurfacePoint& p = closest[static_cast<std::size_t>(i)];

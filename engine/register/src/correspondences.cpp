@@ -26,17 +26,6 @@ Points vertex_normals(const Points& V, const Triangles& F) {
   return N;
 }
 
-Scalar signed_volume6(const Points& V, const Triangles& F) {
-  const Vec3 c = V.colwise().mean().transpose();
-  Scalar s = 0;
-  for (Index f = 0; f < F.rows(); ++f) {
-    const Vec3 a = V.row(F(f, 0)).transpose() - c, b = V.row(F(f, 1)).transpose() - c,
-               d = V.row(F(f, 2)).transpose() - c;
-    s += a.dot(b.cross(d));
-  }
-  return s;
-}
-
 TargetSurface::TargetSurface(const Mesh& m, const SurfaceIndex& i, bool flip_normals)
     : mesh(&m), index(&i) {
   normals = vertex_normals(m.vertices(), m.faces());
@@ -75,9 +64,8 @@ Correspondences find_correspondences(const TargetSurface& target, const Points& 
                                      const std::vector<std::uint8_t>& flags, bool parallel) {
   const Index n = static_cast<Index>(P.rows());
   if (normals.rows() != n || (!flags.empty() && static_cast<Index>(flags.size()) != n))
-    throw_input_error(
-        "find_correspondences", "",
-        "expected one normal (and flag) per position (" + std::to_string(n) + ")");
+    throw_input_error("find_correspondences", "",
+                      "expected one normal (and flag) per position (" + std::to_string(n) + ")");
   std::vector<SurfacePoint> hits;
   if (parallel) {
     hits = target.index->closest_points(P);

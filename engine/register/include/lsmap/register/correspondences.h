@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "lsmap/mesh/mesh.h"
+#include "lsmap/mesh/volume.h"  // signed_volume6, for the callers of this header
 #include "lsmap/spatial/surface_index.h"
 
 namespace lsmap {
@@ -14,10 +15,6 @@ namespace lsmap {
 /// Unit area-weighted vertex normals of the mesh (faces, positions); zero for a vertex whose
 /// faces are all degenerate or that no face references.
 Points vertex_normals(const Points& positions, const Triangles& faces);
-
-/// Six times the signed volume enclosed by the faces (positive for a closed mesh whose normals
-/// point outwards); the centroid is subtracted first to limit cancellation.
-Scalar signed_volume6(const Points& positions, const Triangles& faces);
 
 /// What a registration needs to know about its target, computed once.
 struct TargetSurface {
@@ -61,9 +58,9 @@ struct Correspondences {
 
 /// Per-vertex flags of find_correspondences().
 enum CorrespondenceFlag : std::uint8_t {
-  kSkipVertex = 1,        ///< leave the vertex out (not accepted, its own position as target)
-  kMayHitBoundary = 2,    ///< the vertex lies on the source's boundary: a hit on the target's
-                          ///< boundary is its partner's rim, not a hole (no boundary rejection)
+  kSkipVertex = 1,      ///< leave the vertex out (not accepted, its own position as target)
+  kMayHitBoundary = 2,  ///< the vertex lies on the source's boundary: a hit on the target's
+                        ///< boundary is its partner's rim, not a hole (no boundary rejection)
 };
 
 /// Closest points of every row of `positions` on the target (in parallel when `parallel`),
