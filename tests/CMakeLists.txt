@@ -49,66 +49,38 @@ endfunction()
 lsmap_add_test(core LIBS lsmap::core)
 lsmap_add_test(mesh LIBS lsmap::mesh lsmap::io CORPUS
   "TopologyReal.GenusMeshes:TopologyReal.BunnyHasFiveHolesAndUnreferencedVertices:TopologyReal.PaperCowHasOnePinchVertex:TopologyReal.ShrecShape19HasTwoComponents:TopologyReal.HoledMeshes:TopologyReal.DefectiveMeshes")
-if(TARGET lsmap::io)
-  lsmap_add_test(io LIBS lsmap::io CORPUS
-    "RealData.HorseBinaryLittleEndianPly:RealData.CowObj:RealData.BunnyKeepsUnreferencedVertices:RealData.CamelheadOffWithCrlf:RealData.SumnerObjWithPerVertexNormals:RealData.CubeObjWithCornerUvsAndFaceNormals:RoundTrip.RealMeshThroughEveryWriter:Malformed.TruncatedBinaryPly")
-endif()
-if(TARGET lsmap::laplacian)
-  lsmap_add_test(laplacian LIBS lsmap::laplacian lsmap::io)
-endif()
-if(TARGET lsmap::solve)
-  lsmap_add_test(solve LIBS lsmap::solve lsmap::laplacian lsmap::io CORPUS "RealMesh.Cow*")
-endif()
-if(TARGET lsmap::lsmesh)
-  lsmap_add_test(lsmesh LIBS lsmap::lsmesh lsmap::io)
-endif()
-if(TARGET lsmap::spatial)
-  lsmap_add_test(spatial LIBS lsmap::spatial)
-endif()
-if(TARGET lsmap::metrics)
-  lsmap_add_test(metrics LIBS lsmap::metrics lsmap::spatial lsmap::io CORPUS
-    "GroundTruthMapError.IdentityOnToscaCat:DenseMap.Shrec19OneBasedGroundTruth:DenseMap.PyfmLionToCatIsZeroBased")
-endif()
-if(TARGET lsmap::landmarks)
-  lsmap_add_test(landmarks LIBS lsmap::landmarks lsmap::landmark_files lsmap::spatial lsmap::io CORPUS
-    "ValidateLandmarks.RealMarkerFilesOnTheirMeshes:LandmarkCsv.HorseCamelConsWithCountLine:LandmarkCsv.CatLionMarkersWithComments:LandmarkCsv.PyfmLandmarksSpaceSeparated")
-endif()
-if(TARGET lsmap::render)
-  lsmap_add_test(render LIBS lsmap::render lsmap::io nlohmann_json::nlohmann_json)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
-  add_subdirectory(cli)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pick/CMakeLists.txt)
-  add_subdirectory(pick)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/install/CMakeLists.txt)
-  add_subdirectory(install)
-endif()
-if(TARGET lsmap::enrich)
-  lsmap_add_test(enrich LIBS lsmap::enrich lsmap::io)
-endif()
-if(TARGET lsmap::pairing)
-  lsmap_add_test(pairing LIBS lsmap::pairing lsmap::metrics lsmap::io)
-endif()
-if(TARGET lsmap::register)
-  lsmap_add_test(register LIBS lsmap::register lsmap::lsmesh)
-endif()
-if(TARGET lsmap::pipeline)
-  lsmap_add_test(pipeline LIBS lsmap::pipeline lsmap::io lsmap::landmarks)
-endif()
-if(TARGET lsmap::transfer)
-  lsmap_add_test(transfer LIBS lsmap::transfer lsmap::pipeline lsmap::io lsmap::metrics)
-  add_test(NAME cli.transfer
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/transfer/transfer_cli_test.sh $<TARGET_FILE:lsmap> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cli.transfer PROPERTIES LABELS "cli;transfer" TIMEOUT 300)
-endif()
+lsmap_add_test(io LIBS lsmap::io CORPUS
+  "RealData.HorseBinaryLittleEndianPly:RealData.CowObj:RealData.BunnyKeepsUnreferencedVertices:RealData.CamelheadOffWithCrlf:RealData.SumnerObjWithPerVertexNormals:RealData.CubeObjWithCornerUvsAndFaceNormals:RoundTrip.RealMeshThroughEveryWriter:Malformed.TruncatedBinaryPly")
+lsmap_add_test(laplacian LIBS lsmap::laplacian lsmap::io)
+lsmap_add_test(solve LIBS lsmap::solve lsmap::laplacian lsmap::io CORPUS "RealMesh.Cow*")
+lsmap_add_test(lsmesh LIBS lsmap::lsmesh lsmap::io)
+lsmap_add_test(spatial LIBS lsmap::spatial)
+lsmap_add_test(metrics LIBS lsmap::metrics lsmap::spatial lsmap::io CORPUS
+  "GroundTruthMapError.IdentityOnToscaCat:DenseMap.Shrec19OneBasedGroundTruth:DenseMap.PyfmLionToCatIsZeroBased")
+lsmap_add_test(landmarks LIBS lsmap::landmarks lsmap::landmark_files lsmap::spatial lsmap::io CORPUS
+  "ValidateLandmarks.RealMarkerFilesOnTheirMeshes:LandmarkCsv.HorseCamelConsWithCountLine:LandmarkCsv.CatLionMarkersWithComments:LandmarkCsv.PyfmLandmarksSpaceSeparated")
+lsmap_add_test(render LIBS lsmap::render lsmap::io nlohmann_json::nlohmann_json)
+lsmap_add_test(tools LIBS lsmap_cli_files lsmap::engine)
+add_subdirectory(cli)
+add_subdirectory(pick)
+add_subdirectory(install)
+lsmap_add_test(enrich LIBS lsmap::enrich lsmap::io)
+lsmap_add_test(pairing LIBS lsmap::pairing lsmap::metrics lsmap::io)
+lsmap_add_test(register LIBS lsmap::register lsmap::lsmesh)
+lsmap_add_test(pipeline LIBS lsmap::pipeline lsmap::io lsmap::landmarks)
+lsmap_add_test(transfer LIBS lsmap::transfer lsmap::pipeline lsmap::io lsmap::metrics)
+add_test(NAME cli.transfer
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/transfer/transfer_cli_test.sh $<TARGET_FILE:lsmap> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.transfer PROPERTIES LABELS "cli;transfer" TIMEOUT 300)
 
 # A clone without the corpus: corpus tests skip (naming LSMAP_TEST_DATA), they do not fail.
-if(TARGET test_io AND TARGET test_solve AND TARGET lsmap)
-  add_test(NAME support.no_corpus
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/no_corpus_test.sh $<TARGET_FILE:test_io>
+add_test(NAME support.no_corpus
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/no_corpus_test.sh $<TARGET_FILE:test_io>
       $<TARGET_FILE:test_solve> ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_test.sh $<TARGET_FILE:lsmap>
       ${LSMAP_CGAL_DATA_DIR})
-  set_tests_properties(support.no_corpus PROPERTIES LABELS "support" TIMEOUT 120)
-endif()
+set_tests_properties(support.no_corpus PROPERTIES LABELS "support" TIMEOUT 120)
+
+# The floors of docs/architecture.md: scripts/check_layers.py must refuse planted violations.
+add_test(NAME layers.check_script
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(layers.check_script PROPERTIES LABELS layers)

@@ -5,7 +5,6 @@
 #include <charconv>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "cli_common.h"
 #include "cli_inputs.h"
@@ -13,11 +12,10 @@
 #include "lsmap/core/error.h"
 #include "lsmap/core/threads.h"
 #include "lsmap/core/timer.h"
-#include "lsmap/io/atomic_file.h"
 #include "lsmap/io/mesh_io.h"
 #include "lsmap/pipeline/surface_mapper.h"
 #include "lsmap/render/figures.h"
-#include "lsmap/spatial/surface_index.h"
+#include "map_folder.h"
 #include "map_warnings.h"
 #include "mapping_args.h"
 #include "output_stage.h"
@@ -47,21 +45,6 @@ template <class Pair>
 nlohmann::json per_mesh(const Pair& values) {
   if (values.size() != 2) return nullptr;
   return {{"m1", values[0]}, {"m2", values[1]}};
-}
-
-// The dense map as CSV: a header line, then `vertex,face,w0,w1,w2` per vertex
-// of the source mesh (0-based; weights in the face's corner order, shortest
-// round-trip digits).
-std::string dense_map_csv(const std::vector<MeshPoint>& map) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "vertex,face,w0,w1,w2\n";
-  for (size_t v = 0; v < map.size(); ++v) {
-    const MeshPoint& p = map[v];
-    os << v << "," << p.face << "," << p.weights[0] << "," << p.weights[1] << "," << p.weights[2]
-       << "\n";
-  }
-  return os.str();
 }
 
 nlohmann::json similarity_json(const Similarity& s, bool fitted) {
@@ -105,11 +88,6 @@ nlohmann::json mapped_json(const MappedMetrics& m) {
   return j;
 }
 
-nlohmann::json point_json(const MeshPoint& p) {
-  if (p.is_vertex()) return {{"vertex", p.vertices[0]}};
-  return {{"face", p.face}, {"w", {p.weights[0], p.weights[1], p.weights[2]}}};
-}
-
 int run_map(const MapArgs& a) {
   // Measured: one thread gives byte-identical outputs run after run, two do not
   // (pair order within a batch and last-bit sums differ; README "Determinism").
@@ -142,20 +120,6 @@ int run_map(const MapArgs& a) {
     print_warning("map", w);
     warnings.push_back(w);
   }
-
-  // Outputs, built in memory.
-  std::ostringstream csv, corr;
-  csv << "# final correspondences: vertex of M1, vertex of M2 (0-based); points on\n"
-         "# triangles are given by their nearest corner here and exactly in correspondences.json\n";
-  nlohmann::json pairs = nlohmann::json::array();
-  for (const LandmarkPair& p : r.correspondences) {
-    csv << p.src.nearest_vertex() << "," << p.dst.nearest_vertex() << "\n";
-    nlohmann::json j = {{"src", point_json(p.src)}, {"dst", point_json(p.dst)}};
-    if (!p.name.empty()) j["name"] = p.name;
-    pairs.push_back(j);
-  }
-  const nlohmann::json corr_json = {
-      {"format", "landmark-pairs"}, {"version", 1}, {"index_base", 0}, {"pairs", pairs}};
 
   nlohmann::json iterations = nlohmann::json::array();
   for (size_t i = 0; i < r.sorting.size(); ++i) {
@@ -215,7 +179,6 @@ int run_map(const MapArgs& a) {
         {"pair", r.timings.pair},
         {"solve", r.timings.solve},
         {"register", r.timings.registration},
-        {"transfer", 0.0},
         {"metrics", r.timings.metrics},
         {"guard", r.timings.guard},
         {"map", r.timings.total}}},
@@ -252,26 +215,15 @@ int run_map(const MapArgs& a) {
     report["timings_s"]["pictures"] = tp.seconds();
   }
 
-  Timer td;
-  report["timings_s"]["dense_maps"] = td.seconds();
-
-  OutputStage stage;
-  stage.create_folder(a.out);
-  const std::string dir = a.out + "/";
-  write_mesh(stage.path_for(dir + "m1_as_m2." + a.format), m1.with_vertices(r.m1_as_m2));
-  write_mesh(stage.path_for(dir + "m2_as_m1." + a.format), m2.with_vertices(r.m2_as_m1));
-  write_text(stage.path_for(dir + "correspondences.csv"), csv.str());
-  write_text(stage.path_for(dir + "correspondences.json"), corr_json.dump(1) + "\n");
-  write_text(stage.path_for(dir + "m1_to_m2.csv"), dense_map_csv(r.m1_to_m2));
-  write_text(stage.path_for(dir + "m2_to_m1.csv"), dense_map_csv(r.m2_to_m1));
-  if (a.pictures) {
-    write_file_atomically(stage.path_for(dir + "figure_6_2.png"), [&](std::ostream& os) {
-      os.write(reinterpret_cast<const char*>(figure.data()),
-               static_cast<std::streamsize>(figure.size()));
-    });
-  }
+  OutputStage stage;  // outputs are built in memory, then staged and moved into place together
+  MapFolderWriter folder(stage, a.out);
+  folder.mapped_meshes(m1.with_vertices(r.m1_as_m2), m2.with_vertices(r.m2_as_m1), a.format);
+  folder.correspondences(r.correspondences);
+  if (!r.m1_to_m2.empty()) folder.point_map(MapDirection::m1_to_m2, r.m1_to_m2);
+  if (!r.m2_to_m1.empty()) folder.point_map(MapDirection::m2_to_m1, r.m2_to_m1);
+  if (a.pictures) folder.figure(figure);
   report["timings_s"]["total"] = total.seconds();
-  write_text(stage.path_for(dir + "report.json"), report.dump(2) + "\n");
+  folder.report(report);
   stage.commit();
 
   if (verbosity() == Verbosity::verbose) {

@@ -8,7 +8,7 @@
 
 #include "lsmap/core/error.h"
 #include "lsmap/spatial/surface_index.h"
-#include "shapes.h"
+#include "generated_meshes.h"
 
 namespace lsmap {
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "lsmap/core/error.h"
-#include "lsmap/metrics/geodesic.h"
+#include "lsmap/mesh/geodesic.h"
 
 namespace lsmap {
 namespace {

@@ -27,17 +27,6 @@ Points vertex_normals(const Points& V, const Triangles& F) {
   return N;
 }
 
-Scalar signed_volume6(const Points& V, const Triangles& F) {
-  const Vec3 c = V.colwise().mean().transpose();
-  Scalar s = 0;
-  for (Index f = 0; f < F.rows(); ++f) {
-    const Vec3 a = V.row(F(f, 0)).transpose() - c, b = V.row(F(f, 1)).transpose() - c,
-               d = V.row(F(f, 2)).transpose() - c;
-    s += a.dot(b.cross(d));
-  }
-  return s;
-}
-
 TargetSurface::TargetSurface(const Mesh& m, const SurfaceIndex& i, bool flip_normals)
     : mesh(&m), index(&i) {
   normals = vertex_normals(m.vertices(), m.faces());

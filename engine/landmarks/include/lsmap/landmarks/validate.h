@@ -7,6 +7,7 @@
 /// component that holds any, and a warning when the two sides' pairwise
 /// distances hardly agree (swapped meshes or columns).
 
+#include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -112,5 +113,11 @@ LandmarkReport validate_landmarks(const Landmarks& landmarks, const Mesh& m1, co
                                   const std::string& source,
                                   ComponentPolicy policy = ComponentPolicy::require,
                                   const std::vector<std::string>& elements = {});
+
+/// The vertices a mapping keeps in place under ComponentPolicy::pin: every
+/// vertex of M1's (index 0) and of M2's (index 1) components without a
+/// landmark, in the report's order; the `pins` argument of SurfaceMapper.
+/// Never throws (beyond std::bad_alloc).
+std::array<std::vector<Index>, 2> pinned_vertices(const LandmarkReport& report);
 
 }  // namespace lsmap

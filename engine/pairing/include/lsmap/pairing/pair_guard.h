@@ -9,7 +9,7 @@
 /// and near them on the other.
 ///
 /// The rule: let d1_i(v1) and d2_i(v2) be the edge-graph distances (see
-/// lsmap/metrics/geodesic.h) from v1 to landmark i on M1 and from v2 to its
+/// lsmap/mesh/geodesic.h) from v1 to landmark i on M1 and from v2 to its
 /// partner on M2, each divided by sqrt(area) of its own mesh. The compared
 /// landmarks S are the `nearest` landmarks closest to v1 on M1 together with
 /// the `nearest` closest to v2 on M2 (the near ones locate a point best: their

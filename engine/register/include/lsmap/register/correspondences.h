@@ -8,6 +8,7 @@
 
 #include "lsmap/mesh/mesh.h"
 #include "lsmap/mesh/topology.h"
+#include "lsmap/mesh/volume.h"  // signed_volume6, for the callers of this header
 #include "lsmap/spatial/surface_index.h"
 
 namespace lsmap {
@@ -15,10 +16,6 @@ namespace lsmap {
 /// Unit area-weighted vertex normals of the mesh (faces, positions); zero for a vertex whose
 /// faces are all degenerate or that no face references.
 Points vertex_normals(const Points& positions, const Triangles& faces);
-
-/// Six times the signed volume enclosed by the faces (positive for a closed mesh whose normals
-/// point outwards); the centroid is subtracted first to limit cancellation.
-Scalar signed_volume6(const Points& positions, const Triangles& faces);
 
 /// What a registration needs to know about its target, computed once.
 struct TargetSurface {

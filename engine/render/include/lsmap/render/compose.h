@@ -55,7 +55,8 @@ struct LegendOptions {
 /// A horizontal legend: a `width` x `height` viridis bar along `scale` (log or
 /// linear) with a thin frame and tick labels under it (lo, hi and, on a log
 /// scale, the powers of ten between them; on a linear one, quarters).
-/// Throws UsageError when options has no font.
+/// @throws UsageError when options has no font, or if the bar with its labels is
+///         wider or higher than an Image allows.
 Image legend_bar(int width, int height, const ColorScale& scale, const LegendOptions& legend,
                  const ComposeOptions& options);
 

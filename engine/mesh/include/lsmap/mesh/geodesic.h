@@ -50,6 +50,7 @@ class EdgeGraphGeodesics {
 
   /// Builds the graph: one undirected edge per unique mesh edge (see
   /// lsmap/mesh/topology.h), weighted by its Euclidean length.
+  /// Never throws (beyond std::bad_alloc): a Mesh holds valid faces.
   explicit EdgeGraphGeodesics(const Mesh& mesh);
 
   /// The mesh the graph was built from.
@@ -67,12 +68,20 @@ class EdgeGraphGeodesics {
   Scalar distance(const MeshPoint& from, const MeshPoint& to, Workspace& workspace,
                   Scalar max_distance = std::numeric_limits<Scalar>::infinity()) const;
   /// distance() with a temporary Workspace.
+  /// @throws InputError as the Workspace overload.
   Scalar distance(const MeshPoint& from, const MeshPoint& to) const;
 
   /// Edge-graph distances from vertex `source` to every vertex (full Dijkstra;
   /// +infinity where unreachable). For checks and small meshes.
   /// @throws InputError if `source` is out of range.
   Vector distances_from(Index source) const;
+  /// Edge-graph distances from the surface point `source` to every vertex (full
+  /// Dijkstra from its corners, each starting at its straight-line distance to
+  /// the point; +infinity where unreachable): the field of one site of a
+  /// Dijkstra Voronoi diagram. Leaves `workspace` ready for the next query.
+  /// @throws InputError if the point's vertex or face is out of range or its
+  ///         weights are not finite.
+  Vector distances_from(const MeshPoint& source, Workspace& workspace) const;
 
  private:
   const Mesh* mesh_;
