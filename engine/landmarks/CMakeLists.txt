@@ -11,7 +11,7 @@ lsmap_add_module(landmarks
   # nlohmann_json is header-only and used only in src/: BUILD_INTERFACE keeps it
   # out of the exported link interface, so find_package(lsmap) consumers do not
   # need it (lsmapConfig.cmake has no find_dependency for it).
-  PRIVATE_DEPS lsmap::spatial $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+  PRIVATE_DEPS lsmap::spatial lsmap::io $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
 # Landmark files from paths (landmark_files.h): the one place of the landmark
 # library that opens files, kept out of lsmap::landmarks, whose parsers read

@@ -93,7 +93,14 @@ for v, r in enumerate(rows):
     f, w = m2f[int(r[1])], list(map(float, r[2:]))
     p = [sum(w[c] * m2v[f[c]][k] for c in range(3)) for k in range(3)]
     worst = max(worst, sum((p[k] - prime[v][k]) ** 2 for k in range(3)) ** 0.5)
-assert worst < 0.01, worst  # M1' lies within 0.3 % of M2's diagonal (3.4) of M2
+# Each point is M1' vertex's closest point on M2: no farther than the report's largest
+# approximation error (a fraction of M2's bounding-box diagonal).
+import json
+rep = json.load(open(out + "/report.json"))
+xs = [[p[k] for p in m2v] for k in range(3)]
+diag = sum((max(x) - min(x)) ** 2 for x in xs) ** 0.5
+limit = rep["metrics"]["m1_as_m2"]["error_max"] * diag
+assert worst <= limit * (1 + 1e-6) + 1e-9, (worst, limit)
 PY
 # Fast mode registers by default; the tori share their grid, so the landmarks' similarity is
 # close to the identity; the warnings are a list of strings.

@@ -521,7 +521,8 @@ for delay in 0.05 0.15 0.3 0.5 0.8 1.2; do
       left=$(find "$out" \( -name '.lsmap-staging-*' -o -name '*.tmp-*' \) | head -3)
       [[ -z $left ]] || fail "signal_$sig after ${delay}s: left $left"
       n=$(find "$out" -type f | wc -l)
-      [[ $n -eq 0 || $n -eq 5 ]] || fail "signal_$sig after ${delay}s: $n of 5 outputs"
+      # m1_as_m2, m2_as_m1, correspondences.csv/.json, m1_to_m2.csv, m2_to_m1.csv, report.json
+      [[ $n -eq 0 || $n -eq 7 ]] || fail "signal_$sig after ${delay}s: $n of 7 outputs"
     fi
     [[ $rc -ne $want || ! -d $out ]] || [[ -n $(ls -A "$out") ]] || fail "signal_$sig: left an empty --out"
   done
@@ -599,7 +600,7 @@ if [[ -d out-baseline ]]; then
   cp -r out-baseline out-big
   sed -i '0,/"error_mean": [0-9.e+-]*/s//"error_mean": 1e400/' out-big/report.json
   expect_run render_report_overflow 3 "out-big/report.json: is not valid JSON" render --map out-big -o big.png
-  expect_run transfer_report_overflow 3 "out-big/report.json: invalid JSON" transfer --map out-big --field field.csv --out g_big.csv
+  expect_run transfer_report_overflow 3 "out-big/report.json: is not valid JSON" transfer --map out-big --field field.csv --out g_big.csv
   [[ ! -e big.png && ! -e g_big.csv ]] || fail "report_overflow: an output was written"
 fi
 

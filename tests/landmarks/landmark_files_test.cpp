@@ -60,7 +60,7 @@ TEST(LandmarkFiles, Errors) {
   const std::string dir = test::temp_dir();
   EXPECT_NE(input_error([&] {
               read_landmark_files({dir + "/missing.csv"});
-            }).find(dir + "/missing.csv: cannot open the landmark file"),
+            }).find(dir + "/missing.csv: cannot open file"),
             std::string::npos);
   EXPECT_THROW(read_landmark_files({}), UsageError);
   EXPECT_THROW(read_landmark_files({dir + "/a.pp"}), UsageError);

@@ -116,6 +116,7 @@ TEST(PairGuard, RejectsTheOtherSideOfABumpyTorus) {
 }
 
 TEST(PairGuard, ToscaCatAcceptsGroundTruthAndRejectsSwappedLegs) {
+  LSMAP_REQUIRE_CORPUS();
   const Mesh cat0 = read_mesh(test::shared_data("gt-correspondence/tosca/cat0.off"));
   const Mesh cat1 = read_mesh(test::shared_data("gt-correspondence/tosca/cat1.off"));
   const PairGuard guard(cat0, cat1, identity_landmarks(farthest_point_sampling(cat0, 30)));

@@ -180,6 +180,7 @@ TEST(RegistrationStage, KeepsARegisteredSideOnlyIfItStaysOnTheSurfaceAndFoldsNoM
 // first pose (8431 vertices, identity ground truth), 30 landmarks at
 // farthest points with their exact images.
 TEST(RegistrationStage, RegistrationBeatsLandmarksOnlyAndUnfoldsOnAGroundTruthPair) {
+  LSMAP_REQUIRE_CORPUS();
   const Mesh m1 =
       read_mesh(test::shared_data("gt-correspondence/sumner-deftransfer/horse/horse_ref.obj"));
   const Mesh m2 =
