@@ -115,7 +115,8 @@ int run_map(const MapArgs& a) {
   end_progress_line();
   // Warnings about the result: collapse (tools), folds and coverage (the engine's rule).
   std::vector<std::string> result_warnings = map_result_warnings(m1, m2, r);
-  for (const std::string& w : quality_warnings(r, opt.compute_metrics)) result_warnings.push_back(w);
+  for (const std::string& w : quality_warnings(r, opt.compute_metrics))
+    result_warnings.push_back(w);
   for (const std::string& w : result_warnings) {
     print_warning("map", w);
     warnings.push_back(w);

@@ -13,8 +13,8 @@
 #include <sstream>
 
 #include "cli_common.h"
-#include "figure_support.h"
 #include "cli_inputs.h"
+#include "figure_support.h"
 #include "lsmap/core/error.h"
 #include "lsmap/io/atomic_file.h"
 #include "lsmap/io/mesh_io.h"
@@ -22,6 +22,7 @@
 #include "lsmap/render/figures.h"
 #include "lsmap/render/png.h"
 #include "lsmap/render/render.h"
+#include "map_folder.h"
 #include "text_table.h"
 
 namespace lsmap::cli {
@@ -71,13 +72,6 @@ void parse_range(const std::string& text, Scalar& lo, Scalar& hi) {
   throw UsageError("--range '" + text + "': expected LO,HI with LO < HI");
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in = open_text_input(path, "a report or scalar file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // One value per vertex: numbers separated by blanks, commas or newlines.
 Vector read_scalar(const std::string& path, Index n) {
   std::vector<Scalar> values;
@@ -116,36 +110,6 @@ void write_png(const std::string& path, const std::vector<unsigned char>& bytes)
   });
 }
 
-// The mesh DIR/<stem>.{obj,off,ply}.
-std::string find_output_mesh(const std::string& dir, const std::string& stem) {
-  for (const char* ext : {".obj", ".off", ".ply"}) {
-    const fs::path p = fs::path(dir) / (stem + ext);
-    if (fs::exists(p)) return p.string();
-  }
-  throw_input_error((fs::path(dir) / (stem + ".obj")).string(), "",
-                    "not found (nor ." + stem + ".off / .ply); expected the output of lsmap map");
-}
-
-// An input path recorded in report.json: as given, else relative to the folder.
-std::string input_path(const nlohmann::json& report, const std::string& report_path,
-                       const std::string& dir, const char* which) {
-  std::string path;
-  try {
-    path = report.at("inputs").at(which).at("path").get<std::string>();
-  } catch (const nlohmann::json::exception&) {
-    throw_input_error(report_path, std::string("inputs.") + which + ".path",
-                      "missing or not a string; expected the path of the input mesh");
-  }
-  if (fs::exists(path)) return path;
-  const fs::path alt = fs::path(dir) / path;
-  if (fs::path(path).is_relative() && fs::exists(alt)) return alt.string();
-  throw_input_error(report_path, std::string("inputs.") + which + ".path",
-                    "'" + path +
-                        "' does not exist (relative paths are tried from the current "
-                        "folder and from " +
-                        dir + ")");
-}
-
 std::vector<Index> unique_sorted(std::vector<Index> v) {
   std::sort(v.begin(), v.end());
   v.erase(std::unique(v.begin(), v.end()), v.end());
@@ -153,34 +117,14 @@ std::vector<Index> unique_sorted(std::vector<Index> v) {
 }
 
 int run_map_figure(const RenderArgs& a, const FigureOptions& fo) {
-  const std::string report_path = (fs::path(a.map_dir) / "report.json").string();
-  nlohmann::json report;
-  try {
-    report = nlohmann::json::parse(read_text(report_path));
-  } catch (const nlohmann::json::exception& e) {  // also out_of_range 406 (1e400), as transfer
-    throw_input_error(report_path, "", std::string("is not valid JSON: ") + e.what());
-  }
-  const std::string p1 = input_path(report, report_path, a.map_dir, "m1");
-  const std::string p2 = input_path(report, report_path, a.map_dir, "m2");
-  const Mesh m1 = read_mesh(p1);
-  const Mesh m2 = read_mesh(p2);
-  const std::string q1 = find_output_mesh(a.map_dir, "m1_as_m2");
-  const std::string q2 = find_output_mesh(a.map_dir, "m2_as_m1");
-  const Mesh m1_as_m2 = read_mesh(q1);
-  const Mesh m2_as_m1 = read_mesh(q2);
-  if (m1_as_m2.num_vertices() != m1.num_vertices()) {
-    throw_input_error(q1, "",
-                      "has " + std::to_string(m1_as_m2.num_vertices()) + " vertices; expected " +
-                          std::to_string(m1.num_vertices()) + " like M1 (" + p1 + ")");
-  }
-  if (m2_as_m1.num_vertices() != m2.num_vertices()) {
-    throw_input_error(q2, "",
-                      "has " + std::to_string(m2_as_m1.num_vertices()) + " vertices; expected " +
-                          std::to_string(m2.num_vertices()) + " like M2 (" + p2 + ")");
-  }
-  const std::string csv = (fs::path(a.map_dir) / "correspondences.csv").string();
-  const std::vector<Index> c1 = read_vertex_column(csv, 0, m1.num_vertices(), "M1");
-  const std::vector<Index> c2 = read_vertex_column(csv, 1, m2.num_vertices(), "M2");
+  const MapFolder folder(a.map_dir);
+  const Mesh m1 = read_mesh(folder.input_path(1));
+  const Mesh m2 = read_mesh(folder.input_path(2));
+  const Mesh m1_as_m2 = folder.read_mapped(MapDirection::m1_to_m2, m1);
+  const Mesh m2_as_m1 = folder.read_mapped(MapDirection::m2_to_m1, m2);
+  const auto [c1, c2] = folder.read_correspondence_vertices(m1.num_vertices(), m2.num_vertices());
+  const nlohmann::json& report = folder.report();
+  const std::string report_path = folder.report_path();
   // The first constraints.initial pairs are the user's landmarks (lsmap map
   // writes them first); without that count every pair is drawn small.
   size_t initial = 0;
