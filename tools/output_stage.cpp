@@ -120,16 +120,23 @@ std::string path_key(const std::string& path) {
   return (ec ? fs::path(path) : abs).lexically_normal().string();
 }
 
-}  // namespace
-
-void install_cleanup_on_signals() {
+// Blocks SIGINT and SIGTERM in this thread (before any other thread exists:
+// TBB, OpenMP and BLAS threads inherit the mask) and in the threads libraries
+// started before main(); returns the set.
+sigset_t block_stop_signals() {
   sigset_t signals;
   sigemptyset(&signals);
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGTERM);
-  // Before any other thread exists (TBB, OpenMP, BLAS): they all inherit the mask.
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   block_stop_signals_in_all_threads();
+  return signals;
+}
+
+}  // namespace
+
+void install_cleanup_on_signals() {
+  const sigset_t signals = block_stop_signals();
   std::thread watcher(wait_for_stop_signal, signals);
   g_watcher = watcher.native_handle();
   watcher.detach();
@@ -147,12 +154,7 @@ void prepare_run(int argc, char** argv) {
   // pick takes SIGINT/SIGTERM itself (sigtimedwait) and stops with exit 0; it
   // too needs them blocked in the threads libraries started (see above).
   if (argc > 1 && std::string(argv[1]) == "pick") {
-    sigset_t signals;
-    sigemptyset(&signals);
-    sigaddset(&signals, SIGINT);
-    sigaddset(&signals, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-    block_stop_signals_in_all_threads();
+    block_stop_signals();
   } else {
     install_cleanup_on_signals();
   }

@@ -70,13 +70,17 @@ void view_axes(View view, Vec3& forward, Vec3& up_hint) {
   }
 }
 
-}  // namespace
-
-Camera fit_camera(const Vec3& lo, const Vec3& hi, View view, int width, int height, Scalar margin) {
+void check_image_size(int width, int height) {
   if (width <= 0 || height <= 0) {
     throw UsageError("camera image size " + std::to_string(width) + "x" + std::to_string(height) +
                      ": expected positive sizes");
   }
+}
+
+}  // namespace
+
+Camera fit_camera(const Vec3& lo, const Vec3& hi, View view, int width, int height, Scalar margin) {
+  check_image_size(width, height);
   Camera c;
   c.width = width;
   c.height = height;
@@ -194,10 +198,7 @@ Frame pca_frame(const Points& points, UpAxis up) {
 
 Camera fit_camera(const std::vector<const Points*>& point_sets, View view, const Frame& frame,
                   int width, int height, Scalar margin) {
-  if (width <= 0 || height <= 0) {
-    throw UsageError("camera image size " + std::to_string(width) + "x" + std::to_string(height) +
-                     ": expected positive sizes");
-  }
+  check_image_size(width, height);
   Camera c;
   c.width = width;
   c.height = height;
