@@ -89,9 +89,9 @@ nlohmann::json mapped_json(const MappedMetrics& m) {
 }
 
 int run_map(const MapArgs& a) {
-  // Measured: one thread gives byte-identical outputs run after run, two do not
-  // (pair order within a batch and last-bit sums differ; README "Determinism").
-  const ThreadLimit limit(a.deterministic ? 1 : a.threads);
+  // Outputs are byte-identical at any thread count (README "Determinism"), so
+  // --deterministic no longer needs to change the threads.
+  const ThreadLimit limit(a.threads);
   MapOptions opt = a.mapping.map_options();
   opt.iterations = a.iterations;
   opt.group_separation = a.group_separation;
@@ -284,8 +284,8 @@ const Register reg{Command{
                      "solve (paper 0 = one solve per site, fast 4)");
       app.add_option("--threads", a->threads, "Threads (default: all cores)");
       app.add_flag("--deterministic", a->deterministic,
-                   "Byte-identical outputs for the same inputs and options: runs on one thread "
-                   "(overrides --threads; see the README)");
+                   "Kept for older scripts: outputs are byte-identical for the same inputs "
+                   "and options at any --threads already (see the README)");
       app.add_option("--format", a->format, "Mesh output format: obj (default), off, ply")
           ->check(CLI::IsMember({"obj", "off", "ply"}));
       app.add_option("--index-base", a->index_base, "Index base of CSV landmarks (0 or 1)")

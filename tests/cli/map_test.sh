@@ -193,18 +193,24 @@ tr '\r' '\n' <"$tmp/err" | grep -q "iteration 3/3 pair .*elapsed" || fail "progr
 tr '\r' '\n' <"$tmp/err" | grep -q "ETA" || fail "progress bar lacks an ETA"
 grep -q "^lsmap map (fast" "$tmp/out" || fail "summary not on its own line: $(cat "$tmp/out")"
 
-# --deterministic: byte-identical outputs at any --threads (two runs at 2 threads
-# and one at 1; without it, 2-thread runs differ in the last bits and pair order).
-for run in t2a t2b t1; do
-  threads=2
-  [[ $run == t1 ]] && threads=1
+# Determinism (issue 14): byte-identical outputs at any --threads, run after run
+# (twice at 1 thread, twice at 2, once at 4), with the default fast mode:
+# guard, registration and all. Before the METIS orderings were serialized,
+# every 2-thread run gave other last bits and, through the guard, other pairs.
+for run in t1a t1b t2a t2b t4; do
+  threads=${run:1:1}
   expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/det-$run" \
-    --threads "$threads" --deterministic --progress none
+    --threads "$threads" --progress none
 done
 for f in m1_as_m2.obj m2_as_m1.obj correspondences.csv correspondences.json m1_to_m2.csv m2_to_m1.csv; do
-  cmp -s "$tmp/det-t2a/$f" "$tmp/det-t2b/$f" || fail "--deterministic: $f differs between two runs"
-  cmp -s "$tmp/det-t2a/$f" "$tmp/det-t1/$f" || fail "--deterministic: $f differs from --threads 1"
+  for run in t1b t2a t2b t4; do
+    cmp -s "$tmp/det-t1a/$f" "$tmp/det-$run/$f" || fail "determinism: $f of $run differs from t1a"
+  done
 done
+# --deterministic is kept for older scripts; it changes nothing in the outputs.
+expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/det-flag" \
+  --threads 2 --deterministic --progress none
+cmp -s "$tmp/det-t1a/m1_as_m2.obj" "$tmp/det-flag/m1_as_m2.obj" || fail "--deterministic: M1' differs"
 
 if ((failures)); then
   echo "$failures failure(s)"

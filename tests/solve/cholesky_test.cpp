@@ -154,6 +154,45 @@ TEST(CholeskySolver, ConcurrentSolvesOnOneFactor) {
   }
 }
 
+// Solvers are independent across threads: two analyses at once (METIS draws
+// from one process-wide random generator) must order, and so solve, exactly as
+// each does alone. Before the analyses were serialized, runs at two threads
+// gave other permutations and solutions differing in the last bits.
+TEST(CholeskySolver, ConcurrentAnalysesGiveTheSameFactorsAsAlone) {
+  const std::vector<test::MeshSystem> systems = {
+      make_mesh_system(make_torus(60, 40), test::spread_vertices(2400, 7)),
+      make_mesh_system(make_torus(45, 50), test::spread_vertices(2250, 9, 3))};
+  std::vector<Matrix> B, alone;
+  std::vector<std::int64_t> nnz;
+  for (unsigned i = 0; i < systems.size(); ++i) {
+    B.push_back(random_dense(systems[i].K.rows(), 3, 70 + i));
+    CholeskySolver solver;
+    solver.compute(systems[i].K);
+    alone.push_back(solver.solve(B[i]));
+    nnz.push_back(solver.factor_nnz());
+  }
+  for (int rep = 0; rep < 6; ++rep) {
+    std::vector<Matrix> X(systems.size());
+    std::vector<std::int64_t> got(systems.size());
+    std::vector<std::thread> threads;
+    for (size_t i = 0; i < systems.size(); ++i) {
+      threads.emplace_back([&, i] {
+        CholeskySolver solver;
+        solver.compute(systems[i].K);
+        X[i] = solver.solve(B[i]);
+        got[i] = solver.factor_nnz();
+      });
+    }
+    for (auto& th : threads) th.join();
+    for (size_t i = 0; i < systems.size(); ++i) {
+      EXPECT_EQ(got[i], nnz[i]) << "system " << i << ", repetition " << rep;
+      EXPECT_TRUE(X[i] == alone[i])
+          << "system " << i << ", repetition " << rep << ": max difference "
+          << (X[i] - alone[i]).cwiseAbs().maxCoeff();
+    }
+  }
+}
+
 TEST(CholeskySolver, MoveKeepsTheFactor) {
   const SparseMatrix A = random_spd(100, 61);
   const Matrix B = random_dense(100, 2, 62);

@@ -610,7 +610,15 @@ void CholeskySolver::analyze(const SparseMatrix& A) {
 
   cholmod_sparse a = sparse_view(A, -1);
   Timer timer;
-  s.L = cholmod_analyze(&a, &s.common);
+  {
+    // METIS (through GKlib) draws from one process-wide random generator: two
+    // orderings at once interleave its draws, so each side's permutation (and
+    // with it the factor's round-off) changed from run to run at two threads.
+    // One ordering at a time keeps every ordering what it is on one thread.
+    static std::mutex ordering_mutex;
+    const std::lock_guard<std::mutex> lock(ordering_mutex);
+    s.L = cholmod_analyze(&a, &s.common);
+  }
   if (s.L == nullptr || s.common.status < CHOLMOD_OK) {
     cholmod_free_factor(&s.L, &s.common);
     s.fail("analyze", "cholmod_analyze");
