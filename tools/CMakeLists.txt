@@ -2,8 +2,10 @@
 # Each subcommand lives in its own cmd_<name>.cpp and registers itself.
 add_subdirectory(pick)  # lsmap_pick: the server behind `lsmap pick` (docs/picker.md)
 # The files the subcommands read and write: the map output folder, text tables,
-# staged outputs (tested on their own in tests/tools).
-add_library(lsmap_cli_files STATIC cli_inputs.cpp map_folder.cpp output_stage.cpp text_table.cpp)
+# staged outputs, and the figure plumbing the picture-making subcommands share
+# (font, options, alignment); tested on their own in tests/tools.
+add_library(lsmap_cli_files STATIC cli_inputs.cpp map_folder.cpp output_stage.cpp text_table.cpp
+  figure_support.cpp)
 target_include_directories(lsmap_cli_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lsmap_cli_files PUBLIC lsmap::engine CLI11::CLI11
                       nlohmann_json::nlohmann_json PRIVATE lsmap_build_flags)
@@ -22,7 +24,5 @@ add_executable(lsmap main.cpp cli_common.cpp openmp_env.cpp
 add_dependencies(lsmap lsmap_version_cpp)
 target_include_directories(lsmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lsmap PRIVATE lsmap::engine lsmap_cli_files lsmap_pick CLI11::CLI11 nlohmann_json::nlohmann_json lsmap_build_flags)
-# The figure plumbing shared by the picture-making subcommands (font, options, alignment).
-target_sources(lsmap PRIVATE figure_support.cpp)
 install(TARGETS lsmap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_subdirectory(experiments)

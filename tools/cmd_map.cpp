@@ -208,9 +208,13 @@ int run_map(const MapArgs& a) {
       (landmark ? c.landmarks2 : c.enrichment2).push_back(p.dst.nearest_vertex());
     }
     FigureOptions fo = figure_options(FigureArgs{});
-    std::string note;
-    fo.m1_to_m2 = landmark_alignment(m1, m2, c.landmarks1, c.landmarks2, &note);
-    if (!note.empty()) std::cerr << "lsmap map: note: " << note << "\n";
+    // Drawn in M2's frame with the pre-alignment the map itself used.
+    if (r.aligned) {
+      fo.m1_to_m2 = similarity_affine(r.alignment);
+    } else {
+      std::cerr << "lsmap map: note: figure drawn without aligning M1 to M2 (fewer than 3 or "
+                   "collinear landmarks)\n";
+    }
     figure =
         figure_6_2_png(m1, m1.with_vertices(r.m1_as_m2), m2, m2.with_vertices(r.m2_as_m1), c, fo);
     report["timings_s"]["pictures"] = tp.seconds();

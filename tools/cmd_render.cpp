@@ -142,9 +142,17 @@ int run_map_figure(const RenderArgs& a, const FigureOptions& fo) {
   c.enrichment1 = unique_sorted({c1.begin() + initial, c1.end()});
   c.enrichment2 = unique_sorted({c2.begin() + initial, c2.end()});
   FigureOptions options = fo;
+  // The pre-alignment the map used (report.json); a folder without one (older
+  // than schema 2) gets it fitted from the landmarks, as lsmap map would.
   std::string note;
-  options.m1_to_m2 = landmark_alignment(m1, m2, c.landmarks1, c.landmarks2, &note);
-  if (!note.empty()) std::cerr << "lsmap render: note: " << note << "\n";
+  options.m1_to_m2 = report_alignment(report, &note);
+  if (!options.m1_to_m2 && report.contains("alignment")) {
+    std::cerr << "lsmap render: note: figure drawn without aligning M1 to M2: " << note << "\n";
+  } else if (!options.m1_to_m2) {
+    note.clear();
+    options.m1_to_m2 = landmark_alignment(m1, m2, c.landmarks1, c.landmarks2, &note);
+    if (!note.empty()) std::cerr << "lsmap render: note: " << note << "\n";
+  }
   write_png(a.out, figure_6_2_png(m1, m1_as_m2, m2, m2_as_m1, c, options));
   std::cout << "lsmap render: Fig. 6.2 of " << a.map_dir << " (" << c.landmarks1.size()
             << " landmarks, " << c.enrichment1.size() << " + " << c.enrichment2.size()

@@ -75,17 +75,57 @@ std::optional<Eigen::Affine3d> landmark_alignment(const Mesh& m1, const Mesh& m2
     to.row(static_cast<Index>(k)) = m2.vertex(v2[k]).transpose();
   }
   try {
-    const Similarity s = fit_similarity(from, to);
-    Eigen::Affine3d a = Eigen::Affine3d::Identity();
-    a.linear() = s.scale * s.rotation;
-    a.translation() = s.translation;
-    return a;
+    return similarity_affine(fit_similarity(from, to));
   } catch (const InputError& e) {
     if (note != nullptr) {
       *note = std::string("figure drawn without aligning M1 to M2: ") + e.what();
     }
     return std::nullopt;
   }
+}
+
+Eigen::Affine3d similarity_affine(const Similarity& s) {
+  Eigen::Affine3d a = Eigen::Affine3d::Identity();
+  a.linear() = s.scale * s.rotation;
+  a.translation() = s.translation;
+  return a;
+}
+
+std::optional<Eigen::Affine3d> report_alignment(const nlohmann::json& report, std::string* note) {
+  auto missing = [&](const std::string& why) -> std::optional<Eigen::Affine3d> {
+    if (note != nullptr) *note = why;
+    return std::nullopt;
+  };
+  const auto it = report.find("alignment");
+  if (it == report.end() || !it->is_object()) return missing("report.json has no alignment");
+  const nlohmann::json& a = *it;
+  const auto number = [](const nlohmann::json& j) {
+    return j.is_number() && std::isfinite(j.get<double>());
+  };
+  if (!a.contains("fitted") || !a["fitted"].is_boolean()) {
+    return missing("report.json's alignment has no fitted flag");
+  }
+  if (!a["fitted"].get<bool>()) {
+    return missing("the map was not pre-aligned (fewer than 3 or collinear landmarks)");
+  }
+  const nlohmann::json* rows = a.contains("rotation") ? &a["rotation"] : nullptr;
+  const nlohmann::json* t = a.contains("translation") ? &a["translation"] : nullptr;
+  bool ok = a.contains("scale") && number(a["scale"]) && a["scale"].get<double>() > 0 && rows &&
+            rows->is_array() && rows->size() == 3 && t && t->is_array() && t->size() == 3;
+  Similarity s;
+  for (int i = 0; ok && i < 3; ++i) {
+    const nlohmann::json& row = (*rows)[static_cast<size_t>(i)];
+    ok = row.is_array() && row.size() == 3 && number((*t)[static_cast<size_t>(i)]);
+    for (int j = 0; ok && j < 3; ++j) {
+      ok = number(row[static_cast<size_t>(j)]);
+      if (ok) s.rotation(i, j) = row[static_cast<size_t>(j)].get<double>();
+    }
+    if (ok) s.translation[i] = (*t)[static_cast<size_t>(i)].get<double>();
+  }
+  if (!ok)
+    return missing("report.json's alignment is not a scale, a 3x3 rotation and a translation");
+  s.scale = a["scale"].get<double>();
+  return similarity_affine(s);
 }
 
 }  // namespace lsmap::cli

@@ -7,11 +7,13 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "lsmap/mesh/mesh.h"
+#include "lsmap/register/similarity.h"
 #include "lsmap/render/figures.h"
 #include "lsmap/render/font.h"
 
@@ -47,5 +49,17 @@ std::optional<Eigen::Affine3d> landmark_alignment(const Mesh& m1, const Mesh& m2
                                                   const std::vector<Index>& v1,
                                                   const std::vector<Index>& v2,
                                                   std::string* note = nullptr);
+
+/// `s` (x -> scale * rotation * x + translation) as an affine map.
+Eigen::Affine3d similarity_affine(const Similarity& s);
+
+/// The pre-alignment lsmap map recorded in a report.json (`alignment`:
+/// fitted, scale, rotation, translation; docs/formats.md), so that a figure
+/// draws M1 in M2's frame with the very transform the map used. Empty when
+/// the report says it was not fitted, and also when the report has no
+/// well-formed `alignment` (a map folder older than schema 2): then `note`,
+/// when given, says so, and the caller may fit one from the landmarks.
+std::optional<Eigen::Affine3d> report_alignment(const nlohmann::json& report,
+                                                std::string* note = nullptr);
 
 }  // namespace lsmap::cli

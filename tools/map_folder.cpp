@@ -60,12 +60,6 @@ nlohmann::json point_json(const MeshPoint& p) {
   return {{"face", p.face}, {"w", {p.weights[0], p.weights[1], p.weights[2]}}};
 }
 
-std::vector<Index> unique_sorted(std::vector<Index> v) {
-  std::sort(v.begin(), v.end());
-  v.erase(std::unique(v.begin(), v.end()), v.end());
-  return v;
-}
-
 }  // namespace
 
 // ---------------------------------------------------------------------------
@@ -231,8 +225,6 @@ std::array<std::vector<Index>, 2> MapFolder::read_correspondence_vertices(Index 
       out[0].push_back(parse_vertex(path, row.line, row.fields[0], n1, "M1"));
       out[1].push_back(parse_vertex(path, row.line, row.fields[1], n2, "M2"));
     }
-    out[0] = unique_sorted(std::move(out[0]));
-    out[1] = unique_sorted(std::move(out[1]));
     return out;
   });
 }

@@ -102,7 +102,8 @@ class MapFolder {
   ///         landmark parser and resolver (naming the file and the pair).
   Landmarks read_correspondences(const Mesh& m1, const Mesh& m2) const;
   /// correspondences.csv's two columns: the constrained vertices of M1 (n1
-  /// vertices) and of M2 (n2), each sorted and without repeats.
+  /// vertices) and of M2 (n2), row k of the file at index k of both, in the
+  /// file's order (lsmap map writes the user's landmarks first).
   /// @throws MapFolderError naming the file and line for a missing file, a short
   ///         line, a non-integer or an index out of range.
   std::array<std::vector<Index>, 2> read_correspondence_vertices(Index n1, Index n2) const;

@@ -54,6 +54,13 @@ out="$tmp/map"
   { echo "FAIL: map exited with $?: $(tail -n 3 "$tmp/map.log")" >&2; exit 1; }
 # Four 400-px panels side by side.
 expect_png "$out/figure_6_2.png" 1600 250
+# render --map redraws the very figure of map --pictures from the folder: the
+# same landmarks (the first constraints.initial rows of correspondences.csv, in
+# order) and the same pre-alignment (report.json's alignment).
+"$lsmap" render --map "$out" --out "$tmp/fig_again.png" >/dev/null 2>"$tmp/render.log" ||
+  fail "render --map: $(tail -n 1 "$tmp/render.log")"
+cmp -s "$out/figure_6_2.png" "$tmp/fig_again.png" ||
+  fail "render --map drew another figure than map --pictures"
 "$lsmap" render --map "$out" --out "$tmp/fig_side.png" --up z --view side --log --size 200x200 \
   >/dev/null 2>"$tmp/render.log" || fail "render --map --up z --view side --log: $(tail -n 1 "$tmp/render.log")"
 expect_png "$tmp/fig_side.png" 800 100

@@ -99,7 +99,8 @@ TEST(MapFolder, ReadsBackWhatTheWriterWrote) {
   EXPECT_LT((pairs[1].src.weights - w.pairs[1].src.weights).cwiseAbs().maxCoeff(), 1e-15);
   EXPECT_EQ(pairs[1].dst.vertices[0], 11);
 
-  // correspondences.csv holds nearest corners, sorted and unique per side.
+  // correspondences.csv holds nearest corners, pair by pair in the written order
+  // (render takes the first constraints.initial rows as the user's landmarks).
   const auto [c1, c2] = folder.read_correspondence_vertices(m1.num_vertices(), m2.num_vertices());
   EXPECT_EQ(c1, (std::vector<Index>{3, w.pairs[1].src.nearest_vertex()}));
   EXPECT_EQ(c2, (std::vector<Index>{5, 11}));
@@ -148,6 +149,11 @@ TEST(MapFolder, MalformedFilesAreMapFolderErrorsNamingTheFile) {
   EXPECT_NE(point_map_error("vertex,face,w0,w1,w2\n0,1,1,0,0\n").find("has no row for vertex 1"),
             std::string::npos);
 
+  // Rows come back pair by pair, in the file's order, repeats kept.
+  write_file(dir / "correspondences.csv", "# c\n9,2\n3,5\n9,1\n");
+  const auto [c1, c2] = folder.read_correspondence_vertices(n1, m2.num_vertices());
+  EXPECT_EQ(c1, (std::vector<Index>{9, 3, 9}));
+  EXPECT_EQ(c2, (std::vector<Index>{2, 5, 1}));
   write_file(dir / "correspondences.csv", "3,5\n4\n");
   EXPECT_NE(folder_error([&] {
               folder.read_correspondence_vertices(n1, m2.num_vertices());
