@@ -23,6 +23,7 @@
 #include "lsmap/render/figures.h"
 #include "lsmap/render/png.h"
 #include "lsmap/transfer/basis_transfer.h"
+#include "lsmap/transfer/point_map_transfer.h"
 #include "lsmap/transfer/pointwise_transfer.h"
 #include "map_folder.h"
 #include "output_stage.h"
@@ -143,6 +144,26 @@ Method prepare_basis(const TransferArgs& a, const Inputs& in, std::size_t memory
   return m;
 }
 
+// The folder's own dense map: each target vertex's point on the source
+// (m2_to_m1.csv for M1 -> M2), as lsmap map computed it. Nothing is projected.
+Method prepare_dense(const Inputs& in) {
+  const MapDirection direction = in.forward ? MapDirection::m2_to_m1 : MapDirection::m1_to_m2;
+  std::optional<std::vector<MeshPoint>> points =
+      in.folder.read_point_map(direction, in.target().num_vertices(), in.source());
+  if (!points) {
+    throw_input_error(in.folder.point_map_path(direction), "",
+                      "not found: --method dense reads the map's dense correspondences (lsmap "
+                      "map writes them); use --method pointwise to project instead");
+  }
+  Method m;
+  auto shared = std::make_shared<const std::vector<MeshPoint>>(std::move(*points));
+  const Mesh* source = &in.source();
+  m.apply = [shared, source](const Matrix& x) {
+    return transfer_through_points(*source, *shared, x);
+  };
+  return m;
+}
+
 Method prepare_pointwise(const TransferArgs& a, const Inputs& in, nlohmann::json& info) {
   const Mesh mapped = in.folder.read_mapped(
       in.forward ? MapDirection::m1_to_m2 : MapDirection::m2_to_m1, in.source());
@@ -247,7 +268,7 @@ void stage_field(const std::string& out, OutKind kind, const Mesh& tgt, const Ma
 }
 
 /// Per-vertex UVs of a mesh: its own, or the average of its corner UVs (seams lost).
-Matrix vertex_uvs(const Mesh& m, std::vector<std::string>& notes) {
+Matrix vertex_uvs(const Mesh& m, const std::string& method, std::vector<std::string>& notes) {
   if (m.attributes().uvs.rows() > 0) return m.attributes().uvs;
   const CornerUVs& cu = m.corner_uvs();
   if (cu.empty()) throw_input_error(m.source(), "", "has no texture coordinates to transfer");
@@ -260,8 +281,8 @@ Matrix vertex_uvs(const Mesh& m, std::vector<std::string>& notes) {
     }
   for (Index v = 0; v < uv.rows(); ++v)
     if (count[v] > 0) uv.row(v) /= count[v];
-  notes.push_back("per-corner UVs of " + m.source() +
-                  " averaged per vertex for the basis method (seams are lost; use "
+  notes.push_back("per-corner UVs of " + m.source() + " averaged per vertex for the " + method +
+                  " method (seams are lost; use "
                   "--method pointwise to keep them)");
   return uv;
 }
@@ -289,7 +310,7 @@ Mesh transferred_attributes(const TransferArgs& a, const Inputs& in, const Metho
       corner.uv = finite_or_zero(corner.uv);
       attr.uvs.resize(0, 2);
     } else {
-      attr.uvs = finite_or_zero(method.apply(vertex_uvs(src, notes)));
+      attr.uvs = finite_or_zero(method.apply(vertex_uvs(src, a.method, notes)));
       corner = CornerUVs{};
     }
   }
@@ -326,8 +347,9 @@ int run_transfer(const TransferArgs& a) {
 
   t = Timer();
   nlohmann::json info = {{"method", a.method}, {"from", a.from}, {"threads", limit.threads()}};
-  const Method method =
-      a.method == "basis" ? prepare_basis(a, in, memory_cap, info) : prepare_pointwise(a, in, info);
+  const Method method = a.method == "basis"   ? prepare_basis(a, in, memory_cap, info)
+                        : a.method == "dense" ? prepare_dense(in)
+                                              : prepare_pointwise(a, in, info);
 
   std::vector<std::string> notes;
   std::vector<unsigned char> png;
@@ -372,8 +394,10 @@ const Register reg{Command{
       app.add_flag("--uv", a->uv,
                    "Transfer texture coordinates (pointwise keeps per-corner seams)");
       app.add_flag("--normals", a->normals, "Transfer vertex normals (renormalised)");
-      app.add_option("--method", a->method, "pointwise (default: closest point on M1') or basis")
-          ->check(CLI::IsMember({"basis", "pointwise"}));
+      app.add_option("--method", a->method,
+                     "pointwise (default: closest point on M1'), dense (the map's own "
+                     "m2_to_m1.csv / m1_to_m2.csv, nothing projected again) or basis")
+          ->check(CLI::IsMember({"basis", "dense", "pointwise"}));
       app.add_option("--out,-o", a->out,
                      "Output: with --field a CSV (one row per target vertex) or a .ply (the "
                      "target with vertex properties field_0, field_1, ...); else a mesh "

@@ -229,6 +229,10 @@ std::array<std::vector<Index>, 2> MapFolder::read_correspondence_vertices(Index 
   });
 }
 
+std::string MapFolder::point_map_path(MapDirection direction) const {
+  return file(point_map_name(direction));
+}
+
 std::optional<std::vector<MeshPoint>> MapFolder::read_point_map(MapDirection direction,
                                                                 Index source_vertices,
                                                                 const Mesh& target) const {

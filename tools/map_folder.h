@@ -115,6 +115,8 @@ class MapFolder {
   std::optional<std::vector<MeshPoint>> read_point_map(MapDirection direction,
                                                        Index source_vertices,
                                                        const Mesh& target) const;
+  /// DIR/m1_to_m2.csv or DIR/m2_to_m1.csv (whether or not it exists).
+  std::string point_map_path(MapDirection direction) const;
 
  private:
   std::string file(const std::string& name) const;

@@ -45,7 +45,7 @@ rows = ['1,2\n'] * n; rows[6] = '1\n'
 open(sys.argv[2] + '/ragged.csv', 'w').write(''.join(rows))
 PY
 
-for method in basis pointwise; do
+for method in basis pointwise dense; do
   for from in 1 2; do
     out="$tmp/const_${method}_$from.csv"
     expect_exit 0 "" "$lsmap" transfer --map "$map" --from $from --field "$tmp/const.csv" --method $method -o "$out" --threads 2
@@ -75,6 +75,11 @@ expect_exit 3 "ragged.csv: line 7: 1 values, expected 2" "$lsmap" transfer --map
 expect_exit 3 "missing.csv" "$lsmap" transfer --map "$map" --field "$tmp/missing.csv" -o "$tmp/bad5.csv"
 for f in bad1 bad2 bad3 bad4 bad5; do [[ ! -e "$tmp/$f.csv" ]] || fail "$f.csv written after an error"; done
 # Attributes the source lacks, and usage errors.
+# --method dense reads the folder's m2_to_m1.csv; without it, a clear error.
+cp -r "$map" "$tmp/map_nodense" && rm "$tmp/map_nodense/m2_to_m1.csv"
+expect_exit 3 "m2_to_m1.csv: not found: --method dense" "$lsmap" transfer --map "$tmp/map_nodense" \
+  --field "$tmp/x.csv" --method dense -o "$tmp/bad6.csv"
+[[ ! -e "$tmp/bad6.csv" ]] || fail "bad6.csv written after an error"
 expect_exit 3 "has no vertex colours" "$lsmap" transfer --map "$map" --colors -o "$tmp/c.obj"
 expect_exit 2 "" "$lsmap" transfer --map "$map" -o "$tmp/c.obj"
 expect_exit 2 "" "$lsmap" transfer --map "$map" --field "$tmp/x.csv" --method nearest -o "$tmp/c.csv"

@@ -12,6 +12,7 @@
 #include "lsmap/metrics/transfer_error.h"
 #include "lsmap/pipeline/surface_mapper.h"
 #include "lsmap/transfer/basis_transfer.h"
+#include "lsmap/transfer/point_map_transfer.h"
 #include "lsmap/transfer/pointwise_transfer.h"
 #include "test_data.h"
 
@@ -180,6 +181,40 @@ TEST(Transfer, PointwiseBeatsBasisOnASharpPattern) {
   EXPECT_LT(ep, eb);
   RecordProperty("pointwise", std::to_string(ep));
   RecordProperty("basis", std::to_string(eb));
+}
+
+// Through the map's own dense correspondences (MapResult::m2_to_m1: each M2
+// vertex's point on M1): constants come back exactly, and on the identity pair
+// M1's coordinates read at M2's points come back up to the map's
+// error (vertex i of M1 is vertex i of M2, so the truth at M2's vertex i is
+// f(i): M1's coordinates of vertex i).
+TEST(PointMapTransfer, ReadsTheFieldAtTheMapsPoints) {
+  const IdentityPair& p = pair();
+  ASSERT_EQ(p.map.m2_to_m1.size(), static_cast<size_t>(p.m2.num_vertices()));
+  const Matrix one = Matrix::Constant(p.m1.num_vertices(), 2, -0.75);
+  const Matrix c = transfer_through_points(p.m1, p.map.m2_to_m1, one);
+  ASSERT_EQ(c.rows(), p.m2.num_vertices());
+  EXPECT_LT((c.array() + 0.75).abs().maxCoeff(), 1e-14);
+
+  const Matrix g = transfer_through_points(p.m1, p.map.m2_to_m1, Matrix(p.m1.vertices()));
+  const Scalar diag = p.m1.bbox_diagonal();
+  const Scalar err = (g - Matrix(p.m1.vertices())).rowwise().norm().mean() / diag;
+  const Scalar map_error =
+      (p.map.m2_as_m1 - p.m1.vertices()).rowwise().norm().mean() / p.m1.bbox_diagonal();
+  EXPECT_LT(err, 2.0 * map_error + 1e-3) << "map error " << map_error;
+  // A vertex point reads the vertex's value, a face point the weighted corners.
+  const MeshPoint at3 = MeshPoint::at_vertex(3);
+  const MeshPoint mid = MeshPoint::on_face(p.m1, 10, Vec3(0.5, 0.25, 0.25));
+  const Matrix two = transfer_through_points(p.m1, {at3, mid}, Matrix(p.m1.vertices()));
+  EXPECT_EQ(Vec3(two.row(0).transpose()), p.m1.vertex(3));
+  const auto f10 = p.m1.faces().row(10);
+  const Vec3 expect =
+      0.5 * p.m1.vertex(f10[0]) + 0.25 * p.m1.vertex(f10[1]) + 0.25 * p.m1.vertex(f10[2]);
+  EXPECT_LT((Vec3(two.row(1).transpose()) - expect).norm(), 1e-15);
+
+  EXPECT_THROW(transfer_through_points(p.m1, p.map.m2_to_m1, Matrix::Zero(3, 1)), UsageError);
+  EXPECT_THROW(transfer_through_points(p.m1, {MeshPoint::at_vertex(p.m1.num_vertices())}, one),
+               InputError);
 }
 
 TEST(PointwiseTransfer, CutoffReportsUnmatchedVertices) {
