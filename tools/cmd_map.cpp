@@ -61,9 +61,13 @@ nlohmann::json similarity_json(const Similarity& s, bool fitted) {
 nlohmann::json registration_json(const SideRegistration& side) {
   const RegistrationStats& st = side.stats;
   return {{"accepted", side.accepted},
+          {"skipped", side.skipped},
+          {"start", to_string(side.start)},
           {"error_mean_before", side.error_before},
+          {"error_mean_landmarks_only", side.error_landmarks_only},
           {"error_mean_after", side.error_after},
           {"flipped_before", side.flipped_before},
+          {"flipped_landmarks_only", side.flipped_landmarks_only},
           {"flipped_after", side.flipped_after},
           {"iterations", st.iterations},
           {"stages", st.stages},
@@ -162,6 +166,7 @@ int run_map(const MapArgs& a) {
         {"guard_tolerance", used.guard_tolerance},
         {"group_separation", used.group_separation},
         {"register", to_string(used.register_mode)},
+        {"register_start", to_string(used.register_start)},
         {"component_policy", a.mapping.policy},
         {"deterministic", a.deterministic}}},
       {"constraints",

@@ -16,6 +16,7 @@ MapOptions MappingArgs::map_options() const {
   opt.separation = separation;
   opt.distance_ratio = distance_ratio;
   if (!registration.empty()) opt.register_mode = parse_register_mode(registration);
+  if (!register_start.empty()) opt.register_start = parse_register_start(register_start);
   opt.guard_tolerance = guard_tolerance;
   return opt;
 }
@@ -47,6 +48,11 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
                  "the other surface, keeping their shape, landmarks hard) or none (paper "
                  "default: the least-squares maps)")
       ->check(CLI::IsMember({"none", "arap"}));
+  app.add_option("--register-start", a.register_start,
+                 "Where the registration starts: landmarks (default: the landmarks-only "
+                 "least-squares map, before enrichment) or enriched (the map after the "
+                 "iterations)")
+      ->check(CLI::IsMember({"landmarks", "enriched"}));
   app.add_option("--component-policy", a.policy,
                  "A component without landmarks: require (error, default) or pin (kept in "
                  "place)")

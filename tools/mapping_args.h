@@ -18,7 +18,8 @@ namespace lsmap::cli {
 /// The shared mapping options as given on the command line.
 struct MappingArgs {
   std::string mode = "fast", laplacian = "combinatorial", distance = "laplace", policy = "require",
-              registration = "";  ///< "" = the mode's default
+              registration = "",  ///< "" = the mode's default
+      register_start = "";        ///< "" = kDefaultRegisterStart
   int refine = -1;
   Index batch = 0, block = 0;
   double alpha = kDefaultAlpha, separation = 1.0, distance_ratio = -1, guard_tolerance = -1;
@@ -29,7 +30,7 @@ struct MappingArgs {
 };
 
 /// Adds --mode, --laplacian, --distance, --batch, --block, --refine,
-/// --separation, --distance-ratio, --alpha, --register, --guard-tolerance and
+/// --separation, --distance-ratio, --alpha, --register, --register-start, --guard-tolerance and
 /// --component-policy to a subcommand.
 void add_mapping_options(CLI::App& app, MappingArgs& args);
 

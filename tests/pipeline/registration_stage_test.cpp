@@ -5,12 +5,16 @@
 
 #include <cmath>
 
+#include "../register/procedural.h"
 #include "generated_meshes.h"
 #include "lsmap/core/threads.h"
 #include "lsmap/io/mesh_io.h"
 #include "lsmap/lsmesh/sampling.h"
+#include "lsmap/metrics/approximation.h"
 #include "lsmap/metrics/ground_truth.h"
 #include "lsmap/pipeline/surface_mapper.h"
+#include "lsmap/register/registration.h"
+#include "lsmap/spatial/surface_index.h"
 #include "test_data.h"
 
 namespace lsmap {
@@ -25,13 +29,38 @@ Landmarks identity_landmarks(const Mesh& m, Index k) {
   return l;
 }
 
-MapOptions options(MapMode mode, int iterations, RegisterMode reg) {
+MapOptions options(MapMode mode, int iterations, RegisterMode reg,
+                   RegisterStart start = RegisterStart::by_mode) {
   MapOptions o;
   o.mode = mode;
   o.iterations = iterations;
   o.register_mode = reg;
+  o.register_start = start;
   return o;
 }
+
+// E2's thick and thin tori (radii 0.5 and 0.2, 40 x 25), 16 grid landmarks.
+struct Tori {
+  static constexpr int nu = 40, nv = 25;
+  Mesh a = test::torus(nu, nv, 1.0, 0.5), b = test::torus(nu, nv, 1.0, 0.2);
+  Landmarks lm;
+  Tori() {
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < 4; ++j) {
+        const Index v = (i * nu / 4) * nv + (j * nv / 4 + i) % nv;
+        lm.push_back({"", MeshPoint::at_vertex(v), MeshPoint::at_vertex(v)});
+      }
+    }
+  }
+};
+
+// A flat strip and its isometric 180-degree bend (identity ground truth): the
+// least-squares maps from a few landmarks cut across the bend and fold; the
+// enrichment changes them, so the two registration starts differ.
+struct Strip {
+  Mesh flat = test::grid(31, 11, 3.0, 1.0);
+  Mesh bent = flat.with_vertices(test::bend(flat.vertices(), 3.0 / M_PI));
+};
 
 Scalar gt_mean(const Mesh& m1, const Mesh& m2, const MapResult& r) {
   return ground_truth_map_error(m1.with_vertices(r.m1_as_m2), m2, GroundTruth::identity()).mean;
@@ -137,22 +166,16 @@ TEST(RegistrationStage, PaperModeHasNoRegistrationPhase) {
 }
 
 TEST(RegistrationStage, KeepsARegisteredSideOnlyIfItStaysOnTheSurfaceAndFoldsNoMore) {
-  // The thesis' thick and thin tori (E2's radii 0.5 and 0.2): far from
-  // isometric, so the shape term may hold M' off the surface. Whatever the
-  // registration does, the map kept is no worse on either measure.
+  // The thesis' thick and thin tori (E2): far from isometric, so the shape
+  // term may hold M' off the surface. Landmarks only (the enriched maps would
+  // be skipped: RegistrationStage.SkipsASideAlreadyOnTheSurfaceAndUnfolded).
+  // Whatever the registration does, the map kept is no worse on either measure.
   // One thread: the two runs below then enrich identically, bit for bit.
   const ThreadLimit one(1);
-  const int nu = 40, nv = 25;
-  const Mesh a = test::torus(nu, nv, 1.0, 0.5), b = test::torus(nu, nv, 1.0, 0.2);
-  Landmarks lm;
-  for (int i = 0; i < 4; ++i) {
-    for (int j = 0; j < 4; ++j) {
-      const Index v = (i * nu / 4) * nv + (j * nv / 4 + i) % nv;
-      lm.push_back({"", MeshPoint::at_vertex(v), MeshPoint::at_vertex(v)});
-    }
-  }
-  const MapResult none = map_surfaces(a, b, lm, options(MapMode::fast, 3, RegisterMode::none));
-  const MapResult reg = map_surfaces(a, b, lm, options(MapMode::fast, 3, RegisterMode::arap));
+  const Tori t;
+  const MapResult none =
+      map_surfaces(t.a, t.b, t.lm, options(MapMode::fast, 0, RegisterMode::none));
+  const MapResult reg = map_surfaces(t.a, t.b, t.lm, options(MapMode::fast, 0, RegisterMode::arap));
   ASSERT_TRUE(reg.registered);
   const MappedMetrics* before[] = {&none.m1_as_m2_metrics, &none.m2_as_m1_metrics};
   const MappedMetrics* after[] = {&reg.m1_as_m2_metrics, &reg.m2_as_m1_metrics};
@@ -160,6 +183,8 @@ TEST(RegistrationStage, KeepsARegisteredSideOnlyIfItStaysOnTheSurfaceAndFoldsNoM
   const Points* kept[] = {&reg.m1_as_m2, &reg.m2_as_m1};
   for (int s = 0; s < 2; ++s) {
     const SideRegistration& side = reg.registration[static_cast<size_t>(s)];
+    EXPECT_FALSE(side.skipped);
+    EXPECT_GT(side.stats.iterations, 0);
     EXPECT_EQ(side.flipped_before, before[s]->flipped_share);
     EXPECT_NEAR(side.error_before, before[s]->error.mean, 1e-15);
     EXPECT_LE(after[s]->flipped_share, before[s]->flipped_share);
@@ -174,6 +199,116 @@ TEST(RegistrationStage, KeepsARegisteredSideOnlyIfItStaysOnTheSurfaceAndFoldsNoM
                 side.accepted, side.error_before, side.error_after, side.flipped_before,
                 side.flipped_after);
   }
+}
+
+TEST(RegistrationStage, SkipsASideAlreadyOnTheSurfaceAndUnfolded) {
+  // E2 after 3 iterations: M1', M2' lie on the other torus to 0.03-0.05 % of
+  // the diagonal with 0.05-0.1 % of their faces flipped, within the
+  // early-out's bounds, so neither side is registered and the maps are the
+  // least-squares ones.
+  const ThreadLimit one(1);
+  const Tori t;
+  const MapResult none =
+      map_surfaces(t.a, t.b, t.lm, options(MapMode::fast, 3, RegisterMode::none));
+  const MapResult reg = map_surfaces(t.a, t.b, t.lm, options(MapMode::fast, 3, RegisterMode::arap));
+  ASSERT_TRUE(reg.registered);
+  const MappedMetrics* before[] = {&none.m1_as_m2_metrics, &none.m2_as_m1_metrics};
+  for (int s = 0; s < 2; ++s) {
+    const SideRegistration& side = reg.registration[static_cast<size_t>(s)];
+    EXPECT_LE(before[s]->error.mean, kSkipRegistrationError);
+    EXPECT_LE(before[s]->flipped_share, kSkipRegistrationFlippedShare);
+    EXPECT_TRUE(side.skipped);
+    EXPECT_FALSE(side.accepted);
+    EXPECT_EQ(side.stats.iterations, 0);
+    EXPECT_NEAR(side.error_before, before[s]->error.mean, 1e-15);
+  }
+  EXPECT_EQ(reg.m1_as_m2, none.m1_as_m2);
+  EXPECT_EQ(reg.m2_as_m1, none.m2_as_m1);
+}
+
+TEST(RegistrationStage, RegisterStartChoosesTheLeastSquaresMapItRegisters) {
+  // One thread: every run below enriches identically, bit for bit.
+  const ThreadLimit one(1);
+  const Strip strip;
+  const Mesh &a = strip.flat, &b = strip.bent;
+  const Landmarks lm = identity_landmarks(a, 8);
+  const MapResult lo = map_surfaces(a, b, lm, options(MapMode::fast, 0, RegisterMode::none));
+  const MapResult en = map_surfaces(a, b, lm, options(MapMode::fast, 2, RegisterMode::none));
+  ASSERT_GT(en.correspondences.size(), lm.size());  // the enrichment changed the systems
+  EXPECT_EQ(options(MapMode::fast, 2, RegisterMode::arap).resolved().register_start,
+            kDefaultRegisterStart);
+  EXPECT_EQ(parse_register_start("landmarks"), RegisterStart::landmarks);
+  EXPECT_EQ(parse_register_start("enriched"), RegisterStart::enriched);
+  EXPECT_THROW(parse_register_start("paper"), UsageError);
+
+  // What register_surface() makes of a given start, as the pipeline calls it (M1' onto M2).
+  const SurfaceIndex b_index(b);
+  std::vector<MeshPoint> fixed;
+  Points fixed_targets(static_cast<Index>(lm.size()), 3);
+  for (size_t k = 0; k < lm.size(); ++k) {
+    fixed.push_back(lm[k].src);
+    fixed_targets.row(static_cast<Index>(k)) = lm[k].dst.position(b.vertices()).transpose();
+  }
+  auto register_from = [&](const Points& start) {
+    Points p = start;
+    RegistrationOptions ro;
+    ro.parallel = true;
+    register_surface(a, b, b_index, fixed, fixed_targets, p, ro);
+    return p;
+  };
+
+  Points registered[2];
+  const RegisterStart starts[] = {RegisterStart::landmarks, RegisterStart::enriched};
+  for (int k = 0; k < 2; ++k) {
+    const MapResult reg =
+        map_surfaces(a, b, lm, options(MapMode::fast, 2, RegisterMode::arap, starts[k]));
+    ASSERT_TRUE(reg.registered);
+    const SideRegistration& m1 = reg.registration[0];
+    EXPECT_EQ(m1.start, starts[k]);
+    EXPECT_FALSE(m1.skipped);
+    // The keep rule's inputs are the two least-squares maps.
+    EXPECT_NEAR(m1.error_before, en.m1_as_m2_metrics.error.mean, 1e-15);
+    EXPECT_NEAR(m1.error_landmarks_only, lo.m1_as_m2_metrics.error.mean, 1e-15);
+    EXPECT_EQ(m1.flipped_before, en.m1_as_m2_metrics.flipped_share);
+    EXPECT_EQ(m1.flipped_landmarks_only, lo.m1_as_m2_metrics.flipped_share);
+    // The registration ran from the chosen start.
+    const Points expected = register_from(k == 0 ? lo.m1_as_m2 : en.m1_as_m2);
+    const Scalar expected_error = approximation_error(a.with_vertices(expected), b, b_index).mean;
+    EXPECT_NEAR(m1.error_after, expected_error, 1e-12);
+    // Keep rule: no more flips than either least-squares map, no farther off
+    // the surface than the better of them (or the 1 % bound); else the enriched map.
+    const MappedMetrics* kept[] = {&reg.m1_as_m2_metrics, &reg.m2_as_m1_metrics};
+    const MappedMetrics* lsq_lo[] = {&lo.m1_as_m2_metrics, &lo.m2_as_m1_metrics};
+    const MappedMetrics* lsq_en[] = {&en.m1_as_m2_metrics, &en.m2_as_m1_metrics};
+    const Points* en_maps[] = {&en.m1_as_m2, &en.m2_as_m1};
+    const Points* maps[] = {&reg.m1_as_m2, &reg.m2_as_m1};
+    for (int s = 0; s < 2; ++s) {
+      const SideRegistration& side = reg.registration[static_cast<size_t>(s)];
+      EXPECT_LE(kept[s]->flipped_share, lsq_en[s]->flipped_share);
+      if (side.accepted) {
+        EXPECT_LE(kept[s]->flipped_share,
+                  std::min(lsq_en[s]->flipped_share, lsq_lo[s]->flipped_share));
+        EXPECT_LE(kept[s]->error.mean,
+                  std::max(std::min(lsq_en[s]->error.mean, lsq_lo[s]->error.mean),
+                           kMaxRegisteredApproximationError) +
+                      1e-15);
+      } else {
+        EXPECT_EQ(*maps[s], *en_maps[s]);  // fast mode's map without registration, bit for bit
+      }
+      std::printf(
+          "start %s side %d: accepted %d, error LO %.5f EN %.5f -> %.5f, flipped LO %.4f "
+          "EN %.4f -> %.4f, GT %.4f\n",
+          to_string(starts[k]).c_str(), s + 1, side.accepted, side.error_landmarks_only,
+          side.error_before, side.error_after, side.flipped_landmarks_only, side.flipped_before,
+          side.flipped_after, s == 0 ? gt_mean(a, b, reg) : 0.0);
+    }
+    // The strip unbends from either start, and the kept M1' is that registration.
+    EXPECT_TRUE(m1.accepted);
+    EXPECT_LT((reg.m1_as_m2 - expected).cwiseAbs().maxCoeff(), 1e-9 * b.bbox_diagonal());
+    registered[k] = reg.m1_as_m2;
+  }
+  // The two starts give two registrations.
+  EXPECT_GT((registered[0] - registered[1]).cwiseAbs().maxCoeff(), 1e-6 * b.bbox_diagonal());
 }
 
 // End to end on a shared ground-truth pair: Sumner's horse reference and its

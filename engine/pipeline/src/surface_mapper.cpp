@@ -47,6 +47,23 @@ std::string to_string(RegisterMode mode) {
   }
 }
 
+RegisterStart parse_register_start(const std::string& name) {
+  if (name == "landmarks") return RegisterStart::landmarks;
+  if (name == "enriched") return RegisterStart::enriched;
+  throw UsageError("unknown registration start '" + name + "'; expected landmarks or enriched");
+}
+
+std::string to_string(RegisterStart start) {
+  switch (start) {
+    case RegisterStart::landmarks:
+      return "landmarks";
+    case RegisterStart::enriched:
+      return "enriched";
+    default:
+      return "by_mode";
+  }
+}
+
 MapOptions MapOptions::resolved() const {
   MapOptions o = *this;
   const bool paper = mode == MapMode::paper;
@@ -58,6 +75,7 @@ MapOptions MapOptions::resolved() const {
   if (o.register_mode == RegisterMode::by_mode) {
     o.register_mode = paper ? RegisterMode::none : RegisterMode::arap;
   }
+  if (o.register_start == RegisterStart::by_mode) o.register_start = kDefaultRegisterStart;
   if (o.guard_tolerance < 0) o.guard_tolerance = paper ? 0 : kDefaultGuardTolerance;
   if (o.iterations < 0) throw UsageError("iterations must be >= 0");
   return o;
@@ -112,6 +130,8 @@ struct SurfaceMapper::Impl {
   Sides<Index> hard_constraints{{0, 0}};
   bool registered = false;
   Sides<SideRegistration> registration;
+  // Per side: the landmarks-only M' (the first solve), a registration start.
+  Sides<Points> landmarks_only;
   PhaseTimes times;
   Timer lifetime;
   int iterations = 0;
@@ -197,6 +217,7 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
   for_both_sides(s.parallel(), [&](Side i) {
     MappingSide& x = s.sides[i];
     x.mapped = x.system->solve(x.targets);
+    s.landmarks_only[i] = x.mapped;
   });
   s.times.solve += t.seconds();
   s.per_iteration.push_back(static_cast<Index>(landmarks.size()));
@@ -272,20 +293,39 @@ void SurfaceMapper::register_sides() {
     const std::vector<MeshPoint> fixed(all.begin(), all.begin() + hard);
     const Points fixed_targets = x.targets.topRows(hard);
     SideRegistration& out = s.registration[i];
-    Points moved = x.mapped;
-    out.stats =
-        register_surface(*x.mesh, *there.mesh, *there.surface, fixed, fixed_targets, moved, ro);
-    // Keep the registered M' only if it still lies on the other surface and
-    // folds no more than before (SideRegistration).
+    out.start = s.options.register_start;
+    // Both least-squares maps are measured: the keep rule below compares the
+    // registered M' with the better of the two, whichever it started from.
     auto measure = [&](const Points& p, Scalar& error, Scalar& flipped) {
       const Mesh m = x.mesh->with_vertices(p);
       error = approximation_error(m, *there.mesh, *there.surface).mean;
       flipped = flipped_share(m, *there.mesh, *there.surface);
     };
     measure(x.mapped, out.error_before, out.flipped_before);
+    // Early-out: nothing to unfold and already on the surface (kSkipRegistrationError).
+    if (out.error_before <= kSkipRegistrationError &&
+        out.flipped_before <= kSkipRegistrationFlippedShare) {
+      out.skipped = true;
+      out.error_landmarks_only = out.error_after = out.error_before;
+      out.flipped_landmarks_only = out.flipped_after = out.flipped_before;
+      return;
+    }
+    if (s.iterations > 0) {
+      measure(s.landmarks_only[i], out.error_landmarks_only, out.flipped_landmarks_only);
+    } else {  // no enrichment ran: the two are the same map
+      out.error_landmarks_only = out.error_before;
+      out.flipped_landmarks_only = out.flipped_before;
+    }
+    Points moved = out.start == RegisterStart::landmarks ? s.landmarks_only[i] : x.mapped;
+    out.stats =
+        register_surface(*x.mesh, *there.mesh, *there.surface, fixed, fixed_targets, moved, ro);
     measure(moved, out.error_after, out.flipped_after);
-    out.accepted = out.flipped_after <= out.flipped_before &&
-                   out.error_after <= std::max(out.error_before, kMaxRegisteredApproximationError);
+    // Keep the registered M' only if it still lies on the other surface and
+    // folds no more than either least-squares map (SideRegistration).
+    const Scalar flipped_bound = std::min(out.flipped_before, out.flipped_landmarks_only);
+    const Scalar error_bound = std::min(out.error_before, out.error_landmarks_only);
+    out.accepted = out.flipped_after <= flipped_bound &&
+                   out.error_after <= std::max(error_bound, kMaxRegisteredApproximationError);
     if (out.accepted) x.mapped = std::move(moved);
   });
   s.times.registration += t.seconds();

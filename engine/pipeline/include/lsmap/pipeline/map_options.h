@@ -35,6 +35,21 @@ RegisterMode parse_register_mode(const std::string& name);
 /// "none", "arap" (or "by_mode").
 std::string to_string(RegisterMode mode);
 
+/// Where the registration starts (issue 12): `landmarks` = the landmarks-only
+/// least-squares M' (the mapper's first solve, before any enrichment),
+/// `enriched` = M' after the enrichment iterations. `by_mode`: the measured
+/// default kDefaultRegisterStart (docs/registration.md, "Start").
+enum class RegisterStart { by_mode, landmarks, enriched };
+
+/// The start by_mode resolves to (measured on training GT pairs, checked on
+/// held-out ones: docs/registration.md).
+inline constexpr RegisterStart kDefaultRegisterStart = RegisterStart::landmarks;
+
+/// "landmarks" or "enriched"; UsageError otherwise.
+RegisterStart parse_register_start(const std::string& name);
+/// "landmarks", "enriched" (or "by_mode").
+std::string to_string(RegisterStart start);
+
 /// The enrichment guard's tolerance in fast mode (PairGuardOptions::tolerance).
 inline constexpr Scalar kDefaultGuardTolerance = 0.1;
 
@@ -59,6 +74,8 @@ struct MapOptions {
   Scalar group_separation = -1;
   /// Registration after the iterations: by_mode = arap in fast mode, none in paper mode.
   RegisterMode register_mode = RegisterMode::by_mode;
+  /// The registration's start: by_mode = kDefaultRegisterStart.
+  RegisterStart register_start = RegisterStart::by_mode;
   /// register_surface()'s knobs (iterations, stages, weights...); the mapper
   /// sets its `parallel`, `memory_limit_bytes` and `progress` from these options.
   RegistrationOptions registration;
@@ -79,7 +96,8 @@ struct MapOptions {
 
   /// These options with every mode default filled in.
   /// @throws UsageError if iterations < 0.
-  /// After it, register_mode is none or arap and guard_tolerance >= 0.
+  /// After it, register_mode is none or arap, register_start is landmarks or
+  /// enriched and guard_tolerance >= 0.
   MapOptions resolved() const;
 };
 

@@ -12,6 +12,7 @@
 #include "lsmap/metrics/map_metrics.h"  // AreaDistortion
 #include "lsmap/metrics/quality.h"
 #include "lsmap/pairing/symmetric_sorting.h"  // SortingStats
+#include "lsmap/pipeline/map_options.h"       // RegisterStart
 #include "lsmap/register/registration.h"      // RegistrationStats
 #include "lsmap/register/similarity.h"
 
@@ -33,20 +34,40 @@ struct MappedMetrics {
 /// The registration of one side and whether the pipeline kept it. A
 /// registered M' replaces the least-squares one only if it still approximates
 /// the other surface (mean approximation error at most
-/// kMaxRegisteredApproximationError of the diagonal, or no worse than before)
-/// and has no larger flipped share than before: the stage exists to unfold
-/// the map, and on pairs far from isometric (the thesis' thick and thin tori)
-/// the shape term can hold M' off the surface and fold it instead.
+/// kMaxRegisteredApproximationError of the diagonal, or no worse than the
+/// better of the two least-squares maps) and has no larger flipped share than
+/// either least-squares map (landmarks-only and enriched, whichever the
+/// registration started from): the stage exists to unfold the map, and on
+/// pairs far from isometric (the thesis' thick and thin tori) the shape term
+/// can hold M' off the surface and fold it instead. A rejected side keeps the
+/// enriched M' (what fast mode without registration gives). A side whose
+/// enriched M' already lies on the other surface and is not folded (see
+/// kSkipRegistrationError) is not registered at all (`skipped`).
 struct SideRegistration {
   RegistrationStats stats;
-  bool accepted = false;                         ///< the registered positions were kept
-  Scalar error_before = 0, error_after = 0;      ///< approximation error mean (diagonals)
-  Scalar flipped_before = 0, flipped_after = 0;  ///< flipped share
+  RegisterStart start = RegisterStart::landmarks;  ///< the M' it started from
+  bool accepted = false;                           ///< the registered positions were kept
+  bool skipped = false;  ///< not registered: the enriched M' was already on the surface, unfolded
+  /// Approximation error mean (diagonals) and flipped share of the enriched
+  /// least-squares M' (before), of the landmarks-only one, and of the
+  /// registered M' (after).
+  Scalar error_before = 0, error_landmarks_only = 0, error_after = 0;
+  Scalar flipped_before = 0, flipped_landmarks_only = 0, flipped_after = 0;
 };
 
 /// The approximation bound of SideRegistration: the 1 % mean bound that the
 /// thesis' maps meet (§6.2), so a kept registration is still an approximation.
 inline constexpr Scalar kMaxRegisteredApproximationError = 0.01;
+
+/// The early-out of the registration stage: a side is not registered when its
+/// enriched M' has a mean approximation error at most kSkipRegistrationError
+/// (of the diagonal) and a flipped share at most kSkipRegistrationFlippedShare
+/// (issue 12's goal). Such a map has nothing to unfold and the stage would
+/// have to beat it on both measures to be kept; on E2's thick and thin tori
+/// (0.03 % / 0.1 % error and flips, far from isometric) it never does, and
+/// the GT pairs (0.2-0.6 % error, 9-30 % flipped) are far from the bounds.
+inline constexpr Scalar kSkipRegistrationError = 0.001;
+inline constexpr Scalar kSkipRegistrationFlippedShare = 0.01;
 
 /// The thresholds of quality_warnings().
 inline constexpr Scalar kWarnFlippedShare = 0.05;
