@@ -1,18 +1,23 @@
 #!/usr/bin/env bash
-# Ground-truth evaluation of the mapping (DESIGN §4) on the shared GT pairs:
-# for each pair, ~30 landmarks by farthest-point sampling on M1 paired with
-# their ground-truth images (`lsmap-experiments gt-landmarks`), then
-# `lsmap map` landmarks-only (--iterations 0) and enriched (default 3
-# iterations), in fast and paper mode, each scored by `lsmap eval`.
+# Ground-truth evaluation of the mapping (DESIGN §4, issue 12) on the shared GT
+# pairs: for each pair, ~30 landmarks by farthest-point sampling on M1 paired
+# with their ground-truth images (`lsmap-experiments gt-landmarks`), then
+# `lsmap map` in each configuration of GT_CONFIGS, each scored by `lsmap eval`:
+#   lo      landmarks only: fast mode, --iterations 0 --register none
+#   paper   the thesis as written: paper mode, 3 iterations (no registration)
+#   fastnr  fast mode without registration: 3 iterations, --register none
+#   fast    the fast default: 3 iterations, registration from the default start
+#   fast-landmarks / fast-enriched   fast with --register-start landmarks / enriched
 # Collects perf-reports/ground-truth.{json,md}.
 #
 # Usage: bench/ground_truth.sh [BUILD_DIR]   (from anywhere; default BUILD_DIR = build)
 # Environment: LSMAP_SHARED_DATA (default ../shared/data), LSMAP_THREADS (2),
-#   GT_LANDMARKS (30), GT_PAPER_MAX_VERTICES (30000: pairs above it run fast
-#   mode only), GT_EVAL_MAX_VERTICES (0 = evaluate every GT pair; else the
-#   deterministic subsample of `lsmap eval --max-vertices`), GT_PAIRS (space-
-#   separated pair names to run a subset), GT_REPEAT_PAIR (tosca-dog0-dog1:
-#   its fast enriched run is repeated to show run-to-run reproducibility; empty = none).
+#   GT_LANDMARKS (30), GT_CONFIGS ("lo paper fastnr fast"), GT_PAPER_MAX_VERTICES
+#   (30000: pairs above it skip paper mode), GT_EVAL_MAX_VERTICES (0 = evaluate
+#   every GT pair; else the deterministic subsample of `lsmap eval --max-vertices`),
+#   GT_PAIRS (space-separated pair names to run a subset), GT_REPEAT_PAIR
+#   (sumner-horse_ref-horse01: its fast run is repeated to show that the map is
+#   reproducible run to run; empty = none).
 # Scratch outputs: .cache/ground-truth/ (git-ignored). A failing run is
 # recorded (exit code, last stderr line) and the script goes on.
 set -uo pipefail
@@ -23,6 +28,7 @@ threads="${LSMAP_THREADS:-2}"
 shared="${LSMAP_SHARED_DATA:-$here/../shared/data}"
 count="${GT_LANDMARKS:-30}"
 paper_max="${GT_PAPER_MAX_VERTICES:-30000}"
+configs=(${GT_CONFIGS:-lo paper fastnr fast})
 eval_max="${GT_EVAL_MAX_VERTICES:-0}"
 lsmap="$build/tools/lsmap"
 experiments="$build/tools/experiments/lsmap-experiments"
@@ -50,7 +56,7 @@ pairs=(
 # Pairs with the same triangulation also get an exact identity evaluation.
 declare -A also_identity=([shrec19-37_39]=1 [shrec19-35_36]=1)
 selected=" ${GT_PAIRS:-} "
-repeat_pair="${GT_REPEAT_PAIR-tosca-dog0-dog1}"
+repeat_pair="${GT_REPEAT_PAIR-sumner-horse_ref-horse01}"
 
 mkdir -p "$scratch" "$here/perf-reports"
 runs="$scratch/runs.tsv"
@@ -72,6 +78,20 @@ run_eval() {
   [[ $rc -eq 0 ]] || echo "   eval $tag failed (exit $rc): $(tail -n 1 "$dir/eval-$tag.stderr")" >&2
 }
 
+# config_args CONFIG: the `lsmap map` options of a configuration.
+config_args() {
+  case "$1" in
+    lo) echo "--mode fast --iterations 0 --register none" ;;
+    paper) echo "--mode paper --iterations 3" ;;
+    fastnr) echo "--mode fast --iterations 3 --register none" ;;
+    fast) echo "--mode fast --iterations 3" ;;
+    fast-landmarks) echo "--mode fast --iterations 3 --register-start landmarks" ;;
+    fast-enriched) echo "--mode fast --iterations 3 --register-start enriched" ;;
+    *) echo "ground_truth.sh: unknown configuration '$1'" >&2; exit 2 ;;
+  esac
+}
+for c in "${configs[@]}"; do config_args "$c" >/dev/null || exit 2; done
+
 for spec in "${pairs[@]}"; do
   IFS='|' read -r name r1 r2 rgt base kind <<<"$spec"
   [[ "$selected" == "  " || "$selected" == *" $name "* ]] || continue
@@ -91,52 +111,57 @@ for spec in "${pairs[@]}"; do
     continue
   fi
   nv=$(grep -m1 -o '([0-9]* v)' "$pdir/landmarks.csv" | tr -dc 0-9)
-  modes=(fast paper)
-  if [[ "$nv" -gt "$paper_max" ]]; then
-    modes=(fast)
-    printf 'paper_skipped\t%s\tM1 has %s vertices > GT_PAPER_MAX_VERTICES=%s\n' "$name" "$nv" "$paper_max" >>"$runs"
-  fi
-  for mode in "${modes[@]}"; do
-    for it in 0 3; do
-      dir="$pdir/$mode-it$it"
-      t0=$(date +%s.%N)
-      "$lsmap" map "$m1" "$m2" --landmarks "$pdir/landmarks.csv" --out "$dir" --mode "$mode" \
-        --iterations "$it" --threads "$threads" --progress none >"$dir.stdout" 2>"$dir.stderr"
-      rc=$?
-      t1=$(date +%s.%N)
-      wall=$(echo "$t1 - $t0" | bc)
-      printf 'map\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$dir" "$mode" "$it" "$rc" "$wall" >>"$runs"
-      printf '   %-5s it=%s exit %s, %.1f s\n' "$mode" "$it" "$rc" "$wall"
-      if [[ $rc -ne 0 ]]; then
-        echo "   map failed: $(tail -n 1 "$dir.stderr")" >&2
-        continue
-      fi
-      run_eval "$name" "$dir" "$m2" "$gt" "$base" gt
-      [[ -n "${also_identity[$name]:-}" ]] && run_eval "$name" "$dir" "$m2" identity 0 identity
-    done
-  done
-  if [[ "$name" == "$repeat_pair" ]]; then
-    # The same command as fast-it3 once more, into another folder.
-    dir="$pdir/fast-it3-repeat"
-    "$lsmap" map "$m1" "$m2" --landmarks "$pdir/landmarks.csv" --out "$dir" --mode fast \
-      --iterations 3 --threads "$threads" --progress none >"$dir.stdout" 2>"$dir.stderr"
+  for config in "${configs[@]}"; do
+    if [[ "$config" == paper && "$nv" -gt "$paper_max" ]]; then
+      printf 'paper_skipped\t%s\tM1 has %s vertices > GT_PAPER_MAX_VERTICES=%s\n' "$name" "$nv" "$paper_max" >>"$runs"
+      continue
+    fi
+    dir="$pdir/$config"
+    read -r -a args <<<"$(config_args "$config")"
+    t0=$(date +%s.%N)
+    "$lsmap" map "$m1" "$m2" --landmarks "$pdir/landmarks.csv" --out "$dir" "${args[@]}" \
+      --threads "$threads" --progress none >"$dir.stdout" 2>"$dir.stderr"
     rc=$?
-    printf 'repeat\t%s\t%s\t%s\n' "$name" "$dir" "$rc" >>"$runs"
-    echo "   fast  it=3 repeated: exit $rc"
-    [[ $rc -eq 0 ]] && run_eval "$name" "$dir" "$m2" "$gt" "$base" gt
+    t1=$(date +%s.%N)
+    wall=$(echo "$t1 - $t0" | bc)
+    printf 'map\t%s\t%s\t%s\t%s\t%s\n' "$name" "$dir" "$config" "$rc" "$wall" >>"$runs"
+    printf '   %-15s exit %s, %.1f s\n' "$config" "$rc" "$wall"
+    if [[ $rc -ne 0 ]]; then
+      echo "   map failed: $(tail -n 1 "$dir.stderr")" >&2
+      continue
+    fi
+    run_eval "$name" "$dir" "$m2" "$gt" "$base" gt
+    [[ -n "${also_identity[$name]:-}" ]] && run_eval "$name" "$dir" "$m2" identity 0 identity
+  done
+  if [[ "$name" == "$repeat_pair" && " ${configs[*]} " == *" fast "* ]]; then
+    # The same command as `fast` once more, into another folder: the outputs must be equal.
+    dir="$pdir/fast-repeat"
+    read -r -a args <<<"$(config_args fast)"
+    "$lsmap" map "$m1" "$m2" --landmarks "$pdir/landmarks.csv" --out "$dir" "${args[@]}" \
+      --threads "$threads" --progress none >"$dir.stdout" 2>"$dir.stderr"
+    rc=$?
+    same=0
+    [[ $rc -eq 0 ]] && cmp -s "$pdir/fast/m1_as_m2.obj" "$dir/m1_as_m2.obj" &&
+      cmp -s "$pdir/fast/m2_as_m1.obj" "$dir/m2_as_m1.obj" && same=1
+    printf 'repeat\t%s\t%s\t%s\t%s\n' "$name" "$dir" "$rc" "$same" >>"$runs"
+    echo "   fast repeated: exit $rc, byte-identical M1', M2': $same"
   fi
 done
 end_all=$(date +%s.%N)
 
 python3 - "$here" "$runs" "$threads" "$count" "$eval_max" "$paper_max" \
-  "$(echo "$end_all - $start_all" | bc)" "$shared" <<'PY'
-import datetime, json, os, subprocess, sys
+  "$(echo "$end_all - $start_all" | bc)" "$shared" "${configs[*]}" <<'PY'
+import datetime, json, os, statistics, subprocess, sys
 
-here, runs_path, threads, count, eval_max, paper_max, total_wall, shared = sys.argv[1:9]
+here, runs_path, threads, count, eval_max, paper_max, total_wall, shared, configs = sys.argv[1:10]
+configs = configs.split()
 git = lambda *a: subprocess.run(["git", "-C", here, *a], capture_output=True, text=True).stdout.strip()
 commit = git("rev-parse", "--short", "HEAD")
 dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
 date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+labels = {"lo": "landmarks only", "paper": "paper", "fastnr": "fast, no registration",
+          "fast": "fast default", "fast-landmarks": "fast, start landmarks",
+          "fast-enriched": "fast, start enriched"}
 
 
 def last_line(path):
@@ -148,7 +173,6 @@ def last_line(path):
 
 
 def curve_at(curve, t):
-    # curve = [[threshold, fraction], ...] with thresholds k / 200.
     for thr, frac in curve:
         if abs(thr - t) < 1e-12:
             return frac
@@ -162,8 +186,7 @@ def read_eval(path):
         return None
     return {"mean": e["mean"], "median": e["median"], "le_0_05": curve_at(e["curve"], 0.05),
             "le_0_10": curve_at(e["curve"], 0.1), "evaluated": e["evaluated"],
-            "unreachable": e["unreachable"], "normalizer_sqrt_area": e["normalizer_sqrt_area"],
-            "curve": e["curve"]}
+            "unreachable": e["unreachable"], "normalizer_sqrt_area": e["normalizer_sqrt_area"]}
 
 
 pairs, order = {}, []
@@ -173,7 +196,7 @@ for line in open(runs_path):
     if kind == "pair":
         pairs[name] = {"name": name, "m1": os.path.relpath(f[2], shared), "m2": os.path.relpath(f[3], shared),
                        "ground_truth": f[4] if f[4] == "identity" else os.path.relpath(f[4], shared),
-                       "gt_index_base": int(f[5]), "kind": f[6], "runs": [], "paper_skipped": None,
+                       "gt_index_base": int(f[5]), "kind": f[6], "runs": {}, "paper_skipped": None,
                        "landmarks_error": None}
         order.append(name)
     elif kind == "paper_skipped":
@@ -181,8 +204,8 @@ for line in open(runs_path):
     elif kind == "landmarks_failed":
         pairs[name]["landmarks_error"] = f[2]
     elif kind == "map":
-        d, mode, it, rc, wall = f[2], f[3], int(f[4]), int(f[5]), float(f[6])
-        run = {"mode": mode, "iterations": it, "exit_code": rc, "wall_s": wall,
+        d, config, rc, wall = f[2], f[3], int(f[4]), float(f[5])
+        run = {"config": config, "exit_code": rc, "wall_s": wall,
                "message": None if rc == 0 else last_line(d + ".stderr"), "dir": os.path.relpath(d, here),
                "eval": {}, "eval_exit_codes": {}}
         if rc == 0:
@@ -191,35 +214,28 @@ for line in open(runs_path):
             run.update({"landmarks": r["inputs"]["landmarks"],
                         "vertices": [r["inputs"]["m1"]["vertices"], r["inputs"]["m2"]["vertices"]],
                         "constraints_total": r["constraints"]["total"],
-                        "constraints_per_iteration": r["constraints"]["per_iteration"],
                         "approximation_m1_as_m2": {k: m[k] for k in ("error_mean", "error_rms", "error_max")},
-                        "approximation_m2_as_m1": {k: r["metrics"]["m2_as_m1"][k]
-                                                   for k in ("error_mean", "error_rms", "error_max")},
                         "flipped_share_m1_as_m2": m["flipped_share"],
-                        "quality_mean_m1_as_m2": m["quality_mean"],
-                        "time_total_s": r["timings_s"]["total"], "notes": r.get("notes", [])})
-        pairs[name]["runs"].append(run)
+                        "flipped_share_m2_as_m1": r["metrics"]["m2_as_m1"]["flipped_share"],
+                        "coverage_m1_as_m2": m["coverage"],
+                        "time_total_s": r["timings_s"]["total"],
+                        "time_register_s": r["timings_s"].get("register", 0.0),
+                        "options": r["options"],
+                        "registration": {s: {k: v for k, v in x.items() if k != "iteration_s"}
+                                         for s, x in r.get("registration", {}).items()}})
+        pairs[name]["runs"][config] = run
     elif kind == "repeat":
-        d, rc = f[2], int(f[3])
-        run = {"mode": "fast", "iterations": 3, "exit_code": rc, "dir": os.path.relpath(d, here),
-               "message": None if rc == 0 else last_line(d + ".stderr"), "eval": {}, "eval_exit_codes": {}}
-        if rc == 0:
-            r = json.load(open(os.path.join(d, "report.json")))
-            run["constraints_total"] = r["constraints"]["total"]
-            run["approximation_m1_as_m2"] = {k: r["metrics"]["m1_as_m2"][k] for k in ("error_mean", "error_max")}
-        pairs[name]["repeat"] = run
+        pairs[name]["repeat"] = {"exit_code": int(f[3]), "byte_identical": f[4] == "1"}
     elif kind == "eval":
         d, tag, rc, wall = f[2], f[3], int(f[4]), float(f[5])
-        rel = os.path.relpath(d, here)
-        run = next((x for x in pairs[name]["runs"] if x["dir"] == rel), None) or pairs[name]["repeat"]
+        config = os.path.basename(d)
+        run = pairs[name]["runs"][config]
         run["eval_exit_codes"][tag] = rc
         run["eval"][tag] = read_eval(os.path.join(d, f"eval-{tag}.json")) if rc == 0 else \
             {"error": last_line(os.path.join(d, f"eval-{tag}.stderr"))}
-        if run["eval"][tag] is not None:
-            run["eval"][tag]["wall_s"] = wall
 
 report = {"generated_by": "bench/ground_truth.sh", "commit": commit, "worktree_dirty": dirty, "date": date,
-          "threads": int(threads), "landmarks_requested": int(count),
+          "threads": int(threads), "landmarks_requested": int(count), "configs": configs,
           "eval_max_vertices": int(eval_max), "paper_max_vertices": int(paper_max),
           "total_wall_s": float(total_wall),
           "metric": "geodesic (edge-graph Dijkstra) distance on M2 between phi(v) and the GT image, "
@@ -247,130 +263,123 @@ def get(run, *path):
     return x
 
 
-def tail(run):
-    # Share of evaluated vertices with error > 0.25, the end of the curve.
-    c = get(run, "eval", "gt", "curve")
-    return None if not c else 1 - c[-1][1]
-
-
-def find(p, mode, it):
-    return next((r for r in p["runs"] if r["mode"] == mode and r["iterations"] == it), None)
-
-
 md = ["# Ground-truth map error on the shared GT pairs", "",
       f"Generated by `bench/ground_truth.sh` — commit `{commit}`{' (+ uncommitted changes)' if dirty else ''}, "
-      f"{threads} threads, {date}, total wall time {float(total_wall):.0f} s (1-minute load average at the end: "
+      f"`--threads {threads}`, {date}, total wall time {float(total_wall):.0f} s (1-minute load average at the end: "
       f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; times are only comparable within one run).", "",
       "**Metric** (DESIGN §4): for each vertex v of M1 with a ground-truth image g(v), φ(v) = the closest point "
       "on M2 to v's position in M1′ (`m1_as_m2.obj`); error = edge-graph geodesic distance on M2 from φ(v) to "
-      "g(v), divided by sqrt(area(M2)). Mean, median and the share of vertices with error ≤ 0.05 / ≤ 0.1 "
-      f"(`lsmap eval`; {'every GT vertex' if int(eval_max) <= 0 else f'deterministic subsample of {eval_max}'} "
-      "evaluated).", "",
+      "g(v), divided by sqrt(area(M2)) (`lsmap eval`; "
+      f"{'every GT vertex' if int(eval_max) <= 0 else f'deterministic subsample of {eval_max}'} evaluated).", "",
       f"**Landmarks**: {count} pairs per pair of meshes, farthest-point sampling (edge-graph distance) on M1, each "
-      "paired with its ground-truth image on M2 (`lsmap-experiments gt-landmarks`). So the landmarks are exactly "
-      "right for identity GT and as right as the FARM GT for SHREC'19. "
-      "**LO** = landmarks only (`--iterations 0`), **EN** = enriched (default 3 iterations).", "",
+      "paired with its ground-truth image on M2 (`lsmap-experiments gt-landmarks`): exactly right for identity "
+      "GT, as right as the FARM GT for SHREC'19.", "",
+      "**Configurations**: " + "; ".join(f"**{labels.get(c, c)}** (`{c}`)" for c in configs) +
+      ". landmarks only = `--mode fast --iterations 0 --register none`; paper = `--mode paper` (3 iterations, "
+      "no registration); fast, no registration = `--mode fast --register none`; fast default = `--mode fast` "
+      "(3 iterations, guard, registration from the default `--register-start`).", "",
       "SHREC'19 GT is the FARM ground truth (through the SMPL template, many-to-one, ~1–2 % of the bbox diagonal "
-      "off on the SCAPE pairs, see MANIFEST.md); all its rows are evaluated (not only the `smpl_matches` rows of "
-      "the official protocol), and the error is normalised by sqrt(area), not by the geodesic diameter.", ""]
-
-head = ("| pair | kind | V₁ → V₂ | mode | landm. | constr. (EN) | GT mean LO → EN | GT median LO → EN | "
-        "≤ 0.05 LO → EN | ≤ 0.1 LO → EN | approx. mean / max LO | approx. mean / max EN | flipped LO → EN | "
-        "time LO / EN |")
-md += ["## Results", "", head, "|" + "---|" * (head.count("|") - 1)]
-worse, failures, better = [], [], []
+      "off on the SCAPE pairs, see MANIFEST.md); all its rows are evaluated, normalised by sqrt(area).", "",
+      "## GT mean / median per configuration", ""]
+md += ["| pair | V₁ → V₂ | " + " | ".join(labels.get(c, c) for c in configs) + " |",
+       "|---|---|" + "---|" * len(configs)]
+failures = []
 for n in order:
     p = pairs[n]
     if p["landmarks_error"]:
-        md.append(f"| {n} | {p['kind']} | — | — | — | — | gt-landmarks failed: {p['landmarks_error']} |"
-                  + " |" * 8)
-        failures.append(f"{n}: gt-landmarks failed: {p['landmarks_error']}")
+        failures.append(f"{n}: gt-landmarks: {p['landmarks_error']}")
         continue
-    modes = ["fast", "paper"]
-    for mode in modes:
-        lo, en = find(p, mode, 0), find(p, mode, 3)
-        if lo is None and en is None:
-            if mode == "paper" and p["paper_skipped"]:
-                md.append(f"| {n} | {p['kind']} | | paper | skipped: {p['paper_skipped']} |" + " |" * 9)
+    ref = next((r for r in p["runs"].values() if r.get("vertices")), None)
+    verts = f"{ref['vertices'][0]} → {ref['vertices'][1]}" if ref else "—"
+    cells = []
+    for c in configs:
+        r = p["runs"].get(c)
+        if r is None:
+            cells.append("skipped" if c == "paper" and p["paper_skipped"] else "—")
             continue
-        for r in (lo, en):
-            if r is not None and r["exit_code"] != 0:
-                failures.append(f"{n} {mode} it={r['iterations']}: exit {r['exit_code']}: {r['message']}")
-            for tag, rc in (r or {}).get("eval_exit_codes", {}).items():
-                if rc != 0:
-                    failures.append(f"{n} {mode} it={r['iterations']} eval {tag}: exit {rc}: {r['eval'][tag]['error']}")
-        ref = lo if lo and lo["exit_code"] == 0 else en
-        verts = f"{ref['vertices'][0]} → {ref['vertices'][1]}" if ref and ref.get("vertices") else "—"
-        g = lambda r, k: get(r, "eval", "gt", k)
-        cell = lambda k, f: f"{f(g(lo, k))} → {f(g(en, k))}"
-        am = lambda r: (f"{fmt(get(r, 'approximation_m1_as_m2', 'error_mean'))} / "
-                        f"{fmt(get(r, 'approximation_m1_as_m2', 'error_max'))}")
-        tm = lambda r: "fail" if r and r["exit_code"] else fmt(get(r, "time_total_s"), 1)
-        md.append(f"| {n} | {p['kind']} | {verts} | {mode} | {get(ref, 'landmarks') or '—'} | "
-                  f"{get(en, 'constraints_total') or '—'} | {cell('mean', fmt)} | {cell('median', fmt)} | "
-                  f"{cell('le_0_05', pct)} | {cell('le_0_10', pct)} | {am(lo)} | {am(en)} | "
-                  f"{pct(get(lo, 'flipped_share_m1_as_m2'))} → {pct(get(en, 'flipped_share_m1_as_m2'))} | "
-                  f"{tm(lo)} / {tm(en)} s |")
-        a, b = g(lo, "mean"), g(en, "mean")
-        if a is not None and b is not None:
-            entry = (f"{n} ({mode}): mean {a:.4f} → {b:.4f} ({100 * (b - a) / a:+.1f} %), median "
-                     f"{g(lo, 'median'):.4f} → {g(en, 'median'):.4f}, ≤ 0.05 {pct(g(lo, 'le_0_05'))} → "
-                     f"{pct(g(en, 'le_0_05'))}, > 0.25 (the tail) {pct(tail(lo))} → {pct(tail(en))}")
-            (worse if b > a else better).append(entry)
+        if r["exit_code"] != 0:
+            failures.append(f"{n} {c}: exit {r['exit_code']}: {r['message']}")
+            cells.append("fail")
+            continue
+        for tag, rc in r["eval_exit_codes"].items():
+            if rc != 0:
+                failures.append(f"{n} {c} eval {tag}: exit {rc}: {r['eval'][tag]['error']}")
+        cells.append(f"{fmt(get(r, 'eval', 'gt', 'mean'))} / {fmt(get(r, 'eval', 'gt', 'median'))}")
+    md.append(f"| {n} | {verts} | " + " | ".join(cells) + " |")
 
-ident = [n for n in order if any("identity" in r.get("eval", {}) for r in pairs[n]["runs"])]
+for title, key, f in (("Flipped share of M1′ / M2′", None, None),
+                      ("Coverage of M2 by M1′", "coverage_m1_as_m2", pct),
+                      ("Time (`lsmap map`'s total, s; registration part in brackets)", "time", None)):
+    md += ["", f"## {title}", "", "| pair | " + " | ".join(labels.get(c, c) for c in configs) + " |",
+           "|---|" + "---|" * len(configs)]
+    for n in order:
+        cells = []
+        for c in configs:
+            r = pairs[n]["runs"].get(c)
+            if r is None or r["exit_code"] != 0:
+                cells.append("—")
+            elif key is None:
+                cells.append(f"{pct(r['flipped_share_m1_as_m2'])} / {pct(r['flipped_share_m2_as_m1'])}")
+            elif key == "time":
+                reg = r["time_register_s"]
+                cells.append(f"{r['time_total_s']:.1f}" + (f" ({reg:.1f})" if reg else ""))
+            else:
+                cells.append(f(r[key]))
+        md.append(f"| {n} | " + " | ".join(cells) + " |")
+
+# Registration: which side was kept.
+regs = [(n, c) for n in order for c in configs if get(pairs[n]["runs"].get(c), "registration")]
+if regs:
+    md += ["", "## Registration: kept or rejected (SideRegistration)", "",
+           "| pair | config | start | M1′ kept | M2′ kept | M1′ flipped LS (enriched / landmarks-only) → registered |",
+           "|---|---|---|---|---|---|"]
+    for n, c in regs:
+        g = pairs[n]["runs"][c]["registration"]
+        a, b = g.get("m1_as_m2", {}), g.get("m2_as_m1", {})
+        kept = lambda s: "skipped" if s.get("skipped") else ("yes" if s.get("accepted") else "no")
+        md.append(f"| {n} | {c} | {a.get('start', '—')} | {kept(a)} | {kept(b)} | "
+                  f"{pct(a.get('flipped_before'))} / {pct(a.get('flipped_landmarks_only'))} → "
+                  f"{pct(a.get('flipped_after'))} |")
+
+ident = [n for n in order if any("identity" in r.get("eval", {}) for r in pairs[n]["runs"].values())]
 if ident:
-    md += ["", "### Same-triangulation SHREC'19 pairs scored against the exact identity", "",
-           "The landmarks come from the FARM GT; here the same maps are also scored against the exact answer "
-           "(vertex i ↔ vertex i).", "",
-           "| pair | mode | GT mean LO → EN (FARM) | identity mean LO → EN | identity median LO → EN | "
-           "identity ≤ 0.05 LO → EN |", "|---|---|---|---|---|---|"]
+    md += ["", "## Same-triangulation SHREC'19 pairs scored against the exact identity", "",
+           "| pair | " + " | ".join(labels.get(c, c) for c in configs) + " |", "|---|" + "---|" * len(configs)]
     for n in ident:
-        for mode in ("fast", "paper"):
-            lo, en = find(pairs[n], mode, 0), find(pairs[n], mode, 3)
-            if lo is None or en is None:
-                continue
-            gi = lambda r, k: get(r, "eval", "identity", k)
-            gf = lambda r, k: get(r, "eval", "gt", k)
-            md.append(f"| {n} | {mode} | {fmt(gf(lo, 'mean'))} → {fmt(gf(en, 'mean'))} | "
-                      f"{fmt(gi(lo, 'mean'))} → {fmt(gi(en, 'mean'))} | {fmt(gi(lo, 'median'))} → "
-                      f"{fmt(gi(en, 'median'))} | {pct(gi(lo, 'le_0_05'))} → {pct(gi(en, 'le_0_05'))} |")
+        md.append(f"| {n} | " + " | ".join(
+            fmt(get(pairs[n]["runs"].get(c), "eval", "identity", "mean")) for c in configs) + " |")
 
-md += ["", "## Enriched vs landmarks-only", ""]
-if worse:
-    md += [f"**Enrichment made the GT error larger on {len(worse)} of {len(worse) + len(better)} "
-           "pair × mode runs** (mean GT error, LO → EN):", ""] + [f"- {w}" for w in worse] + [""]
-else:
-    md += ["Enrichment lowered the mean GT error on every pair × mode run.", ""]
-if better:
-    md += [f"Enrichment lowered the mean GT error on {len(better)} runs:", ""] + [f"- {b}" for b in better] + [""]
-md += ["## Run-to-run reproducibility", ""]
+md += ["", "## Summary over the pairs", "", "| configuration | pairs | mean of GT means | median of GT means |",
+       "|---|---|---|---|"]
+for c in configs:
+    v = [get(pairs[n]["runs"].get(c), "eval", "gt", "mean") for n in order]
+    v = [x for x in v if x is not None]
+    if v:
+        md.append(f"| {labels.get(c, c)} | {len(v)} | {statistics.mean(v):.4f} | {statistics.median(v):.4f} |")
+if "fast" in configs:
+    for other in ("lo", "fastnr"):
+        if other not in configs:
+            continue
+        worse = [n for n in order
+                 if get(pairs[n]["runs"].get("fast"), "eval", "gt", "mean") is not None
+                 and get(pairs[n]["runs"].get(other), "eval", "gt", "mean") is not None
+                 and pairs[n]["runs"]["fast"]["eval"]["gt"]["mean"] > pairs[n]["runs"][other]["eval"]["gt"]["mean"]]
+        md += ["", f"fast default worse than {labels[other]} on: " + (", ".join(worse) if worse else "no pair") + "."]
+
+md += ["", "## Run-to-run reproducibility", ""]
 reps = [n for n in order if pairs[n].get("repeat")]
 for n in reps:
-    a, b = find(pairs[n], "fast", 3), pairs[n]["repeat"]
-    if b["exit_code"] != 0:
-        failures.append(f"{n} fast it=3 (repeat): exit {b['exit_code']}: {b['message']}")
-    if a is None or a["exit_code"] != 0 or b["exit_code"] != 0:
-        continue
-    ma, mb = get(a, "eval", "gt", "mean"), get(b, "eval", "gt", "mean")
-    rel = abs(ma - mb) / ma if ma and mb is not None else float("nan")
-    same = a["constraints_total"] == b["constraints_total"] and rel < 1e-6
-    md += [f"`{n}`, fast, 3 iterations, {threads} threads, the same command twice: constraints "
-           f"{a['constraints_total']} vs {b['constraints_total']}, GT mean {fmt(get(a, 'eval', 'gt', 'mean'), 5)} vs "
-           f"{fmt(get(b, 'eval', 'gt', 'mean'), 5)}, approx. mean {fmt(get(a, 'approximation_m1_as_m2', 'error_mean'), 6)} "
-           f"vs {fmt(get(b, 'approximation_m1_as_m2', 'error_mean'), 6)} — "
-           + (f"the same (relative GT-mean difference {rel:.1e})." if same else
-              f"**not bit-reproducible** (relative GT-mean difference {rel:.1e}): with {threads} threads the "
-              "solves differ at rounding level from run to run and enrichment's discrete choices can amplify "
-              "that, so treat small differences in the table as noise."), ""]
+    rp = pairs[n]["repeat"]
+    md.append(f"`{n}`, fast default, `--threads {threads}`, the same command twice: exit {rp['exit_code']}, "
+              f"M1′ and M2′ {'byte-identical' if rp['byte_identical'] else '**differ**'}.")
 if not reps:
-    md += ["Not measured (GT_REPEAT_PAIR empty or not run).", ""]
-md += ["## Failures", ""] + ([f"- {f}" for f in failures] if failures else
-                            ["None: every `gt-landmarks`, `lsmap map` and `lsmap eval` run exited with 0."])
-md += ["", "Columns: *approx.* = approximation error of M1′ to M2 (distance to M2's surface / M2's bbox diagonal); "
-       "*flipped* = share of M1′ faces whose normal is > 90° from M2's at the closest point; *time* = "
-       "`lsmap map`'s own total (load to write, metrics included). Per-run details, curves and the "
-       "M2′ → M1 metrics are in `ground-truth.json`; scratch outputs in `.cache/ground-truth/`.", ""]
+    md.append("Not measured (GT_REPEAT_PAIR empty or not run).")
+md += ["", "## Failures", ""] + ([f"- {f}" for f in failures] if failures else
+                                ["None: every `gt-landmarks`, `lsmap map` and `lsmap eval` run exited with 0."])
+md += ["", "*flipped* = share of faces whose normal is > 90° from the target's at the closest point; *coverage* = "
+       "share of M2's area hit by the image of M1 (docs/map-metrics.md); *time* = `lsmap map`'s own total (load to "
+       "write, metrics included). Per-run details are in `ground-truth.json`; scratch outputs in "
+       "`.cache/ground-truth/`.", ""]
 with open(os.path.join(here, "perf-reports", "ground-truth.md"), "w") as out:
     out.write("\n".join(md))
 print("\n".join(md))
