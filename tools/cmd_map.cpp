@@ -63,6 +63,7 @@ nlohmann::json registration_json(const SideRegistration& side) {
   return {{"accepted", side.accepted},
           {"skipped", side.skipped},
           {"start", to_string(side.start)},
+          {"retried", side.retried},
           {"error_mean_before", side.error_before},
           {"error_mean_landmarks_only", side.error_landmarks_only},
           {"error_mean_after", side.error_after},

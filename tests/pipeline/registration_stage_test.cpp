@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include "../register/procedural.h"
 #include "generated_meshes.h"
@@ -347,6 +349,43 @@ TEST(RegistrationStage, RegistrationBeatsLandmarksOnlyAndUnfoldsOnAGroundTruthPa
     EXPECT_TRUE(side.accepted);
     EXPECT_EQ(side.stats.iteration_seconds.size(), static_cast<size_t>(side.stats.iterations));
   }
+}
+
+// The demo pair (CGAL cow -> bull, data/demo's 36 landmarks, 1 iteration as
+// the perf gate's map-cow-bull-fast): M1' registered from the landmarks-only
+// map stays 1.35 % of the diagonal off the bull (rejected), from the enriched
+// one 1.08 % (kept: the enriched M' itself is farther off), so the stage tries
+// the other start and keeps it; M2' is kept from the first start.
+TEST(RegistrationStage, RetriesTheOtherStartWhenTheFirstIsRejected) {
+  LSMAP_REQUIRE_CORPUS();
+  const Mesh cow = read_mesh(test::cgal_mesh("cow.off"));
+  const Mesh bull = read_mesh(test::cgal_mesh("bull.off"));
+  std::ifstream in(test::source_file("data/demo/cow_bull_landmarks.csv"));
+  ASSERT_TRUE(in) << "data/demo/cow_bull_landmarks.csv";
+  Landmarks lm;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream row(line);
+    Index i = 0, j = 0;
+    char comma = 0;
+    ASSERT_TRUE(row >> i >> comma >> j) << line;
+    lm.push_back({"", MeshPoint::at_vertex(i), MeshPoint::at_vertex(j)});
+  }
+  ASSERT_EQ(lm.size(), 36u);
+  const MapResult r = map_surfaces(cow, bull, lm, options(MapMode::fast, 1, RegisterMode::arap));
+  const SideRegistration& m1 = r.registration[0];
+  const SideRegistration& m2 = r.registration[1];
+  std::printf("M1': retried %d, start %s, accepted %d, error %.5f / LO %.5f -> %.5f\n", m1.retried,
+              to_string(m1.start).c_str(), m1.accepted, m1.error_before, m1.error_landmarks_only,
+              m1.error_after);
+  EXPECT_TRUE(m1.retried);
+  EXPECT_EQ(m1.start, RegisterStart::enriched);
+  EXPECT_TRUE(m1.accepted);
+  EXPECT_LE(r.m1_as_m2_metrics.flipped_share,
+            std::min(m1.flipped_before, m1.flipped_landmarks_only));
+  EXPECT_FALSE(m2.retried);
+  EXPECT_EQ(m2.start, RegisterStart::landmarks);
+  EXPECT_TRUE(m2.accepted);
 }
 
 }  // namespace lsmap

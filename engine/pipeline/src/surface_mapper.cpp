@@ -316,17 +316,29 @@ void SurfaceMapper::register_sides() {
       out.error_landmarks_only = out.error_before;
       out.flipped_landmarks_only = out.flipped_before;
     }
-    Points moved = out.start == RegisterStart::landmarks ? s.landmarks_only[i] : x.mapped;
-    out.stats =
-        register_surface(*x.mesh, *there.mesh, *there.surface, fixed, fixed_targets, moved, ro);
-    measure(moved, out.error_after, out.flipped_after);
     // Keep the registered M' only if it still lies on the other surface and
     // folds no more than either least-squares map (SideRegistration).
     const Scalar flipped_bound = std::min(out.flipped_before, out.flipped_landmarks_only);
     const Scalar error_bound = std::min(out.error_before, out.error_landmarks_only);
-    out.accepted = out.flipped_after <= flipped_bound &&
-                   out.error_after <= std::max(error_bound, kMaxRegisteredApproximationError);
-    if (out.accepted) x.mapped = std::move(moved);
+    auto attempt = [&](RegisterStart start) {
+      out.start = start;
+      Points moved = start == RegisterStart::landmarks ? s.landmarks_only[i] : x.mapped;
+      out.stats =
+          register_surface(*x.mesh, *there.mesh, *there.surface, fixed, fixed_targets, moved, ro);
+      measure(moved, out.error_after, out.flipped_after);
+      out.accepted = out.flipped_after <= flipped_bound &&
+                     out.error_after <= std::max(error_bound, kMaxRegisteredApproximationError);
+      if (out.accepted) x.mapped = std::move(moved);
+    };
+    attempt(s.options.register_start);
+    // Rejected: the other least-squares map may register well where this one
+    // did not (cow -> bull's M1' from the landmarks-only start is held 1.4 %
+    // off the bull, from the enriched one 1.1 %), so it gets one try.
+    if (!out.accepted && s.iterations > 0) {
+      out.retried = true;
+      attempt(s.options.register_start == RegisterStart::landmarks ? RegisterStart::enriched
+                                                                   : RegisterStart::landmarks);
+    }
   });
   s.times.registration += t.seconds();
   s.registered = true;

@@ -40,14 +40,18 @@ struct MappedMetrics {
 /// registration started from): the stage exists to unfold the map, and on
 /// pairs far from isometric (the thesis' thick and thin tori) the shape term
 /// can hold M' off the surface and fold it instead. A rejected side keeps the
-/// enriched M' (what fast mode without registration gives). A side whose
+/// enriched M' (what fast mode without registration gives). A side rejected
+/// from its start (and enriched, so the two maps differ) is registered once
+/// more from the other least-squares map (`retried`; `start`, `stats` and the
+/// `*_after` fields are then the second try's). A side whose
 /// enriched M' already lies on the other surface and is not folded (see
 /// kSkipRegistrationError) is not registered at all (`skipped`).
 struct SideRegistration {
   RegistrationStats stats;
-  RegisterStart start = RegisterStart::landmarks;  ///< the M' it started from
-  bool accepted = false;                           ///< the registered positions were kept
-  bool skipped = false;  ///< not registered: the enriched M' was already on the surface, unfolded
+  RegisterStart start = RegisterStart::landmarks;  ///< the M' it started from (last try)
+  bool retried = false;   ///< the first start was rejected and the other one was tried
+  bool accepted = false;  ///< the registered positions were kept
+  bool skipped = false;   ///< not registered: the enriched M' was already on the surface, unfolded
   /// Approximation error mean (diagonals) and flipped share of the enriched
   /// least-squares M' (before), of the landmarks-only one, and of the
   /// registered M' (after).
