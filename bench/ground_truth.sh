@@ -62,6 +62,9 @@ mkdir -p "$scratch" "$here/perf-reports"
 runs="$scratch/runs.tsv"
 : >"$runs"
 start_all=$(date +%s.%N)
+# The commit the run starts from (HEAD may move while it runs).
+commit_at_start="$(git -C "$here" rev-parse --short HEAD)"
+dirty_at_start="$(git -C "$here" status --porcelain --untracked-files=no | head -c 1)"
 
 # run_eval NAME DIR M2 GT BASE TAG: lsmap eval of DIR/m1_as_m2.obj into DIR/eval-TAG.json.
 run_eval() {
@@ -150,14 +153,12 @@ done
 end_all=$(date +%s.%N)
 
 python3 - "$here" "$runs" "$threads" "$count" "$eval_max" "$paper_max" \
-  "$(echo "$end_all - $start_all" | bc)" "$shared" "${configs[*]}" <<'PY'
-import datetime, json, os, statistics, subprocess, sys
+  "$(echo "$end_all - $start_all" | bc)" "$shared" "${configs[*]}" "$commit_at_start" "$dirty_at_start" <<'PY'
+import datetime, json, os, statistics, sys
 
-here, runs_path, threads, count, eval_max, paper_max, total_wall, shared, configs = sys.argv[1:10]
+here, runs_path, threads, count, eval_max, paper_max, total_wall, shared, configs, commit, dirty = sys.argv[1:12]
 configs = configs.split()
-git = lambda *a: subprocess.run(["git", "-C", here, *a], capture_output=True, text=True).stdout.strip()
-commit = git("rev-parse", "--short", "HEAD")
-dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
+dirty = bool(dirty)
 date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
 labels = {"lo": "landmarks only", "paper": "paper", "fastnr": "fast, no registration",
           "fast": "fast default", "fast-landmarks": "fast, start landmarks",
