@@ -136,6 +136,7 @@ void run_register_eval(const RegisterEvalOptions& o) {
     MapOptions mo;
     mo.mode = MapMode::fast;
     mo.iterations = s == "lo" ? 0 : o.map_iterations;
+    mo.register_mode = RegisterMode::none;  // the least-squares maps: the starts to register
     mo.compute_metrics = false;
     Timer t;
     const MapResult r = map_surfaces(m1, m2, landmarks, mo);
