@@ -102,14 +102,19 @@ diag = sum((max(x) - min(x)) ** 2 for x in xs) ** 0.5
 limit = rep["metrics"]["m1_as_m2"]["error_max"] * diag
 assert worst <= limit * (1 + 1e-6) + 1e-9, (worst, limit)
 PY
-# Fast mode registers by default; the tori share their grid, so the landmarks' similarity is
-# close to the identity; the warnings are a list of strings.
+# Fast mode registers by default, from the landmarks-only map; E2's enriched maps already lie on
+# the other torus, unfolded, so both sides take the early-out (skipped, no iteration). The tori
+# share their grid, so the landmarks' similarity is close to the identity; the warnings are a
+# list of strings.
 python3 - "$out/report.json" <<'PY' || fail "report: registration, alignment or warnings wrong"
 import json, sys
 r = json.load(open(sys.argv[1]))
 assert r["options"]["register"] == "arap", r["options"]["register"]
-st = r["registration"]["m1_as_m2"]
-assert st["iterations"] > 0 and len(st["iteration_s"]) == st["iterations"]
+assert r["options"]["register_start"] == "landmarks", r["options"]["register_start"]
+for d in ("m1_as_m2", "m2_as_m1"):
+    st = r["registration"][d]
+    assert st["skipped"] and not st["accepted"] and st["iterations"] == 0, st
+    assert st["iteration_s"] == [] and st["start"] == "landmarks", st
 a = r["alignment"]
 assert a["fitted"] and len(a["rotation"]) == 3 and all(len(row) == 3 for row in a["rotation"])
 assert isinstance(r["warnings"], list) and all(isinstance(w, str) for w in r["warnings"])
@@ -118,6 +123,19 @@ for d in ("m1_as_m2", "m2_as_m1"):
     assert 0.9 < m["coverage"] <= 1.0, m["coverage"]
     q = m["area_distortion"]; assert 0 < q["p1"] <= q["p50"] <= q["p99"], q
 PY
+# Landmarks only (no early-out: 1-2 % off the surface), from the enriched start: it registers,
+# and a start that is not landmarks or enriched is a usage error.
+expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/start" --threads 1 --progress none --iterations 0 --register-start enriched
+python3 - "$tmp/start/report.json" <<'PY' || fail "report: --register-start enriched --iterations 0 wrong"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["options"]["register_start"] == "enriched", r["options"]["register_start"]
+st = r["registration"]["m1_as_m2"]
+assert not st["skipped"] and st["start"] == "enriched" and not st["retried"], st
+assert st["iterations"] > 0 and len(st["iteration_s"]) == st["iterations"], st
+assert st["error_mean_landmarks_only"] == st["error_mean_before"], st  # no iteration: one map
+PY
+expect_exit 2 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --register-start middle
 # --register none: no registration in the report; paper mode's default is none.
 expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/noreg" --threads 1 --progress none --register none --iterations 1
 [[ $(json_get "$tmp/noreg/report.json" '["options"]["register"]') == none ]] || fail "--register none not honoured"
