@@ -5,6 +5,7 @@
 // Mesh argument: 0 = CGAL armadillo (26k vertices), 1 = the thesis' horse (48k).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -68,6 +69,39 @@ void BM_AnalyzeFactorize(benchmark::State& state) {
     sys.set_constraints(pts);
     benchmark::DoNotOptimize(sys.solver().factor_nnz());
   }
+  label(state, m);
+}
+
+// Both sides of a map whose meshes have one connectivity (a pose pair): the
+// matrices K of two systems on the same mesh with other constraints, analyzed
+// and factorized one after the other, with separate analyses (arg 1 = 0) or the
+// second copying the first's (1). Counters: the second side's analyze seconds.
+void BM_AnalyzeFactorizePair(benchmark::State& state) {
+  const auto& m = bench_mesh(static_cast<int>(state.range(0)));
+  const bool share = state.range(1) != 0;
+  const auto pts = constraints(m, 200);
+  lsmap::LeastSquaresMesh a(m), b(m);
+  a.set_constraints({pts.begin(), pts.begin() + 100});
+  b.set_constraints({pts.begin() + 100, pts.end()});
+  const lsmap::SparseMatrix Ka = a.solver().matrix(), Kb = b.solver().matrix();
+  double second_analyze = 0;
+  for (auto _ : state) {
+    lsmap::SharedAnalysis shared;
+    lsmap::CholeskySolver sa, sb;
+    if (share) {
+      sa.compute(Ka, shared);
+      sb.compute(Kb, shared);
+    } else {
+      sa.compute(Ka);
+      sb.compute(Kb);
+    }
+    second_analyze += sb.analyze_seconds();
+    benchmark::DoNotOptimize(sb.factor_nnz());
+  }
+  state.counters["shared"] = share ? 1 : 0;
+  state.counters["analyze2_ms"] =
+      1e3 * second_analyze /
+      static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
   label(state, m);
 }
 
@@ -210,6 +244,7 @@ const lsmap::ThreadLimit kThreads(2);  // CI and this machine: 2 cores
 
 BENCHMARK(BM_Laplacian)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalyzeFactorize)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AnalyzeFactorizePair)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Refactorize)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Solve)->ArgsProduct({{0, 1}, {1, 3, 32}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HatBlock)->ArgsProduct({{0, 1}, {1, 32}})->Unit(benchmark::kMillisecond);

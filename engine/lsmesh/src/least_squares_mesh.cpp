@@ -86,14 +86,18 @@ SparseMatrix LeastSquaresMesh::constraint_columns(const std::vector<MeshPoint>& 
   return C;
 }
 
-void LeastSquaresMesh::set_constraints(std::vector<MeshPoint> points) {
+void LeastSquaresMesh::set_constraints(std::vector<MeshPoint> points, SharedAnalysis* shared) {
   const SparseMatrix C = constraint_columns(points);
   check_every_component_constrained(L_, points, mesh_->source());
   SparseMatrix K = LtL_ + SparseMatrix(C * C.transpose());
   K.makeCompressed();
   constraints_ = std::move(points);
   try {
-    solver_.compute(K);
+    if (shared != nullptr) {
+      solver_.compute(K, *shared);
+    } else {
+      solver_.compute(K);
+    }
   } catch (const ResourceError& e) {
     throw ResourceError(error_message(mesh_->source(), "", e.what()));
   } catch (const NumericalError& e) {

@@ -157,6 +157,11 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
     s.times.guard = tg.seconds();
   }
 
+  // Meshes with one face array (poses of one mesh) have one matrix pattern:
+  // the second side copies the first side's METIS analysis (issue 16, item 3).
+  const bool same_connectivity = m1.num_vertices() == m2.num_vertices() &&
+                                 m1.num_faces() == m2.num_faces() && m1.faces() == m2.faces();
+  SharedAnalysis shared_analysis;
   // Landmark constraints: M1 at src, aimed at dst on M2; M2 the reverse.
   auto constrain = [&](Side i) {
     MappingSide& x = s.sides[i];
@@ -187,7 +192,7 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
     for (size_t j = 0; j < targets.size(); ++j)
       x.targets.row(static_cast<Index>(j)) = targets[j].transpose();
     Timer tf;
-    x.system->set_constraints(std::move(points));
+    x.system->set_constraints(std::move(points), same_connectivity ? &shared_analysis : nullptr);
     s.times.factorize[side_index(i)] = tf.seconds();
   };
   report_progress(s.options.progress, "factorize", 0, 2);

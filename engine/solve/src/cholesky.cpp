@@ -581,7 +581,58 @@ const CholeskySolver::Impl& CholeskySolver::impl(const char* where) const {
   return *impl_;
 }
 
-void CholeskySolver::analyze(const SparseMatrix& A) {
+// ---------------------------------------------------------------------------
+
+struct SharedAnalysis::Impl {
+  Impl() {
+    cholmod_start(&common);
+    common.print = 0;
+    common.error_handler = nullptr;
+  }
+  ~Impl() {
+    cholmod_free_factor(&symbolic, &common);
+    cholmod_finish(&common);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  std::mutex mutex;  // one analyze(A, shared) at a time
+  cholmod_common common{};
+  cholmod_factor* symbolic = nullptr;  // the kept analysis (null: none yet)
+  Ordering ordering = Ordering::metis;
+  FactorKind kind = FactorKind::supernodal;
+  std::vector<Index> pattern_outer;
+  std::vector<Index> pattern_inner;
+  double flops = 0;
+  int reuses = 0;
+  int analyses = 0;
+};
+
+SharedAnalysis::SharedAnalysis() : impl_(std::make_unique<Impl>()) {}
+SharedAnalysis::~SharedAnalysis() = default;
+SharedAnalysis::SharedAnalysis(SharedAnalysis&&) noexcept = default;
+SharedAnalysis& SharedAnalysis::operator=(SharedAnalysis&&) noexcept = default;
+
+int SharedAnalysis::reuses() const {
+  if (!impl_) return 0;
+  const std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->reuses;
+}
+
+int SharedAnalysis::analyses() const {
+  if (!impl_) return 0;
+  const std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->analyses;
+}
+
+void CholeskySolver::analyze(const SparseMatrix& A) { analyze_with(A, nullptr); }
+
+void CholeskySolver::analyze(const SparseMatrix& A, SharedAnalysis& shared) {
+  if (!shared.impl_) throw_usage("analyze", "the shared analysis was moved from");
+  analyze_with(A, &shared);
+}
+
+void CholeskySolver::analyze_with(const SparseMatrix& A, SharedAnalysis* shared) {
   Impl& s = impl("analyze");
   check_square(A, "analyze");
   s.free_factors();
@@ -610,26 +661,61 @@ void CholeskySolver::analyze(const SparseMatrix& A) {
 
   cholmod_sparse a = sparse_view(A, -1);
   Timer timer;
-  {
-    // METIS (through GKlib) draws from one process-wide random generator: two
-    // orderings at once interleave its draws, so each side's permutation (and
-    // with it the factor's round-off) changed from run to run at two threads.
-    // One ordering at a time keeps every ordering what it is on one thread.
-    static std::mutex ordering_mutex;
-    const std::lock_guard<std::mutex> lock(ordering_mutex);
-    s.L = cholmod_analyze(&a, &s.common);
-  }
-  if (s.L == nullptr || s.common.status < CHOLMOD_OK) {
-    cholmod_free_factor(&s.L, &s.common);
-    s.fail("analyze", "cholmod_analyze");
+  std::unique_lock<std::mutex> shared_lock;
+  SharedAnalysis::Impl* keep = shared != nullptr ? shared->impl_.get() : nullptr;
+  if (keep != nullptr) shared_lock = std::unique_lock<std::mutex>(keep->mutex);
+  // Reuse only an analysis of this very pattern, ordering and factor kind.
+  const bool reuse = keep != nullptr && keep->symbolic != nullptr &&
+                     static_cast<Index>(keep->symbolic->n) == s.n &&
+                     keep->ordering == s.options.ordering && keep->kind == s.options.kind &&
+                     keep->pattern_outer == s.pattern_outer &&
+                     keep->pattern_inner == s.pattern_inner;
+  if (reuse) {
+    s.L = cholmod_copy_factor(keep->symbolic, &s.common);
+    if (s.L == nullptr || s.common.status < CHOLMOD_OK) {
+      cholmod_free_factor(&s.L, &s.common);
+      s.fail("analyze", "cholmod_copy_factor");
+    }
+    s.flops = keep->flops;
+    ++keep->reuses;
+  } else {
+    {
+      // METIS (through GKlib) draws from one process-wide random generator: two
+      // orderings at once interleave its draws, so each side's permutation (and
+      // with it the factor's round-off) changed from run to run at two threads.
+      // One ordering at a time keeps every ordering what it is on one thread.
+      static std::mutex ordering_mutex;
+      const std::lock_guard<std::mutex> lock(ordering_mutex);
+      s.L = cholmod_analyze(&a, &s.common);
+    }
+    if (s.L == nullptr || s.common.status < CHOLMOD_OK) {
+      cholmod_free_factor(&s.L, &s.common);
+      s.fail("analyze", "cholmod_analyze");
+    }
+    s.flops = s.common.fl;
   }
   s.symbolic = cholmod_copy_factor(s.L, &s.common);
   if (s.symbolic == nullptr || s.common.status < CHOLMOD_OK) {
     s.free_factors();
     s.fail("analyze", "cholmod_copy_factor");
   }
+  if (keep != nullptr && !reuse) {
+    // Keep this analysis for the next solver with the same pattern.
+    cholmod_factor* copy = cholmod_copy_factor(s.L, &keep->common);
+    if (copy != nullptr && keep->common.status >= CHOLMOD_OK) {
+      cholmod_free_factor(&keep->symbolic, &keep->common);
+      keep->symbolic = copy;
+      keep->ordering = s.options.ordering;
+      keep->kind = s.options.kind;
+      keep->pattern_outer = s.pattern_outer;
+      keep->pattern_inner = s.pattern_inner;
+      keep->flops = s.flops;
+    } else {
+      cholmod_free_factor(&copy, &keep->common);  // not kept: the next solver orders anew
+    }
+    ++keep->analyses;
+  }
   s.analyze_seconds = timer.seconds();
-  s.flops = s.common.fl;
 
   if (s.L->ordering != CHOLMOD_NATURAL && s.L->Perm != nullptr) {
     const Index* p = static_cast<const Index*>(s.L->Perm);
@@ -712,6 +798,11 @@ void CholeskySolver::factorize(const SparseMatrix& A) {
 
 void CholeskySolver::compute(const SparseMatrix& A) {
   analyze(A);
+  factorize(A);
+}
+
+void CholeskySolver::compute(const SparseMatrix& A, SharedAnalysis& shared) {
+  analyze(A, shared);
   factorize(A);
 }
 

@@ -53,7 +53,10 @@ class LeastSquaresMesh {
   /// Throws InputError naming a vertex if some connected component of L's graph
   /// (or an isolated vertex) holds no constraint, since K would be singular;
   /// NumericalError if CHOLMOD still finds K not positive definite.
-  void set_constraints(std::vector<MeshPoint> points);
+  /// With `shared`, the symbolic analysis comes from (or goes to) that
+  /// SharedAnalysis: a mesh with the same connectivity as one analyzed before
+  /// skips the ordering (K's pattern is LᵀL's for vertex and face constraints).
+  void set_constraints(std::vector<MeshPoint> points, SharedAnalysis* shared = nullptr);
 
   /// Appends constraint points as one rank-(points.size()) update of the factor.
   /// Requires set_constraints() first.

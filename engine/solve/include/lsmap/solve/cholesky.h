@@ -104,6 +104,41 @@ struct SolverInfo {
   int threads = 1;               ///< Threads the BLAS under CHOLMOD may use now.
 };
 
+class CholeskySolver;
+
+/// One symbolic analysis (fill-reducing ordering and factor structure) shared
+/// by the solvers of matrices with one lower-triangle pattern: the two sides
+/// of a map whose meshes have the same connectivity. The first
+/// CholeskySolver::analyze(A, shared) computes the analysis and keeps a copy;
+/// a later one whose pattern (and ordering and factor kind) is the same copies
+/// it instead of ordering again (METIS is most of analyze()'s time). Any other
+/// pattern is analyzed anew and replaces the kept copy. Reusing gives the same
+/// permutation and factor structure as a separate analysis of that pattern
+/// (METIS reseeds its generator at every call), so the solutions are the same.
+///
+/// Thread-safe: concurrent analyze(A, shared) calls run one at a time (the
+/// second waits for the first and copies its result). Move-only; it may
+/// outlive or die before the solvers that used it (they own their copies).
+class SharedAnalysis {
+ public:
+  SharedAnalysis();
+  ~SharedAnalysis();
+  SharedAnalysis(SharedAnalysis&&) noexcept;
+  SharedAnalysis& operator=(SharedAnalysis&&) noexcept;
+  SharedAnalysis(const SharedAnalysis&) = delete;
+  SharedAnalysis& operator=(const SharedAnalysis&) = delete;
+
+  /// analyze(A, *this) calls that copied the kept analysis instead of ordering.
+  int reuses() const;
+  /// analyze(A, *this) calls that ordered (and kept their analysis).
+  int analyses() const;
+
+ private:
+  friend class CholeskySolver;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// A stateful sparse Cholesky solver for symmetric positive definite matrices.
 ///
 /// Typical use (least-squares meshes, K = L^T L + alpha^2 S^T S):
@@ -140,6 +175,12 @@ class CholeskySolver {
   /// NumericalError if CHOLMOD runs out of memory.
   void analyze(const SparseMatrix& A);
 
+  /// analyze(A), or a copy of the analysis `shared` keeps when it was made for
+  /// the same lower-triangle pattern with the same ordering and factor kind
+  /// (see SharedAnalysis); otherwise analyzes A and keeps the result in `shared`.
+  /// @throws what analyze(A) throws.
+  void analyze(const SparseMatrix& A, SharedAnalysis& shared);
+
   /// Numeric factorization with the analysis of the last analyze().
   /// The lower triangle of `A` must have the analyzed pattern or a subset of it
   /// (UsageError otherwise: call analyze() again). Discards all update()s and
@@ -152,6 +193,10 @@ class CholeskySolver {
   /// analyze(A) followed by factorize(A).
   /// @throws what analyze() and factorize() throw.
   void compute(const SparseMatrix& A);
+
+  /// analyze(A, shared) followed by factorize(A).
+  /// @throws what analyze() and factorize() throw.
+  void compute(const SparseMatrix& A, SharedAnalysis& shared);
 
   /// Solves A X = B for all columns of B at once (B: n x k, any k >= 0).
   /// Throws UsageError without a factor, InputError if B does not have n rows,
@@ -248,6 +293,7 @@ class CholeskySolver {
 
  private:
   struct Impl;
+  void analyze_with(const SparseMatrix& A, SharedAnalysis* shared);
   Impl& impl(const char* where);
   const Impl& impl(const char* where) const;
   SolverOptions options_;
