@@ -6,9 +6,10 @@
 
 #include <cmath>
 
-#include "lsmap/core/error.h"
-#include "lsmap/spatial/surface_index.h"
 #include "generated_meshes.h"
+#include "lsmap/core/error.h"
+#include "lsmap/metrics/approximation.h"
+#include "lsmap/spatial/surface_index.h"
 
 namespace lsmap {
 namespace {
@@ -235,6 +236,34 @@ TEST(RoundTripError, BadInputThrows) {
   EXPECT_THROW(round_trip_error(s, s, {}, s.vertices()), InputError);
   map12[3].face = s.num_faces();
   EXPECT_THROW(round_trip_error(s, s, map12, s.vertices()), InputError);
+}
+
+// The mapper's metrics take the approximation error from the dense map (its
+// closest points) instead of querying the BVH again: both give the same numbers.
+TEST(ApproximationError, FromTheDenseMapEqualsTheQueriedOne) {
+  const Mesh s = icosphere(4);
+  Points p = s.vertices();
+  for (Index v = 0; v < p.rows(); ++v) {
+    p.row(v) *= 1.0 + 0.05 * std::sin(3.0 * v);  // off the sphere by up to 5 %
+  }
+  const Mesh moved = s.with_vertices(p);
+  const SurfaceIndex index(s);
+  const ApproximationError queried = approximation_error(moved, s, index, true);
+  const ApproximationError from_map = approximation_error(moved, s, dense_map(p, index), true);
+  EXPECT_GT(queried.mean, 0.005);
+  EXPECT_NEAR(from_map.mean, queried.mean, 1e-12);
+  EXPECT_NEAR(from_map.rms, queried.rms, 1e-12);
+  EXPECT_NEAR(from_map.max, queried.max, 1e-12);
+  EXPECT_EQ(from_map.evaluated, queried.evaluated);
+  EXPECT_EQ(from_map.normalizer, queried.normalizer);
+  EXPECT_LT((from_map.per_vertex - queried.per_vertex).cwiseAbs().maxCoeff(), 1e-12);
+
+  std::vector<MeshPoint> short_map = dense_map(p, index);
+  short_map.pop_back();
+  EXPECT_THROW(approximation_error(moved, s, short_map), InputError);
+  std::vector<MeshPoint> bad = dense_map(p, index);
+  bad[2] = MeshPoint::at_vertex(s.num_vertices());
+  EXPECT_THROW(approximation_error(moved, s, bad), InputError);
 }
 
 }  // namespace lsmap

@@ -14,7 +14,8 @@ MappedMetrics mapped_metrics(const MappingSides& sides, Side s,
   const MappingSide& there = sides[other(s)];
   const Mesh mapped = here.mesh->with_vertices(here.mapped);
   MappedMetrics out;
-  out.error = approximation_error(mapped, *there.mesh, *there.surface);
+  // The dense map holds every vertex's closest point already: no second query.
+  out.error = approximation_error(mapped, *there.mesh, dense);
   out.quality = triangle_quality(mapped);
   out.flipped_share = flipped_share(mapped, *there.mesh, *there.surface);
   // The map-level metrics are undefined for zero areas (a mesh or M'

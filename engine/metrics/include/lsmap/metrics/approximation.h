@@ -6,7 +6,10 @@
 /// box diagonal. The symmetric number (M2' to M1) is the same call with the
 /// other pair of meshes.
 
+#include <vector>
+
 #include "lsmap/mesh/mesh.h"
+#include "lsmap/mesh/mesh_point.h"
 
 namespace lsmap {
 
@@ -46,5 +49,15 @@ ApproximationError approximation_error(const Mesh& mapped, const Mesh& target,
 /// @throws InputError as approximation_error().
 ApproximationError approximation_error(const Mesh& mapped, const Mesh& target,
                                        const SurfaceIndex& target_index, bool per_vertex = false);
+
+/// approximation_error() from closest points already found: `closest[v]` is the
+/// closest point on `target` to vertex v of `mapped` (the dense map that
+/// dense_map() returns), so the mapper's metrics do not query the BVH a second
+/// time for the same vertices. Distances are |vertex - closest point|.
+/// @throws InputError as approximation_error(), or if `closest` does not have
+///         one point per vertex of `mapped` or a point lies outside `target`.
+ApproximationError approximation_error(const Mesh& mapped, const Mesh& target,
+                                       const std::vector<MeshPoint>& closest,
+                                       bool per_vertex = false);
 
 }  // namespace lsmap
