@@ -119,10 +119,22 @@ void BM_Solve(benchmark::State& state) {
   label(state, sys.mesh());
 }
 
+// Arg 2 = 1: on a simplicial factor (the system after one update), as the
+// field solves of an iteration run without the refactorization at its start.
 void BM_HatBlock(benchmark::State& state) {
-  auto& sys = bench_system(static_cast<int>(state.range(0)));
+  const int which = static_cast<int>(state.range(0));
+  static std::map<int, std::unique_ptr<lsmap::LeastSquaresMesh>> simplicial;
+  auto& slot = simplicial[which];
+  if (state.range(2) != 0 && !slot) {
+    slot = std::make_unique<lsmap::LeastSquaresMesh>(bench_mesh(which));
+    const auto pts = constraints(bench_mesh(which), 101);
+    slot->set_constraints({pts.begin(), pts.begin() + 100});
+    slot->add_constraints({pts.begin() + 100, pts.end()});  // supernodal -> simplicial
+  }
+  auto& sys = state.range(2) != 0 ? *slot : bench_system(which);
   for (auto _ : state) benchmark::DoNotOptimize(sys.hat_functions(0, state.range(1)));
   state.counters["columns"] = static_cast<double>(state.range(1));
+  state.counters["simplicial"] = static_cast<double>(state.range(2));
   label(state, sys.mesh());
 }
 
@@ -143,6 +155,104 @@ void BM_UpdateRank(benchmark::State& state) {
   }
   state.counters["rank"] = static_cast<double>(rank);
   state.counters["updates"] = 32;
+  label(state, m);
+}
+
+// One iteration's pairing rounds as fast mode runs them (issue 16, item 1): a
+// system with 1000 vertex constraints, already simplicial, then 8 rounds of 64
+// new vertex constraints each (one rank-64 update). Arg 1 = 0: today's round,
+// the update plus a refined 3-column solve of the whole system
+// (LeastSquaresMesh::solve(targets, 1)); 1: the update plus the sparse
+// correction at `candidates` rows only (CholeskySolver::solve_rows, 3 Bset
+// solves with b = alpha^2 (target - x_old) at the 64 new vertices). Arg 2: the
+// number of candidate rows evaluated per round. Arg 1 = 2: the updates alone
+// (what all variants share); 3: the update plus an unrefined full solve.
+void BM_PairingRound(benchmark::State& state) {
+  const auto& m = bench_mesh(static_cast<int>(state.range(0)));
+  const bool sparse = state.range(1) == 1;  // 0 and 3: full solves
+  const bool update_only = state.range(1) == 2;
+  const auto candidates_count = static_cast<lsmap::Index>(state.range(2));
+  constexpr int kRounds = 8, kBatch = 64, kBase = 1000;
+  static std::map<int, std::vector<lsmap::MeshPoint>> sampled;
+  auto& pts = sampled[static_cast<int>(state.range(0))];
+  if (pts.empty()) pts = constraints(m, kBase + 1 + kRounds * kBatch);
+  const lsmap::Index n = m.num_vertices();
+  std::vector<lsmap::Index> candidates;
+  for (lsmap::Index i = 0; i < candidates_count; ++i) candidates.push_back((i * 7919) % n);
+  for (auto _ : state) {
+    state.PauseTiming();
+    lsmap::LeastSquaresMesh sys(m);
+    sys.set_constraints({pts.begin(), pts.begin() + kBase});
+    sys.add_constraints({pts.begin() + kBase, pts.begin() + kBase + 1});  // -> simplicial
+    lsmap::Matrix targets(sys.num_constraints(), 3);
+    for (lsmap::Index j = 0; j < targets.rows(); ++j)
+      targets.row(j) = m.vertex(sys.constraints()[static_cast<size_t>(j)].vertices[0]).transpose();
+    const lsmap::Matrix x_old = sys.solve(targets, 1);
+    const lsmap::Scalar a2 = sys.options().alpha * sys.options().alpha;
+    state.ResumeTiming();
+    for (int r = 0; r < kRounds; ++r) {
+      const auto first = pts.begin() + kBase + 1 + r * kBatch;
+      const std::vector<lsmap::MeshPoint> batch(first, first + kBatch);
+      sys.add_constraints(batch);
+      lsmap::Matrix added(kBatch, 3);
+      std::vector<lsmap::Index> rows;
+      for (int i = 0; i < kBatch; ++i) {
+        rows.push_back(batch[static_cast<size_t>(i)].vertices[0]);
+        // A target 1 % of the diagonal away: the correction moves the mesh.
+        added.row(i) = m.vertex(rows.back()).transpose() +
+                       lsmap::Vec3(0.01, 0, 0).transpose() * m.bbox_diagonal();
+      }
+      if (update_only) continue;
+      if (sparse) {
+        lsmap::Matrix residual(kBatch, 3);
+        for (int i = 0; i < kBatch; ++i) residual.row(i) = a2 * (added.row(i) - x_old.row(rows[i]));
+        benchmark::DoNotOptimize(sys.solver().solve_rows(rows, residual, candidates));
+      } else {
+        lsmap::Matrix grown(targets.rows() + kBatch, 3);
+        grown << targets, added;
+        targets.swap(grown);
+        benchmark::DoNotOptimize(sys.solve(targets, state.range(1) == 3 ? 0 : 1));
+      }
+    }
+  }
+  state.counters["rounds"] = kRounds;
+  state.counters["batch"] = kBatch;
+  state.counters["candidates"] = static_cast<double>(candidates_count);
+  state.counters["variant"] = static_cast<double>(state.range(1));
+  label(state, m);
+}
+
+// Whether the refactorization at an iteration start pays (issue 16, item 3):
+// one fast-mode iteration's field solves (voronoi_diagram, blocks of 32,
+// group separation 4) on the horse with `constraints` constraints, on the
+// simplicial factor the last iteration's updates left (arg 1 = 0), or
+// refactorized first (1, the refactorization timed with them, plus the
+// conversion back to simplicial that the next update pays).
+void BM_IterationStart(benchmark::State& state) {
+  const auto& m = bench_mesh(static_cast<int>(state.range(0)));
+  const bool refactorize = state.range(1) != 0;
+  const auto count = static_cast<lsmap::Index>(state.range(2));
+  const auto pts = constraints(m, count + 1);
+  lsmap::VoronoiOptions opt;
+  opt.block_columns = 32;
+  opt.parallel = true;
+  opt.group_separation = 4;
+  lsmap::Index columns = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    lsmap::LeastSquaresMesh sys(m);
+    sys.set_constraints({pts.begin(), pts.begin() + count - 1});
+    sys.add_constraints({pts.begin() + count - 1, pts.begin() + count});  // simplicial
+    state.ResumeTiming();
+    if (refactorize) sys.refactorize();
+    const auto d = lsmap::voronoi_diagram(sys, opt);
+    columns = d.field_columns;
+    if (refactorize) sys.add_constraints({pts.begin() + count, pts.end()});  // converts again
+    benchmark::DoNotOptimize(d.nodes.data());
+  }
+  state.counters["constraints"] = static_cast<double>(count);
+  state.counters["field_columns"] = static_cast<double>(columns);
+  state.counters["refactorize"] = refactorize ? 1 : 0;
   label(state, m);
 }
 
@@ -247,11 +357,29 @@ BENCHMARK(BM_AnalyzeFactorize)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalyzeFactorizePair)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Refactorize)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Solve)->ArgsProduct({{0, 1}, {1, 3, 32}})->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_HatBlock)->ArgsProduct({{0, 1}, {1, 32}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HatBlock)->ArgsProduct({{0, 1}, {1, 32}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_UpdateRank)
     ->ArgsProduct({{0}, {1, 8, 32}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
+BENCHMARK(BM_PairingRound)
+    ->Args({1, 2, 0})
+    ->Args({1, 0, 0})
+    ->Args({1, 3, 0})
+    ->Args({1, 1, 64})
+    ->Args({1, 1, 256})
+    ->Args({1, 1, 2048})
+    ->Args({0, 2, 0})
+    ->Args({0, 0, 0})
+    ->Args({0, 3, 0})
+    ->Args({0, 1, 64})
+    ->Args({0, 1, 256})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
+BENCHMARK(BM_IterationStart)
+    ->ArgsProduct({{1}, {0, 1}, {400, 1600}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
 BENCHMARK(BM_NearestVertex)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LaplaceVoronoi)
     ->ArgsProduct({{0}, {1, 32}, {0, 4}})

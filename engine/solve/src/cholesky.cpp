@@ -229,6 +229,15 @@ struct Workspace {
   cholmod_dense* X = nullptr;  // solution, when the caller's storage cannot take it directly
   cholmod_dense* Y = nullptr;
   cholmod_dense* E = nullptr;
+  // Sparse-right-hand-side solves (solve_rows): their own X and Y (other
+  // shapes than the dense solves'), the computed set, the pattern of Bset and
+  // a zero right-hand side of n rows that each solve fills and clears.
+  cholmod_dense* Xb = nullptr;
+  cholmod_dense* Yb = nullptr;
+  cholmod_sparse* Xset = nullptr;
+  std::vector<Index> bset_p;
+  std::vector<Index> bset_i;
+  std::vector<Scalar> b;
 
   Workspace() {
     cholmod_start(&common);
@@ -239,6 +248,9 @@ struct Workspace {
     cholmod_free_dense(&X, &common);
     cholmod_free_dense(&Y, &common);
     cholmod_free_dense(&E, &common);
+    cholmod_free_dense(&Xb, &common);
+    cholmod_free_dense(&Yb, &common);
+    cholmod_free_sparse(&Xset, &common);
     cholmod_finish(&common);
   }
   Workspace(const Workspace&) = delete;
@@ -534,6 +546,86 @@ struct CholeskySolver::Impl {
     }
   }
 
+  // solve_rows on a simplicial factor: one Bset solve per column.
+  void solve_rows_with(Workspace& ws, const std::vector<Index>& b_rows,
+                       const Eigen::Ref<const Matrix>& b_values, const std::vector<Index>& rows,
+                       Matrix& out) const {
+    const size_t nn = static_cast<size_t>(n);
+    ws.bset_i.assign(b_rows.begin(), b_rows.end());
+    ws.bset_i.insert(ws.bset_i.end(), rows.begin(), rows.end());
+    std::sort(ws.bset_i.begin(), ws.bset_i.end());
+    ws.bset_i.erase(std::unique(ws.bset_i.begin(), ws.bset_i.end()), ws.bset_i.end());
+    ws.bset_p = {0, static_cast<Index>(ws.bset_i.size())};
+    cholmod_sparse bset{};
+    bset.nrow = nn;
+    bset.ncol = 1;
+    bset.nzmax = ws.bset_i.size();
+    bset.p = ws.bset_p.data();
+    bset.i = ws.bset_i.data();
+    bset.stype = 0;
+    bset.itype = CHOLMOD_INT;
+    bset.xtype = CHOLMOD_PATTERN;
+    bset.dtype = CHOLMOD_DOUBLE;
+    bset.sorted = 1;
+    bset.packed = 1;
+    ws.b.assign(nn, 0.0);
+    cholmod_dense b = dense_view(ws.b.data(), n, 1, n);
+    for (Eigen::Index j = 0; j < b_values.cols(); ++j) {
+      for (size_t i = 0; i < b_rows.size(); ++i)
+        ws.b[static_cast<size_t>(b_rows[i])] += b_values(static_cast<Eigen::Index>(i), j);
+      const int ok =
+          cholmod_solve2(CHOLMOD_A, L, &b, &bset, &ws.Xb, &ws.Xset, &ws.Yb, &ws.E, &ws.common);
+      for (Index r : b_rows) ws.b[static_cast<size_t>(r)] = 0;
+      if (!ok || ws.common.status < CHOLMOD_OK) {
+        throw_numerical("solve_rows",
+                        std::string("cholmod_solve2 failed: ") + status_text(ws.common.status));
+      }
+      const Scalar* x = static_cast<const Scalar*>(ws.Xb->x);
+      for (size_t i = 0; i < rows.size(); ++i)
+        out(static_cast<Eigen::Index>(i), j) = x[static_cast<size_t>(rows[i])];
+    }
+  }
+
+  Matrix solve_rows(const std::vector<Index>& b_rows, const Eigen::Ref<const Matrix>& b_values,
+                    const std::vector<Index>& rows) const {
+    const char* where = "solve_rows";
+    if (!factorized) throw_usage(where, "no factor: call factorize() or compute() first");
+    if (static_cast<Eigen::Index>(b_rows.size()) != b_values.rows()) {
+      throw_input(where, "b_values has " + std::to_string(b_values.rows()) + " rows, expected " +
+                             std::to_string(b_rows.size()) + " (one per entry of b_rows)");
+    }
+    for (const std::vector<Index>* list : {&b_rows, &rows}) {
+      for (Index r : *list) {
+        if (r < 0 || r >= n) {
+          throw_input(where, "row " + std::to_string(r) + " out of range; expected 0.." +
+                                 std::to_string(n - 1));
+        }
+      }
+    }
+    if (options.check_finite) check_finite_dense(b_values, where, "right-hand side");
+    Matrix out(static_cast<Eigen::Index>(rows.size()), b_values.cols());
+    if (rows.empty() || b_values.cols() == 0) return out;
+    if (L->is_super) {
+      Matrix B = Matrix::Zero(n, b_values.cols());
+      for (size_t i = 0; i < b_rows.size(); ++i)
+        B.row(b_rows[i]) += b_values.row(static_cast<Eigen::Index>(i));
+      Matrix X(n, B.cols());
+      solve_into(B, X);
+      for (size_t i = 0; i < rows.size(); ++i)
+        out.row(static_cast<Eigen::Index>(i)) = X.row(rows[i]);
+      return out;
+    }
+    std::unique_lock<std::mutex> lock(ws_mutex, std::try_to_lock);
+    if (lock.owns_lock()) {
+      solve_rows_with(ws, b_rows, b_values, rows, out);
+    } else {
+      Workspace local;  // another thread is using the cached workspace
+      solve_rows_with(local, b_rows, b_values, rows, out);
+    }
+    if (options.check_finite) check_finite_dense(out, where, "solution");
+    return out;
+  }
+
   SolverOptions options;
   cholmod_common common{};
   cholmod_factor* L = nullptr;         // symbolic after analyze, numeric after factorize
@@ -815,6 +907,12 @@ Matrix CholeskySolver::solve(const Eigen::Ref<const Matrix>& B) const {
 
 void CholeskySolver::solve(const Eigen::Ref<const Matrix>& B, Eigen::Ref<Matrix> X) const {
   impl("solve").solve_into(B, X);
+}
+
+Matrix CholeskySolver::solve_rows(const std::vector<Index>& b_rows,
+                                  const Eigen::Ref<const Matrix>& b_values,
+                                  const std::vector<Index>& rows) const {
+  return impl("solve_rows").solve_rows(b_rows, b_values, rows);
 }
 
 void CholeskySolver::update(const SparseMatrix& C) { impl("update").modify(C, true, "update"); }

@@ -36,6 +36,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "lsmap/core/error.h"
 #include "lsmap/core/types.h"
@@ -209,6 +210,24 @@ class CholeskySolver {
   /// @throws UsageError without a factor; InputError for mismatched sizes;
   ///         NumericalError if B or the solution is not finite.
   void solve(const Eigen::Ref<const Matrix>& B, Eigen::Ref<Matrix> X) const;
+
+  /// Rows `rows` of the solution X of A X = B for a B that is zero outside
+  /// the rows `b_rows`: row i of `b_values` (|b_rows| x k) is row b_rows[i]
+  /// of B (repeated rows add up). Returns |rows| x k, row i being X(rows[i], :).
+  ///
+  /// On a simplicial factor (after update()) this is CHOLMOD's sparse solve
+  /// (cholmod_solve2 with Bset = b_rows and rows, one column at a time): the
+  /// forward and backward solves visit only the elimination-tree paths from
+  /// those rows to the root, which the solution on them depends on, instead of
+  /// the whole factor. On a supernodal factor it is a full solve (a Bset solve
+  /// would convert the factor to simplicial, slowing every later solve).
+  /// Cost: the size of the union of those paths, which on a nested-dissection
+  /// ordering includes the top separators whatever the rows.
+  /// @throws UsageError without a factor; InputError if a row is out of range
+  ///         or b_values does not have |b_rows| rows; NumericalError if a value
+  ///         or a result is not finite.
+  Matrix solve_rows(const std::vector<Index>& b_rows, const Eigen::Ref<const Matrix>& b_values,
+                    const std::vector<Index>& rows) const;
 
   /// Rank-k update of the factor: the matrix becomes A + C C^T, with C n x k
   /// sparse (cholmod_updown, with C permuted into the factor's order here). To
