@@ -161,12 +161,12 @@ void BM_UpdateRank(benchmark::State& state) {
 // One iteration's pairing rounds as fast mode runs them (issue 16, item 1): a
 // system with 1000 vertex constraints, already simplicial, then 8 rounds of 64
 // new vertex constraints each (one rank-64 update). Arg 1 = 0: today's round,
-// the update plus a refined 3-column solve of the whole system
-// (LeastSquaresMesh::solve(targets, 1)); 1: the update plus the sparse
+// the update plus a 3-column solve of the whole system, unrefined
+// (SortingOptions::refine_steps is 0 in every mode); 1: the update plus the sparse
 // correction at `candidates` rows only (CholeskySolver::solve_rows, 3 Bset
 // solves with b = alpha^2 (target - x_old) at the 64 new vertices). Arg 2: the
 // number of candidate rows evaluated per round. Arg 1 = 2: the updates alone
-// (what all variants share); 3: the update plus an unrefined full solve.
+// (what all variants share); 3: the update plus a full solve refined once.
 void BM_PairingRound(benchmark::State& state) {
   const auto& m = bench_mesh(static_cast<int>(state.range(0)));
   const bool sparse = state.range(1) == 1;  // 0 and 3: full solves
@@ -211,7 +211,7 @@ void BM_PairingRound(benchmark::State& state) {
         lsmap::Matrix grown(targets.rows() + kBatch, 3);
         grown << targets, added;
         targets.swap(grown);
-        benchmark::DoNotOptimize(sys.solve(targets, state.range(1) == 3 ? 0 : 1));
+        benchmark::DoNotOptimize(sys.solve(targets, state.range(1) == 3 ? 1 : 0));
       }
     }
   }
