@@ -14,13 +14,20 @@
 #include "lsmap/core/error.h"
 #include "lsmap/io/atomic_file.h"
 #include "lsmap/io/mesh_io.h"
+#include "lsmap/mesh/geodesic.h"
 #include "lsmap/mesh/subdivide.h"
 #include "lsmap/mesh/topology.h"
-#include "lsmap/mesh/geodesic.h"
 #include "mesh_ops.h"
 
 namespace lsmap::experiments {
 namespace {
+
+// Binary PLY output (the generated meshes are large).
+WriteOptions binary_ply() {
+  WriteOptions w;
+  w.binary = true;
+  return w;
+}
 
 constexpr double kPi = 3.14159265358979323846;
 using Json = nlohmann::ordered_json;
@@ -265,8 +272,8 @@ void generate_e3(const GeneratorOptions& o) {
     residual.push_back((warp(m1.vertex(l1[k])) - m2.vertex(l2[k])).norm() / m2.bbox_diagonal());
   }
 
-  write_mesh(join(o.out_dir, "m1.ply"), m1, WriteOptions{true});
-  write_mesh(join(o.out_dir, "m2.ply"), m2, WriteOptions{true});
+  write_mesh(join(o.out_dir, "m1.ply"), m1, binary_ply());
+  write_mesh(join(o.out_dir, "m2.ply"), m2, binary_ply());
   // Ground truth: m1's vertex v corresponds to the vertex of m2 nearest to warp(v).
   write_dense_map(join(o.out_dir, "ground_truth.txt"),
                   nearest_vertices(m2, warped(m1, warp).vertices()));
@@ -340,8 +347,8 @@ void generate_e4(const GeneratorOptions& o) {
     hole_distance.push_back((m1.vertex(l1[k]) - base.vertex(tip)).norm() / base.bbox_diagonal());
   }
 
-  write_mesh(join(o.out_dir, "m1.ply"), m1, WriteOptions{true});
-  write_mesh(join(o.out_dir, "m2.ply"), m2, WriteOptions{true});
+  write_mesh(join(o.out_dir, "m1.ply"), m1, binary_ply());
+  write_mesh(join(o.out_dir, "m2.ply"), m2, binary_ply());
   // Ground truth: same frame, so m1's vertex v corresponds to m2's nearest vertex.
   write_dense_map(join(o.out_dir, "ground_truth.txt"), nearest_vertices(m2, m1.vertices()));
   std::ostringstream recipe;
@@ -389,8 +396,8 @@ void generate_million(const GeneratorOptions& o) {
   // Loop subdivision keeps the old vertices first, in order: base vertex i is vertex i.
   std::vector<Pair> pairs;
   for (Index v : farthest_point_sample(a, 30)) pairs.push_back({v, v});
-  write_mesh(join(o.out_dir, "m1.ply"), m1, WriteOptions{true});
-  write_mesh(join(o.out_dir, "m2.ply"), m2, WriteOptions{true});
+  write_mesh(join(o.out_dir, "m1.ply"), m1, binary_ply());
+  write_mesh(join(o.out_dir, "m2.ply"), m2, binary_ply());
   const std::string recipe =
       "TOSCA david0 and david1 (52565 v each, identity correspondence) Loop-subdivided twice; "
       "landmarks: 30 farthest-point samples (edge-graph distance) on david0, paired with the same "
