@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cli_common.h"
 #include "cli_inputs.h"
@@ -16,12 +17,13 @@
 #include "lsmap/metrics/ground_truth.h"
 #include "lsmap/render/plot.h"
 #include "lsmap/render/png.h"
+#include "map_folder.h"
 
 namespace lsmap::cli {
 namespace {
 
 struct EvalArgs {
-  std::string mapped, target, gt = "identity", gt_format = "dense", out, plot, label;
+  std::string mapped, target, map_dir, gt = "identity", gt_format = "dense", out, plot, label;
   double plot_max = 0.25;
   int gt_base = 0, threads = 0;
   Index max_vertices = 0;
@@ -50,8 +52,26 @@ int run_eval(const EvalArgs& a) {
   if (!(a.plot_max > 0)) throw UsageError("--plot-max: expected a positive error");
   const ThreadLimit limit(a.threads);
   if (!a.plot.empty()) load_figure_font();  // a missing font fails before the work
-  const Mesh mapped = read_mesh(a.mapped);
-  const Mesh target = read_mesh(a.target);
+  if (a.map_dir.empty() ? (a.mapped.empty() || a.target.empty())
+                        : (!a.mapped.empty() || !a.target.empty())) {
+    throw UsageError(
+        "eval: give either MAPPED TARGET (M1' and M2) or --map DIR (a folder of lsmap map)");
+  }
+  // --map: M1 and M2 from the folder's report, the images of M1's vertices from
+  // its dense map m1_to_m2.csv (the very map lsmap map wrote; nothing projected).
+  std::optional<MapFolder> folder;
+  if (!a.map_dir.empty()) folder.emplace(a.map_dir);
+  const Mesh mapped = folder ? read_mesh(folder->input_path(1)) : read_mesh(a.mapped);
+  const Mesh target = folder ? read_mesh(folder->input_path(2)) : read_mesh(a.target);
+  std::optional<std::vector<MeshPoint>> images;
+  if (folder) {
+    images = folder->read_point_map(MapDirection::m1_to_m2, mapped.num_vertices(), target);
+    if (!images) {
+      throw_input_error(folder->point_map_path(MapDirection::m1_to_m2), "",
+                        "not found: eval --map reads the map's dense correspondences (lsmap map "
+                        "writes them); give MAPPED TARGET instead to project M1' onto M2");
+    }
+  }
   GroundTruth truth = GroundTruth::identity();
   if (a.gt != "identity") {
     std::ifstream in = open_text_input(a.gt, "a ground-truth file");
@@ -74,21 +94,27 @@ int run_eval(const EvalArgs& a) {
   }
   MapErrorOptions opt;
   opt.max_evaluated = a.max_vertices;
-  const MapError e = ground_truth_map_error(mapped, target, truth, opt);
+  const MapError e = images ? ground_truth_map_error(*images, target, truth, opt)
+                            : ground_truth_map_error(mapped, target, truth, opt);
   nlohmann::json curve = nlohmann::json::array();
   for (size_t i = 0; i < e.curve.size(); ++i) {
     curve.push_back({curve_thresholds()[i], e.curve[i]});
   }
-  const nlohmann::json report = {{"mapped", a.mapped},
-                                 {"target", a.target},
-                                 {"ground_truth", a.gt},
-                                 {"evaluated", e.evaluated},
-                                 {"unreachable", e.unreachable},
-                                 {"normalizer_sqrt_area", e.normalizer},
-                                 {"mean", finite_or_null(e.mean)},
-                                 {"median", finite_or_null(e.median)},
-                                 {"curve", curve},
-                                 {"threads", limit.threads()}};
+  nlohmann::json report = {{"mapped", a.mapped},
+                           {"target", a.target},
+                           {"ground_truth", a.gt},
+                           {"evaluated", e.evaluated},
+                           {"unreachable", e.unreachable},
+                           {"normalizer_sqrt_area", e.normalizer},
+                           {"mean", finite_or_null(e.mean)},
+                           {"median", finite_or_null(e.median)},
+                           {"curve", curve},
+                           {"threads", limit.threads()}};
+  if (folder) {
+    report["map"] = a.map_dir;
+    report["mapped"] = folder->point_map_path(MapDirection::m1_to_m2);
+    report["target"] = folder->input_path(2);
+  }
   if (!a.plot.empty()) {
     const std::vector<unsigned char> png = error_plot(e, a);
     write_file_atomically(a.plot, [&](std::ostream& os) {
@@ -104,9 +130,13 @@ const Register reg{Command{
     "eval", "Ground-truth map error of a mapping (geodesic on M2 / sqrt(area), DESIGN 4)",
     [](CLI::App& app) -> std::function<int()> {
       auto a = std::make_shared<EvalArgs>();
-      app.add_option("mapped", a->mapped, "M1' (M1's connectivity mapped onto M2: m1_as_m2.*)")
-          ->required();
-      app.add_option("target", a->target, "M2")->required();
+      app.add_option("mapped", a->mapped,
+                     "M1' (M1's connectivity mapped onto M2: m1_as_m2.*); or give --map");
+      app.add_option("target", a->target, "M2");
+      app.add_option("--map", a->map_dir,
+                     "Output folder of lsmap map instead of MAPPED TARGET: M1 and M2 from its "
+                     "report.json, M1's images on M2 from its m1_to_m2.csv (nothing projected "
+                     "again)");
       app.add_option("--gt", a->gt,
                      "Ground truth: 'identity' (same vertex order, default) or a file (see "
                      "--gt-format)");
@@ -129,6 +159,7 @@ const Register reg{Command{
       app.footer(
           "Examples:\n"
           "  lsmap eval out/m1_as_m2.obj wolf1.off --gt identity --plot curve.png\n"
+          "  lsmap eval --map out --gt identity\n"
           "  lsmap eval out/m1_as_m2.obj B.off --gt gt/A_B.txt --gt-base 1 --out eval.json");
       return [a] { return run_eval(*a); };
     }}};

@@ -163,6 +163,23 @@ expect_png "$tmp/strip.png" 700 100
 "$lsmap" eval "$tmp/tori/m1_as_m2.obj" "$src/data/e2/m2.off" --gt identity --plot "$tmp/curve.png" \
   --label "E2 tori" --threads 2 >/dev/null 2>"$tmp/eval.log" || fail "eval --plot exited with $?: $(tail -n 1 "$tmp/eval.log")"
 [[ "$(png_size "$tmp/curve.png")" == 640x480 ]] || fail "eval --plot gave $(png_size "$tmp/curve.png"), expected 640x480"
+# eval --map reads the folder's dense map m1_to_m2.csv: the same error as
+# projecting M1' again (the dense map is those closest points).
+"$lsmap" eval "$tmp/tori/m1_as_m2.obj" "$src/data/e2/m2.off" --gt identity --out "$tmp/e_proj.json" \
+  --threads 2 >/dev/null || fail "eval MAPPED TARGET exited with $?"
+"$lsmap" eval --map "$tmp/tori" --gt identity --out "$tmp/e_map.json" --threads 2 >/dev/null ||
+  fail "eval --map exited with $?"
+python3 - "$tmp/e_proj.json" "$tmp/e_map.json" <<'PY' || fail "eval --map disagrees with eval MAPPED TARGET"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+assert a["evaluated"] == b["evaluated"] == 1000, (a["evaluated"], b["evaluated"])
+assert abs(a["mean"] - b["mean"]) <= 1e-9 * max(1e-12, a["mean"]), (a["mean"], b["mean"])
+assert b["mapped"].endswith("m1_to_m2.csv"), b["mapped"]
+PY
+expect_exit 2 "eval --map with MAPPED" "$lsmap" eval --map "$tmp/tori" "$tmp/tori/m1_as_m2.obj"
+expect_exit 2 "eval with neither" "$lsmap" eval --gt identity
+cp -r "$tmp/tori" "$tmp/tori_nodense" && rm "$tmp/tori_nodense/m1_to_m2.csv"
+expect_exit 3 "eval --map without m1_to_m2.csv" "$lsmap" eval --map "$tmp/tori_nodense"
 expect_exit 2 "eval --plot-max 0" "$lsmap" eval "$tmp/tori/m1_as_m2.obj" "$src/data/e2/m2.off" --plot "$tmp/c.png" --plot-max 0
 
 if ((failures)); then

@@ -227,6 +227,34 @@ TEST(GroundTruthMapError, SparsePairsOnAGrid) {
   EXPECT_EQ(e.curve.back(), 0.5);  // (√2 + 3) / √32 ≈ 0.78 > 0.25
 }
 
+// Through a known dense map: a face point's error is its edge-graph distance to
+// the ground-truth vertex, and the closest points of M1' give the same result as
+// the overload that queries them.
+TEST(GroundTruthMapError, FromADenseMapEqualsTheProjectedOne) {
+  const int nx = 8;
+  const Mesh grid = flat_grid(nx, 4);
+  const Index a = grid_vertex(nx, 1, 1), b = grid_vertex(nx, 5, 2);
+  std::vector<MeshPoint> images;
+  for (Index v = 0; v < grid.num_vertices(); ++v) images.push_back(MeshPoint::at_vertex(v));
+  const GroundTruth truth = GroundTruth::sparse({{a, b}, {b, b}});
+  const MapError projected = ground_truth_map_error(grid, grid, truth);
+  const MapError dense = ground_truth_map_error(images, grid, truth);
+  EXPECT_EQ(dense.errors, projected.errors);
+  EXPECT_EQ(dense.mean, projected.mean);
+  EXPECT_EQ(dense.source_vertices, projected.source_vertices);
+  // b's image moved to the middle of an edge next to it: half an edge away.
+  const Index f = 0;
+  images[static_cast<size_t>(b)] = MeshPoint::on_face(grid, f, Vec3(0.5, 0.5, 0));
+  const auto corners = grid.faces().row(f);
+  const MapError moved =
+      ground_truth_map_error(images, grid, GroundTruth::sparse({{b, corners[0]}}));
+  EXPECT_NEAR(moved.errors[0],
+              (0.5 * (grid.vertex(corners[1]) - grid.vertex(corners[0]))).norm() / moved.normalizer,
+              1e-12);
+  images[static_cast<size_t>(a)] = MeshPoint::at_vertex(grid.num_vertices());
+  EXPECT_THROW(ground_truth_map_error(images, grid, truth), InputError);
+}
+
 TEST(GroundTruthMapError, IdentityOnToscaCat) {
   LSMAP_REQUIRE_CORPUS();
   const Mesh cat0 = read_mesh(test::shared_data("gt-correspondence/tosca/cat0.off"));

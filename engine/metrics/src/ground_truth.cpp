@@ -8,6 +8,8 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
 
 #include "lsmap/core/error.h"
 #include "lsmap/mesh/geodesic.h"
@@ -138,17 +140,21 @@ std::vector<Scalar> cumulative_curve(const std::vector<Scalar>& errors) {
   return curve;
 }
 
-MapError ground_truth_map_error(const Mesh& mapped, const Mesh& target, const GroundTruth& truth,
-                                const MapErrorOptions& options) {
+namespace {
+
+// The target's checks and the evaluated pairs (GroundTruth::pairs, subsampled to
+// options.max_evaluated), shared by both entry points.
+std::vector<std::pair<Index, Index>> evaluated_pairs(Index sources, const Mesh& target,
+                                                     const GroundTruth& truth,
+                                                     const MapErrorOptions& options, Scalar& area) {
   if (target.num_faces() == 0) {
     throw_input_error(target.source(), "", "map error: the target mesh has no faces");
   }
-  const Scalar area = target.area();
+  area = target.area();
   if (!(area > 0) || !std::isfinite(area)) {
     throw_input_error(target.source(), "", "map error: the target mesh has zero area");
   }
-  std::vector<std::pair<Index, Index>> pairs =
-      truth.pairs(mapped.num_vertices(), target.num_vertices());
+  std::vector<std::pair<Index, Index>> pairs = truth.pairs(sources, target.num_vertices());
   if (options.max_evaluated > 0 && pairs.size() > static_cast<std::size_t>(options.max_evaluated)) {
     const std::size_t n = pairs.size(), m = static_cast<std::size_t>(options.max_evaluated);
     std::vector<std::pair<Index, Index>> subsample(m);
@@ -157,7 +163,14 @@ MapError ground_truth_map_error(const Mesh& mapped, const Mesh& target, const Gr
     }
     pairs = std::move(subsample);
   }
+  return pairs;
+}
 
+// The errors of the evaluated pairs given each pair's image on the target
+// (point_of(k): the image of pair k's source vertex, or nullptr if it has none).
+template <class PointOf>
+MapError errors_at(const Mesh& target, Scalar area,
+                   const std::vector<std::pair<Index, Index>>& pairs, PointOf point_of) {
   MapError result;
   result.normalizer = std::sqrt(area);
   const std::size_t count = pairs.size();
@@ -165,19 +178,14 @@ MapError ground_truth_map_error(const Mesh& mapped, const Mesh& target, const Gr
   result.source_vertices.resize(count);
   result.target_vertices.resize(count);
   result.errors.assign(count, kInfinity);
+  for (std::size_t k = 0; k < count; ++k) {
+    result.source_vertices[k] = pairs[k].first;
+    result.target_vertices[k] = pairs[k].second;
+  }
   if (count == 0) {
     result.curve = cumulative_curve(result.errors);
     return result;
   }
-
-  Points queries(static_cast<Eigen::Index>(count), 3);
-  for (std::size_t k = 0; k < count; ++k) {
-    result.source_vertices[k] = pairs[k].first;
-    result.target_vertices[k] = pairs[k].second;
-    queries.row(static_cast<Eigen::Index>(k)) = mapped.vertices().row(pairs[k].first);
-  }
-  const SurfaceIndex index(target);
-  const std::vector<SurfacePoint> phi = index.closest_points(queries);
 
   const EdgeGraphGeodesics geodesics(target);
   tbb::enumerable_thread_specific<EdgeGraphGeodesics::Workspace> workspaces;
@@ -185,11 +193,11 @@ MapError ground_truth_map_error(const Mesh& mapped, const Mesh& target, const Gr
       tbb::blocked_range<std::size_t>(0, count), [&](const tbb::blocked_range<std::size_t>& range) {
         EdgeGraphGeodesics::Workspace& ws = workspaces.local();
         for (std::size_t k = range.begin(); k != range.end(); ++k) {
-          if (!phi[k].found()) {
+          const MeshPoint* p = point_of(k);
+          if (p == nullptr) {
             continue;  // stays +infinity
           }
-          const Scalar d = geodesics.distance(to_mesh_point(target, phi[k]),
-                                              MeshPoint::at_vertex(pairs[k].second), ws);
+          const Scalar d = geodesics.distance(*p, MeshPoint::at_vertex(pairs[k].second), ws);
           result.errors[k] = d / result.normalizer;
         }
       });
@@ -210,6 +218,56 @@ MapError ground_truth_map_error(const Mesh& mapped, const Mesh& target, const Gr
   result.median = count % 2 == 1 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
   result.curve = cumulative_curve(result.errors);
   return result;
+}
+
+}  // namespace
+
+MapError ground_truth_map_error(const Mesh& mapped, const Mesh& target, const GroundTruth& truth,
+                                const MapErrorOptions& options) {
+  Scalar area = 0;
+  const std::vector<std::pair<Index, Index>> pairs =
+      evaluated_pairs(mapped.num_vertices(), target, truth, options, area);
+  Points queries(static_cast<Eigen::Index>(pairs.size()), 3);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    queries.row(static_cast<Eigen::Index>(k)) = mapped.vertices().row(pairs[k].first);
+  }
+  std::vector<MeshPoint> images(pairs.size());
+  std::vector<char> found(pairs.size(), 0);
+  if (!pairs.empty()) {
+    const SurfaceIndex index(target);
+    const std::vector<SurfacePoint> phi = index.closest_points(queries);
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      if (!phi[k].found()) continue;
+      images[k] = to_mesh_point(target, phi[k]);
+      found[k] = 1;
+    }
+  }
+  return errors_at(target, area, pairs,
+                   [&](std::size_t k) { return found[k] ? &images[k] : nullptr; });
+}
+
+MapError ground_truth_map_error(const std::vector<MeshPoint>& m1_on_m2, const Mesh& target,
+                                const GroundTruth& truth, const MapErrorOptions& options) {
+  Scalar area = 0;
+  const std::vector<std::pair<Index, Index>> pairs =
+      evaluated_pairs(static_cast<Index>(m1_on_m2.size()), target, truth, options, area);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const MeshPoint& p = m1_on_m2[static_cast<std::size_t>(pairs[k].first)];
+    const bool face_ok = p.is_vertex() || p.face < target.num_faces();
+    bool ok = face_ok;
+    for (int c = 0; ok && c < (p.is_vertex() ? 1 : 3); ++c) {
+      ok = p.vertices[static_cast<std::size_t>(c)] >= 0 &&
+           p.vertices[static_cast<std::size_t>(c)] < target.num_vertices();
+    }
+    if (!ok) {
+      throw_input_error(target.source(), "point of vertex " + std::to_string(pairs[k].first),
+                        "out of range on the target (" + std::to_string(target.num_vertices()) +
+                            " vertices, " + std::to_string(target.num_faces()) + " faces)");
+    }
+  }
+  return errors_at(target, area, pairs, [&](std::size_t k) {
+    return &m1_on_m2[static_cast<std::size_t>(pairs[k].first)];
+  });
 }
 
 std::vector<Index> read_dense_map(std::istream& in, const std::string& source,

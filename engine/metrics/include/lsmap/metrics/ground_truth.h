@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "lsmap/mesh/mesh.h"
+#include "lsmap/mesh/mesh_point.h"
 
 namespace lsmap {
 
@@ -92,6 +93,15 @@ std::vector<Scalar> cumulative_curve(const std::vector<Scalar>& errors);
 ///         zero area.
 MapError ground_truth_map_error(const Mesh& mapped, const Mesh& target, const GroundTruth& truth,
                                 const MapErrorOptions& options = {});
+
+/// The same error through a dense map that is already known (MapResult::m1_to_m2,
+/// a map folder's m1_to_m2.csv): `m1_on_m2[v]` is the image of M1's vertex v on
+/// `target`, so no closest point is queried again. With m1_on_m2 the closest
+/// points of M1' on M2 it equals the overload above.
+/// @throws InputError as the overload above, and naming the target and the
+///         vertex if an evaluated point is out of range on it.
+MapError ground_truth_map_error(const std::vector<MeshPoint>& m1_on_m2, const Mesh& target,
+                                const GroundTruth& truth, const MapErrorOptions& options = {});
 
 /// Format of a dense map file for read_dense_map().
 struct DenseMapFormat {
