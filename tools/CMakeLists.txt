@@ -19,7 +19,7 @@ add_custom_target(lsmap_version_cpp
   BYPRODUCTS ${_version_cpp}
   COMMENT "lsmap version from git")
 add_executable(lsmap main.cpp cli_common.cpp openmp_env.cpp
-  mapping_args.cpp map_warnings.cpp progress_bar.cpp help_examples.cpp verbosity.cpp
+  mapping_args.cpp progress_bar.cpp help_examples.cpp verbosity.cpp
   ${_version_cpp} ${_cmd_sources})
 add_dependencies(lsmap lsmap_version_cpp)
 target_include_directories(lsmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -16,7 +16,6 @@
 #include "lsmap/pipeline/surface_mapper.h"
 #include "lsmap/render/figures.h"
 #include "map_folder.h"
-#include "map_warnings.h"
 #include "mapping_args.h"
 #include "output_stage.h"
 #include "progress_bar.h"
@@ -118,11 +117,8 @@ int run_map(const MapArgs& a) {
   const MapResult r = map_surfaces(m1, m2, lm.landmarks, opt, lm.pins);
   const MapOptions used = opt.resolved();
   end_progress_line();
-  // Warnings about the result: collapse (tools), folds and coverage (the engine's rule).
-  std::vector<std::string> result_warnings = map_result_warnings(m1, m2, r);
-  for (const std::string& w : quality_warnings(r, opt.compute_metrics))
-    result_warnings.push_back(w);
-  for (const std::string& w : result_warnings) {
+  // Warnings about the result: collapse, folds and coverage (the engine's rules).
+  for (const std::string& w : quality_warnings(m1, m2, r, opt.compute_metrics)) {
     print_warning("map", w);
     warnings.push_back(w);
   }

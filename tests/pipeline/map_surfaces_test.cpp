@@ -102,3 +102,37 @@ TEST(MapSurfaces, RejectsMissingLandmarksAndBadModes) {
 }
 
 }  // namespace lsmap
+
+namespace lsmap {
+namespace {
+
+// quality_warnings(): a collapsed side is named with its diagonal share; folds
+// and coverage only with metrics; a good map gives none.
+TEST(QualityWarnings, CollapseFoldsAndCoverage) {
+  const Mesh a = test::icosphere(2), b = test::icosphere(2, 2.0);
+  MapResult r;
+  r.m1_as_m2 = b.vertices();
+  r.m2_as_m1 = a.vertices();
+  r.m1_as_m2_metrics.coverage = r.m2_as_m1_metrics.coverage = 1;
+  EXPECT_TRUE(quality_warnings(a, b, r, true).empty());
+
+  r.m1_as_m2 = Points::Constant(a.num_vertices(), 3, 0.5);  // all in one point
+  r.m1_as_m2.row(0) += Vec3(0.001, 0, 0).transpose();
+  std::vector<std::string> w = quality_warnings(a, b, r, false);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("M1' collapsed: its bounding-box diagonal is 0.0 % of M2's"),
+            std::string::npos)
+      << w[0];
+
+  r.m1_as_m2 = b.vertices();
+  r.m2_as_m1_metrics.flipped_share = 0.2;
+  r.m1_as_m2_metrics.coverage = 0.5;
+  EXPECT_TRUE(quality_warnings(a, b, r, false).empty());  // no metrics: nothing to judge
+  w = quality_warnings(a, b, r, true);
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_NE(w[0].find("M1' (M1 on M2) covers 50.0 %"), std::string::npos) << w[0];
+  EXPECT_NE(w[1].find("M2' (M2 on M1) has 20.0 % flipped faces"), std::string::npos) << w[1];
+}
+
+}  // namespace
+}  // namespace lsmap

@@ -410,32 +410,6 @@ MapResult map_surfaces(const Mesh& m1, const Mesh& m2, const Landmarks& landmark
   return mapper.result(options.compute_metrics);
 }
 
-std::vector<std::string> quality_warnings(const MapResult& r, bool with_metrics) {
-  std::vector<std::string> out;
-  if (!with_metrics) return out;
-  auto percent = [](Scalar x) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.1f %%", 100 * x);
-    return std::string(buf);
-  };
-  const std::pair<const char*, const MappedMetrics*> sides[] = {
-      {"M1' (M1 on M2)", &r.m1_as_m2_metrics}, {"M2' (M2 on M1)", &r.m2_as_m1_metrics}};
-  for (const auto& [name, m] : sides) {
-    if (m->flipped_share > kWarnFlippedShare) {
-      out.push_back(std::string(name) + " has " + percent(m->flipped_share) +
-                    " flipped faces (more than " + percent(kWarnFlippedShare) +
-                    ") against the target's normal: the map folds over; more or "
-                    "better-spread landmarks usually help");
-    }
-    if (m->coverage < kWarnCoverage) {
-      out.push_back(std::string(name) + " covers " + percent(m->coverage) +
-                    " of the target's area (less than " + percent(kWarnCoverage) +
-                    "): part of the target has no preimage");
-    }
-  }
-  return out;
-}
-
 Points morph_frame(const Points& a, const Points& b, Scalar t) { return (1 - t) * a + t * b; }
 
 }  // namespace lsmap

@@ -76,6 +76,7 @@ inline constexpr Scalar kSkipRegistrationFlippedShare = 0.01;
 /// The thresholds of quality_warnings().
 inline constexpr Scalar kWarnFlippedShare = 0.05;
 inline constexpr Scalar kWarnCoverage = 0.90;
+inline constexpr Scalar kWarnCollapse = 0.01;
 
 /// Wall seconds per phase.
 struct PhaseTimes {
@@ -121,9 +122,13 @@ struct MapResult {
   std::array<SideRegistration, 2> registration;
 };
 
-/// Warnings about a bad map, one line each, for the report and stderr:
-/// flipped share above kWarnFlippedShare or coverage below kWarnCoverage, in
-/// either direction. Empty without metrics.
-std::vector<std::string> quality_warnings(const MapResult& result, bool with_metrics);
+/// Warnings about a bad map, one line each, for the report and stderr: M1'
+/// (M2') collapsed (its bounding-box diagonal below kWarnCollapse of M2's,
+/// resp. M1's: the landmarks are too few or all close together), and, with
+/// metrics, a flipped share above kWarnFlippedShare or a coverage below
+/// kWarnCoverage, in either direction. `m1`, `m2` are the meshes the result
+/// was mapped from. Empty when all is well.
+std::vector<std::string> quality_warnings(const Mesh& m1, const Mesh& m2, const MapResult& result,
+                                          bool with_metrics);
 
 }  // namespace lsmap
