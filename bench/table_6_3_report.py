@@ -19,7 +19,7 @@ THESIS = {  # Table 6.3: initial, total constraints, Cholesky M1 / M2 (s), total
 }
 TARGET_FAST_S = {"e1": 2.0, "e2": 0.05, "e3": 15.0, "e4": 10.0}
 LABEL = {"m1_as_m2": "M1'→M2", "m2_as_m1": "M2'→M1"}
-PHASES = ["setup", "refactorize", "enrich", "pair", "solve", "metrics"]
+PHASES = ["setup", "guard", "refactorize", "enrich", "pair", "solve", "register", "metrics"]
 
 
 def load(run_dir):
