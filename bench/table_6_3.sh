@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Reproduces the thesis' Table 6.3 on E1-E4: for each experiment, `lsmap map`
-# in paper mode and then in fast mode, back to back in the same run (so the
-# ratios compare like with like on a shared, noisy machine), and writes
+# in paper mode, then in fast mode without the steps beyond the thesis
+# (--register none --guard-tolerance 0), then with fast mode's defaults (guard
+# and registration), back to back in the same run (so the ratios compare like
+# with like on a shared, noisy machine), and writes
 # perf-reports/table-6.3.{md,json}: per-phase times, paper/fast ratios,
 # total / (factorization of M1 + M2), quality metrics side by side (and the
 # ground-truth error where the experiment has one), peak memory, threads, commit.
@@ -30,12 +32,20 @@ commit="$(git -C "$here" rev-parse --short HEAD)"
 rm -rf "$out"
 mkdir -p "$out" "$report_dir"
 for e in "${experiments[@]}"; do
-  for mode in paper fast; do
+  # paper: the thesis as written; fast: the same method engineered (no guard, no
+  # registration: like for like with paper); default: fast mode's defaults
+  # (enrichment guard and registration, beyond the thesis).
+  for mode in paper fast default; do
     dir="$out/$e/$mode"
     echo "== $e $mode ($threads threads)"
     mkdir -p "$out/$e"
+    case $mode in
+      paper) flags=(--mode paper) ;;
+      fast) flags=(--mode fast --register none --guard-tolerance 0) ;;
+      default) flags=(--mode fast) ;;
+    esac
     /usr/bin/time -f "%M" -o "$out/$e/$mode.rss" "$lsmap" map "${m1[$e]}" "${m2[$e]}" \
-      -l "${lm[$e]}" -o "$dir" --mode "$mode" --threads "$threads" --progress none ||
+      -l "${lm[$e]}" -o "$dir" "${flags[@]}" --threads "$threads" --progress none ||
       { echo "table_6_3.sh: lsmap map failed for $e ($mode)" >&2; exit 1; }
     mv "$out/$e/$mode.rss" "$dir/peak_rss_kib.txt"
     if [[ -n "${gt[$e]:-}" && -f "${gt[$e]}" ]]; then
