@@ -1,5 +1,6 @@
 // The data term's pairs: closest points on a plane, the normal, distance and boundary tests,
-// and the local re-projection agreeing with the BVH query.
+// the local re-projection agreeing with the BVH query, and the search along the normal for a
+// vertex whose closest point lies on the opposite sheet of a thin part.
 #include "lsmap/register/correspondences.h"
 
 #include <gtest/gtest.h>
@@ -60,6 +61,59 @@ TEST(Correspondences, LocalReProjectionAgreesWithTheBvhQuery) {
     EXPECT_NEAR(local.hits[static_cast<std::size_t>(i)].distance,
                 exact.hits[static_cast<std::size_t>(i)].distance, 1e-14)
         << i;
+}
+
+// Two parallel sheets 0.02 apart, like the two sides of a thin part: z = +0.01 facing +z and
+// z = -0.01 facing -z (its winding reversed). Spacing 0.1, so the gap is a fifth of an edge.
+Mesh thin_slab() {
+  const Mesh top = test::grid(11, 11, 1, 1);
+  const Index n = top.num_vertices(), m = top.num_faces();
+  Points V(2 * n, 3);
+  Triangles F(2 * m, 3);
+  V.topRows(n) = top.vertices();
+  V.bottomRows(n) = top.vertices();
+  V.topRows(n).col(2).array() = 0.01;
+  V.bottomRows(n).col(2).array() = -0.01;
+  for (Index f = 0; f < m; ++f) {
+    F.row(f) = top.faces().row(f);
+    F.row(m + f) << top.faces()(f, 0) + n, top.faces()(f, 2) + n, top.faces()(f, 1) + n;
+  }
+  return Mesh(V, F, {}, {}, "thin slab");
+}
+
+TEST(Correspondences, AVertexAgainstTheOppositeSheetIsPairedWithItsOwn) {
+  const Mesh slab = thin_slab();
+  const SurfaceIndex index(slab);
+  const TargetSurface target(slab, index, false);
+  Points P(4, 3), N(4, 3);
+  P << 0.55, 0.45, -0.007,  // inside, nearer the lower sheet, facing up: its sheet is the upper
+      0.35, 0.25, -0.013,   // outside below the lower sheet, facing up: through it, to the upper
+      0.25, 0.65, -0.012,   // facing down, below the lower sheet: its closest point is right
+      0.45, 0.55, 0.004;    // facing down, inside nearer the upper sheet: down to the lower
+  N << 0, 0, 1, 0, 0, 1, 0, 0, -1, 0, 0, -1;
+  CorrespondenceOptions opt;
+  const Correspondences c = find_correspondences(target, P, N, opt);
+  EXPECT_EQ(c.accepted, (std::vector<std::uint8_t>{1, 1, 1, 1}));
+  EXPECT_EQ(c.rejected_normal, 0);
+  const Vec3 expected[4] = {
+      {0.55, 0.45, 0.01}, {0.35, 0.25, 0.01}, {0.25, 0.65, -0.01}, {0.45, 0.55, -0.01}};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_LT((c.targets.row(i) - expected[i].transpose()).norm(), 1e-6) << i;
+    EXPECT_NEAR(c.hits[static_cast<std::size_t>(i)].distance,
+                (expected[i] - P.row(i).transpose()).norm(), 1e-6)
+        << i;
+    EXPECT_EQ(c.hits[static_cast<std::size_t>(i)].face >= slab.num_faces() / 2, i >= 2) << i;
+  }
+  // Without the search (the previous rule) the first, second and fourth are only rejected ...
+  opt.normal_ray_search_edges = 0;
+  const Correspondences r = find_correspondences(target, P, N, opt);
+  EXPECT_EQ(r.accepted, (std::vector<std::uint8_t>{0, 0, 1, 0}));
+  EXPECT_EQ(r.rejected_normal, 3);
+  // ... and so they are when their sheet is beyond the reach (0.1 edges = 0.01 < 0.017).
+  opt.normal_ray_search_edges = 0.1;
+  const Correspondences s = find_correspondences(target, P, N, opt);
+  EXPECT_EQ(s.accepted[0], 0);
+  EXPECT_EQ(s.accepted[1], 0);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include "lsmap/core/error.h"
 #include "lsmap/mesh/topology.h"
+#include "lsmap/register/normal_search.h"
 #include "lsmap/spatial/closest_point_triangle.h"
 
 namespace lsmap {
@@ -45,21 +46,6 @@ TargetSurface::TargetSurface(const Mesh& m, const SurfaceIndex& i, bool flip_nor
         boundary_sides[static_cast<std::size_t>(f)] |= static_cast<std::uint8_t>(1u << c);
     }
 }
-
-namespace {
-
-// True if the point with these barycentric weights on face f lies on a boundary side of it.
-bool on_boundary(const TargetSurface& t, Index f, const Vec3& w) {
-  const std::uint8_t sides = t.boundary_sides[static_cast<std::size_t>(f)];
-  if (sides == 0) return false;
-  constexpr Scalar eps = 1e-9;
-  // Side c joins corners c and c+1: the point is on it when the third corner's weight is 0.
-  for (int c = 0; c < 3; ++c)
-    if ((sides >> c & 1u) && w[(c + 2) % 3] <= eps) return true;
-  return false;
-}
-
-}  // namespace
 
 Correspondences find_correspondences(const TargetSurface& target, const Points& P,
                                      const Points& normals, const CorrespondenceOptions& options,
@@ -129,7 +115,7 @@ Correspondences find_correspondences(const TargetSurface& target, const Points& 
     const std::uint8_t flag = flags.empty() ? 0 : flags[s];
     if (!h.found() || (flag & kSkipVertex)) return;
     if (options.reject_boundary && !(flag & kMayHitBoundary) &&
-        on_boundary(target, h.face, h.weights)) {
+        on_target_boundary(target, h.face, h.weights)) {
       state[s] = 3;
       return;
     }
@@ -140,6 +126,17 @@ Correspondences find_correspondences(const TargetSurface& target, const Points& 
         nt += h.weights[c] * target.normals.row(TF(h.face, c)).transpose();
       const Scalar len = nt.norm();
       if (len > 0 && ni.dot(nt) < min_cos * len) {
+        // Rather than leave it to the shape term, look for its own sheet along its normal.
+        if (options.normal_ray_search_edges > 0) {
+          const SurfacePoint alt =
+              search_along_normal(target, P.row(i).transpose(), ni, min_cos,
+                                  options.normal_ray_search_edges * target.mean_edge_length);
+          if (alt.found()) {
+            hits[s] = alt;
+            state[s] = 1;
+            return;
+          }
+        }
         state[s] = 2;
         return;
       }

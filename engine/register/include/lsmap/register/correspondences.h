@@ -51,6 +51,10 @@ struct CorrespondenceOptions {
   /// differs from the global answer when the surface comes back within one ring. 0: always
   /// the exact query.
   Scalar local_search_edges = 0.5;
+  /// A pair the normal test rejects is replaced by the nearest point along the vertex's normal
+  /// (both ways, within this many mean target edges) that passes it: a vertex lying against the
+  /// opposite sheet of a thin part is pulled back to its own. 0: reject only.
+  Scalar normal_ray_search_edges = 20;
 };
 
 /// The pairs of one iteration.
