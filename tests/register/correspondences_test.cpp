@@ -109,6 +109,15 @@ TEST(Correspondences, AVertexAgainstTheOppositeSheetIsPairedWithItsOwn) {
   const Correspondences r = find_correspondences(target, P, N, opt);
   EXPECT_EQ(r.accepted, (std::vector<std::uint8_t>{0, 0, 1, 0}));
   EXPECT_EQ(r.rejected_normal, 3);
+  // Their distance test is 3 times looser: the only closest-point pair (0.002) sets the limit
+  // to max(3 * 0.002, 0.05 edges = 0.0059) = 0.006, so 0.017 and 0.014 pass (< 0.018) and
+  // 0.023 does not.
+  opt.normal_ray_search_edges = 20;
+  opt.min_outlier_distance_edges = 0.05;
+  const Correspondences t = find_correspondences(target, P, N, opt);
+  EXPECT_EQ(t.accepted, (std::vector<std::uint8_t>{1, 0, 1, 1}));
+  EXPECT_EQ(t.rejected_distance, 1);
+  opt.min_outlier_distance_edges = 1;
   // ... and so they are when their sheet is beyond the reach (0.1 edges = 0.01 < 0.017).
   opt.normal_ray_search_edges = 0.1;
   const Correspondences s = find_correspondences(target, P, N, opt);

@@ -107,7 +107,8 @@ Correspondences find_correspondences(const TargetSurface& target, const Points& 
   out.targets = P;
   out.accepted.assign(static_cast<std::size_t>(n), 0);
   const Scalar min_cos = std::cos(options.max_normal_angle_degrees * M_PI / 180);
-  // 0 skipped / not found, 1 passed the normal test, 2 rejected by it, 3 on the boundary.
+  // 0 skipped / not found, 1 passed the normal test, 2 rejected by it, 3 on the boundary,
+  // 4 rejected by it but replaced by a point along the normal (search_along_normal).
   std::vector<std::uint8_t> state(static_cast<std::size_t>(n), 0);
   auto classify = [&](Index i) {
     const std::size_t s = static_cast<std::size_t>(i);
@@ -133,7 +134,7 @@ Correspondences find_correspondences(const TargetSurface& target, const Points& 
                                   options.normal_ray_search_edges * target.mean_edge_length);
           if (alt.found()) {
             hits[s] = alt;
-            state[s] = 1;
+            state[s] = 4;
             return;
           }
         }
@@ -172,8 +173,11 @@ Correspondences find_correspondences(const TargetSurface& target, const Points& 
     const std::size_t s = static_cast<std::size_t>(i);
     if (state[s] == 2) ++out.rejected_normal;
     if (state[s] == 3) ++out.rejected_boundary;
-    if (state[s] != 1) continue;
-    if (hits[s].distance > limit) {
+    if (state[s] != 1 && state[s] != 4) continue;
+    // A point found along the normal is on the vertex's own sheet, across a thin part from its
+    // closest point: farther than the pairs around it by construction, so it gets a looser
+    // distance test (measured: none at all let two pairs' GT error rise, see registration.md).
+    if (hits[s].distance > (state[s] == 4 ? 3 * limit : limit)) {
       ++out.rejected_distance;
       continue;
     }

@@ -53,7 +53,8 @@ struct CorrespondenceOptions {
   Scalar local_search_edges = 0.5;
   /// A pair the normal test rejects is replaced by the nearest point along the vertex's normal
   /// (both ways, within this many mean target edges) that passes it: a vertex lying against the
-  /// opposite sheet of a thin part is pulled back to its own. 0: reject only.
+  /// opposite sheet of a thin part is pulled back to its own. Such a pair's distance test is
+  /// 3 times looser than the closest points' (outlier_factor). 0: reject only.
   Scalar normal_ray_search_edges = 20;
 };
 
