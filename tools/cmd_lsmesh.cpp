@@ -18,6 +18,7 @@
 #include "lsmap/lsmesh/least_squares_mesh.h"
 #include "lsmap/lsmesh/sampling.h"
 #include "lsmap/mesh/topology.h"
+#include "lsmap/mesh/unit_frame.h"
 #include "lsmap/spatial/surface_index.h"
 #include "output_stage.h"
 #include "text_table.h"
@@ -80,8 +81,12 @@ int run_lsmesh(const LsmeshArgs& a) {
   opt.solver.memory_limit_bytes = resolve_memory_cap(a.memory_cap);
   Timer total;
   Timer t;
-  const Mesh mesh = read_mesh(a.mesh);
+  const Mesh input = read_mesh(a.mesh);
   const double load_s = t.seconds();
+  // Computed in the mesh's unit frame (any finite scale, issue 15), written
+  // back in its units; errors are relative to the diagonal either way.
+  const UnitFrame frame = unit_frame(input);
+  const Mesh mesh = input.with_vertices(frame.to_unit(input.vertices()));
   const std::vector<Index> isolated = unreferenced_vertices(mesh);
 
   std::vector<Index> counts;
@@ -133,7 +138,13 @@ int run_lsmesh(const LsmeshArgs& a) {
     for (Index v : sets[s]) constrained_max = std::max(constrained_max, vertex_err[v]);
 
     const std::string path = out_path(a.out, static_cast<Index>(sets[s].size()), sets.size() > 1);
-    write_mesh(stage.path_for(path), mesh.with_vertices(x));
+    const Points in_units = frame.from_unit(x);
+    if (!in_units.allFinite()) {
+      throw_input_error(a.mesh, "",
+                        "the least-squares mesh has coordinates beyond the largest double in this "
+                        "mesh's units; expected a mesh that leaves room around its bounding box");
+    }
+    write_mesh(stage.path_for(path), input.with_vertices(in_units));
     const SolverInfo info = system.solver().info();
     runs.push_back({{"constraints", sets[s].size()},
                     {"pinned_isolated_vertices", isolated.size()},

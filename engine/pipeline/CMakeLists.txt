@@ -1,4 +1,4 @@
 lsmap_add_module(pipeline
-  SOURCES src/mapped_metrics.cpp src/surface_mapper.cpp
+  SOURCES src/mapped_metrics.cpp src/normalization.cpp src/surface_mapper.cpp
   PUBLIC_DEPS lsmap::enrich lsmap::pairing lsmap::register lsmap::metrics lsmap::lsmesh
   PRIVATE_DEPS TBB::tbb)

@@ -387,6 +387,60 @@ EOF
 check_scale scale_1 scale_1e-6 scale_1e6 scale_1e-6_to_1e6 scale_both_1e-6 scale_both_1e6
 check_scale dec_1 dec_both_1e-6 dec_both_1e6
 
+# --- extreme scales (issue 15): the pipeline and lsmesh compute in unit frames
+# (a power-of-two scale to a diagonal in [0.5, 1)), so 1e150, 1e-200 and 1e307
+# units map as scale 1 times the scale (relative 1e-9), with the same
+# correspondences; an extent beyond double (1e308) is refused naming the file.
+for s in 1e150 1e-200 1e307 1e308; do
+  TORUS_BUMP=0.03 torus 1 0.5 16 10 "$s" >"a_$s.off"
+  TORUS_BUMP=0.03 torus 1 0.2 16 10 "$s" >"b_$s.off"
+done
+map_threads=1
+good scale_both_1e150 "" a_1e150.off b_1e150.off lm.csv
+good scale_both_1e-200 "" a_1e-200.off b_1e-200.off lm.csv
+good scale_both_1e307 "" a_1e307.off b_1e307.off lm.csv
+good scale_1e-200_to_1e150 "" a_1e-200.off b_1e150.off lm.csv
+map_threads=2
+check_scale scale_1 scale_both_1e150 scale_both_1e-200 scale_both_1e307 scale_1e-200_to_1e150
+bad scale_1e308 3 "b_1e308.off: the bounding-box diagonal exceeds the largest double" \
+  a_bump.off b_1e308.off lm.csv
+expect_lsmesh() { # expect_lsmesh ROW MESH: lsmesh exits 0
+  local rc=0
+  timeout "$limit" "$lsmap" lsmesh "$2" -c 40 -o "out-$1/x.obj" --progress none >"$1.stdout" 2>"$1.stderr" || rc=$?
+  [[ $rc -eq 0 ]] || fail "$1: lsmesh exit $rc: $(tail -n 2 "$1.stderr")"
+}
+expect_lsmesh lsmesh_scale_1 a_bump.off
+expect_lsmesh lsmesh_scale_1e-200 a_1e-200.off
+expect_lsmesh lsmesh_scale_1e307 a_1e307.off
+python3 - "$tmp" <<'EOF' || fail "extreme scales: the maps differ from scale 1 times the scale (see above)"
+import os, sys
+tmp = sys.argv[1]
+def obj(path):
+    return [list(map(float, l.split()[1:4])) for l in open(path) if l.startswith("v ")]
+def compare(base, row, files):
+    ok = True
+    for f, scale in files:
+        a = obj(os.path.join(tmp, "out-" + base, f))
+        b = obj(os.path.join(tmp, "out-" + row, f))
+        size = max(abs(x) for r in a for x in r)
+        worst = max(abs(y / scale - x) for ra, rb in zip(a, b) for x, y in zip(ra, rb))
+        if len(a) != len(b) or not worst <= 1e-9 * size:
+            print(row, f, "differs from", base, "times", scale, "by", worst / size, file=sys.stderr)
+            ok = False
+    return ok
+ok = True
+for row, s1, s2 in [("scale_both_1e150", 1e150, 1e150), ("scale_both_1e-200", 1e-200, 1e-200),
+                    ("scale_both_1e307", 1e307, 1e307), ("scale_1e-200_to_1e150", 1e-200, 1e150)]:
+    ok &= compare("scale_1", row, [("m1_as_m2.obj", s2), ("m2_as_m1.obj", s1)])
+    corr = [open(os.path.join(tmp, "out-" + r, "correspondences.csv")).read() for r in ("scale_1", row)]
+    if corr[0] != corr[1]:
+        print(row, "correspondences differ from scale_1", file=sys.stderr)
+        ok = False
+for row, s in [("lsmesh_scale_1e-200", 1e-200), ("lsmesh_scale_1e307", 1e307)]:
+    ok &= compare("lsmesh_scale_1", row, [("x.obj", s)])
+sys.exit(0 if ok else 1)
+EOF
+
 # --- row 32: an output that cannot be written part-way. report.json is a folder,
 # m1_as_m2.obj an older result: exit 3 naming report.json, and the folder is as
 # it was (no new output, the old file untouched, no staging folder left).

@@ -13,6 +13,7 @@
 #include "detail.h"
 #include "lsmap/core/error.h"
 #include "lsmap/mesh/topology.h"
+#include "lsmap/mesh/unit_frame.h"
 
 namespace lsmap {
 
@@ -160,10 +161,15 @@ void check_spread(const Landmarks& kept, const std::vector<std::string>& labels,
                           (held.size() == 1 ? "" : "s") + " (" + label_list(labels, held) + ")" +
                           need);
   }
+  // In the mesh's unit frame: squared lengths of 1e-200 or 1e307 units would
+  // underflow or overflow (issue 15).
+  bool framed = false;
+  const UnitFrame frame = unit_frame_of(mesh.vertices(), framed);
+  if (!framed && std::isinf(stable_bbox_diagonal(mesh.vertices()))) unit_frame(mesh);  // throws
   std::vector<Vec3> p;
   p.reserve(held.size());
   for (std::size_t i : held) {
-    p.push_back((src_side ? kept[i].src : kept[i].dst).position(mesh.vertices()));
+    p.push_back(frame.to_unit((src_side ? kept[i].src : kept[i].dst).position(mesh.vertices())));
   }
   // Farthest point a from p[0], farthest b from a: |ab| is at least half the
   // set's diameter, and the set is on one line iff every point is on line ab.
@@ -369,10 +375,15 @@ Scalar landmark_distance_correlation(const Landmarks& landmarks, const Mesh& m1,
   constexpr std::size_t max_landmarks = 2000;  // 2 million distances at most
   const std::size_t n = std::min(landmarks.size(), max_landmarks);
   if (n < 4) return std::numeric_limits<Scalar>::quiet_NaN();
+  // Each mesh in its unit frame (the correlation does not change with the
+  // units, and squares of 1e150 units would overflow).
+  bool framed = false;
+  const UnitFrame f1 = unit_frame_of(m1.vertices(), framed);
+  const UnitFrame f2 = unit_frame_of(m2.vertices(), framed);
   std::vector<Vec3> a(n), b(n);
   for (std::size_t i = 0; i < n; ++i) {
-    a[i] = landmarks[i].src.position(m1.vertices());
-    b[i] = landmarks[i].dst.position(m2.vertices());
+    a[i] = f1.to_unit(landmarks[i].src.position(m1.vertices()));
+    b[i] = f2.to_unit(landmarks[i].dst.position(m2.vertices()));
   }
   // Two passes (means, then centred sums) keep the sums well conditioned.
   const auto for_each_pair = [&](auto&& f) {

@@ -17,6 +17,7 @@
 #include "lsmap/pairing/pair_guard.h"
 #include "lsmap/pairing/symmetric_sorting.h"
 #include "lsmap/pipeline/mapped_metrics.h"
+#include "lsmap/pipeline/normalization.h"
 #include "lsmap/register/registration.h"
 #include "lsmap/register/similarity.h"
 
@@ -98,6 +99,7 @@ bool fit_alignment(const Mesh& m1, const Mesh& m2, const Landmarks& landmarks, S
 
 struct SurfaceMapper::Impl {
   MapOptions options;
+  std::unique_ptr<UnitMeshes> unit;  // the meshes everything below computes on
   MappingSides sides;
   Landmarks landmarks;
   std::vector<VertexPair> added;
@@ -127,17 +129,15 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
   s.options = options.resolved();
   s.landmarks = landmarks;
   if (landmarks.empty()) throw InputError("landmarks: none given; expected at least one pair");
-  const Sides<const Mesh*> meshes{{&m1, &m2}};
-  for (const Mesh* m : meshes) {
+  for (const Mesh* m : {&m1, &m2}) {
     if (m->num_faces() == 0) {
       throw_input_error(m->source(), "", "mesh has no faces; expected a triangle mesh");
     }
-    if (!(m->bbox_diagonal() > 0)) {
-      throw_input_error(m->source(), "",
-                        "all vertices coincide (zero bounding box); expected a surface");
-    }
   }
-  s.aligned = fit_alignment(m1, m2, landmarks, s.alignment);
+  // Computed in unit frames (issue 15: any finite scale), scaled back in result().
+  s.unit = std::make_unique<UnitMeshes>(m1, m2);
+  const Sides<const Mesh*> meshes{{&s.unit->mesh(Side::m1), &s.unit->mesh(Side::m2)}};
+  s.aligned = fit_alignment(*meshes[Side::m1], *meshes[Side::m2], landmarks, s.alignment);
   const ScopedBlasThreads blas(blas_share(s.parallel()));
   LsMeshOptions ls;
   ls.laplacian = s.options.laplacian;
@@ -153,7 +153,7 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
     PairGuardOptions guard;
     guard.tolerance = s.options.guard_tolerance;
     guard.parallel = s.parallel();
-    s.guard = std::make_unique<PairGuard>(m1, m2, landmarks, guard);
+    s.guard = std::make_unique<PairGuard>(*meshes[Side::m1], *meshes[Side::m2], landmarks, guard);
     s.times.guard = tg.seconds();
   }
 
@@ -296,8 +296,12 @@ int SurfaceMapper::iterations() const { return impl_->iterations; }
 std::size_t SurfaceMapper::pair_count() const {
   return impl_->landmarks.size() + impl_->added.size();
 }
-const Points& SurfaceMapper::m1_as_m2() const { return impl_->sides[Side::m1].mapped; }
-const Points& SurfaceMapper::m2_as_m1() const { return impl_->sides[Side::m2].mapped; }
+Points SurfaceMapper::m1_as_m2() const {
+  return impl_->unit->to_input_units(Side::m2, impl_->sides[Side::m1].mapped, "M1'");
+}
+Points SurfaceMapper::m2_as_m1() const {
+  return impl_->unit->to_input_units(Side::m1, impl_->sides[Side::m2].mapped, "M2'");
+}
 
 MapResult SurfaceMapper::result(bool with_metrics) const {
   const Impl& s = *impl_;
@@ -335,7 +339,7 @@ MapResult SurfaceMapper::result(bool with_metrics) const {
     r.timings.metrics = t.seconds();
   }
   r.timings.total = s.lifetime.seconds();
-  return r;
+  return s.unit->to_input_units(std::move(r));
 }
 
 MapResult map_surfaces(const Mesh& m1, const Mesh& m2, const Landmarks& landmarks,

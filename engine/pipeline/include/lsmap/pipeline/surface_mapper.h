@@ -47,9 +47,11 @@ class SurfaceMapper {
   /// The current result (positions, correspondences, statistics). Metrics are
   /// computed on request here (they need closest-point queries on both meshes).
   MapResult result(bool with_metrics) const;
-  /// The current M1' / M2' positions.
-  const Points& m1_as_m2() const;
-  const Points& m2_as_m1() const;
+  /// The current M1' / M2' positions (in M2's / M1's units; the mapper
+  /// computes in unit frames, lsmap/pipeline/normalization.h).
+  /// @throws InputError if a coordinate overflows in those units.
+  Points m1_as_m2() const;
+  Points m2_as_m1() const;
 
  private:
   struct Impl;
