@@ -55,6 +55,16 @@ good() {
     fail "$row: stderr lacks the note '$note': $(tail -n 3 "$tmp/$row.stderr")"
 }
 
+# expect_run ROW CODE PATTERN COMMAND...: any lsmap subcommand exits CODE with PATTERN on stderr.
+expect_run() {
+  local row=$1 code=$2 pattern=$3 rc=0
+  shift 3
+  timeout "$limit" "$lsmap" "$@" >"$tmp/$row.stdout" 2>"$tmp/$row.stderr" || rc=$?
+  [[ $rc -eq $code ]] || fail "$row: exit $rc, expected $code; stderr: $(tail -n 3 "$tmp/$row.stderr")"
+  grep -qF -- "$pattern" "$tmp/$row.stderr" ||
+    fail "$row: stderr lacks '$pattern': $(tail -n 3 "$tmp/$row.stderr")"
+}
+
 # check_json ROW FILE 'key": value'...: `check --json FILE` exits 0 and reports each pattern.
 check_json() {
   local row=$1 file=$2
@@ -404,6 +414,31 @@ map_threads=2
 check_scale scale_1 scale_both_1e150 scale_both_1e-200 scale_both_1e307 scale_1e-200_to_1e150
 bad scale_1e308 3 "b_1e308.off: the bounding-box diagonal exceeds the largest double" \
   a_bump.off b_1e308.off lm.csv
+# An α whose square leaves the double range: exit 2 (was exit 4, "matrix entry
+# (0, 0) is inf" with a hint about unconstrained components).
+bad alpha_out_of_range 2 "alpha 1e+155 is out of range; expected a positive number from 1e-150 to 1e150" \
+  a_bump.off b_bump.off lm.csv --alpha 1e155
+# A face with collinear corners under a geometric Laplacian: a clear message
+# naming the file and the face (was "vertex 160: its connected component (1
+# vertices) has no constraint"). sliver.off: a.off plus the midpoint of edge
+# 0-1 on a face (0, 160, 1) only; line.off: every vertex on one line.
+python3 - <<'EOF' || fail "python3 could not write sliver.off"
+l = open("a.off").read().split("\n")
+nv, nf = map(int, l[1].split()[:2])
+v = l[2:2 + nv]
+p0, p1 = (list(map(float, v[i].split())) for i in (0, 1))
+mid = " ".join("%.17g" % ((a + b) / 2) for a, b in zip(p0, p1))
+open("sliver.off", "w").write("\n".join(["OFF", "%d %d 0" % (nv + 1, nf + 1)] + v + [mid] +
+                                        l[2 + nv:2 + nv + nf] + ["3 0 %d 1" % nv]) + "\n")
+EOF
+printf 'OFF\n4 2 0\n0 0 0\n1 0 0\n2 0 0\n3 0 0\n3 0 1 2\n3 1 2 3\n' >line.off
+bad collinear_face_cotangent 3 \
+  "sliver.off: face 320: its corners (vertices 0, 160, 1) are collinear or coincide, so the cotangent Laplacian gives it no weight, and vertex 160 is left connected to no constraint" \
+  sliver.off b.off lm.csv --laplacian cotangent
+good collinear_face_combinatorial "" sliver.off b.off lm.csv
+expect_run collinear_mesh_cotangent_lsmesh 3 "line.off: face 0: its corners (vertices 0, 1, 2) are collinear or coincide" \
+  lsmesh line.off -c 2 --laplacian cotangent -o out-line/x.obj --progress none
+[[ ! -e out-line ]] || fail "collinear_mesh_cotangent_lsmesh: left out-line"
 expect_lsmesh() { # expect_lsmesh ROW MESH: lsmesh exits 0
   local rc=0
   timeout "$limit" "$lsmap" lsmesh "$2" -c 40 -o "out-$1/x.obj" --progress none >"$1.stdout" 2>"$1.stderr" || rc=$?
@@ -591,15 +626,6 @@ good stale_staging "" a.off b.off lm.csv
 left=$(ls -A "$stale" | grep -E 'staging|tmp-' | tr '\n' ' ')
 [[ $left == ".lsmap-staging-$$-live " ]] || fail "stale_staging: left '$left'"
 
-# expect_run ROW CODE PATTERN COMMAND...: any lsmap subcommand exits CODE with PATTERN on stderr.
-expect_run() {
-  local row=$1 code=$2 pattern=$3 rc=0
-  shift 3
-  timeout "$limit" "$lsmap" "$@" >"$tmp/$row.stdout" 2>"$tmp/$row.stderr" || rc=$?
-  [[ $rc -eq $code ]] || fail "$row: exit $rc, expected $code; stderr: $(tail -n 3 "$tmp/$row.stderr")"
-  grep -qF -- "$pattern" "$tmp/$row.stderr" ||
-    fail "$row: stderr lacks '$pattern': $(tail -n 3 "$tmp/$row.stderr")"
-}
 
 # Row 39: count arguments that overflow: exit 2 with a readable bound, no wrap-around.
 expect_run count_overflow 2 "--constraints: 99999999999999999999 is too large; expected a count of at most 2147483647" \

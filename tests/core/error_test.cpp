@@ -25,3 +25,31 @@ TEST(Error, ExitCodesFollowTheDesign) {
 }
 
 }  // namespace lsmap
+
+namespace lsmap {
+
+TEST(Error, NumericalErrorsGetTheSourceOnce) {
+  EXPECT_TRUE(names_source("a.off: face 2: bad", "a.off"));
+  EXPECT_TRUE(names_source("basis transfer: a.off: bad", "a.off"));
+  EXPECT_FALSE(names_source("CholeskySolver::solve: bad", "a.off"));
+  EXPECT_FALSE(names_source("a.offset: bad", "a.off"));
+  try {
+    naming_numerical_errors("a.off", []() -> int {
+      throw NumericalError("CholeskySolver::factorize: matrix not positive definite");
+    });
+    FAIL() << "no throw";
+  } catch (const NumericalError& e) {
+    EXPECT_STREQ(e.what(), "a.off: CholeskySolver::factorize: matrix not positive definite");
+  }
+  try {  // already named: unchanged
+    naming_numerical_errors("a.off", [] { throw NumericalError("a.off: face 3: bad"); });
+    FAIL() << "no throw";
+  } catch (const NumericalError& e) {
+    EXPECT_STREQ(e.what(), "a.off: face 3: bad");
+  }
+  // Other errors pass untouched; results come back.
+  EXPECT_THROW(naming_numerical_errors("a.off", [] { throw UsageError("x"); }), UsageError);
+  EXPECT_EQ(naming_numerical_errors("a.off", [] { return 7; }), 7);
+}
+
+}  // namespace lsmap

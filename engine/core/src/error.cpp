@@ -33,6 +33,12 @@ std::string format_bytes(double bytes) {
   return text;
 }
 
+bool names_source(const std::string& message, const std::string& source) {
+  const std::string prefix = source + ": ";
+  return message.compare(0, prefix.size(), prefix) == 0 ||
+         message.find(": " + prefix) != std::string::npos;
+}
+
 void throw_input_error(const std::string& source, const std::string& element,
                        const std::string& message) {
   throw InputError(error_message(source, element, message));

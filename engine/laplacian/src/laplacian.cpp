@@ -31,6 +31,19 @@ struct FaceGeometry {
       "coordinates whose squared distances are finite"));
 }
 
+}  // namespace
+
+bool is_degenerate_face(const Mesh& mesh, Index f) {
+  const Index i0 = mesh.faces()(f, 0), i1 = mesh.faces()(f, 1), i2 = mesh.faces()(f, 2);
+  if (i0 == i1 || i1 == i2 || i2 == i0) return true;
+  const Vec3 p0 = mesh.vertex(i0), p1 = mesh.vertex(i1), p2 = mesh.vertex(i2);
+  const Vec3 e0 = p2 - p1, e1 = p0 - p2, e2 = p1 - p0;
+  const Scalar longest = std::max({e0.squaredNorm(), e1.squaredNorm(), e2.squaredNorm()});
+  return e2.cross(-e1).norm() <= kDegenerateTolerance * longest;
+}
+
+namespace {
+
 FaceGeometry face_geometry(const Mesh& mesh, bool with_areas) {
   const Points& V = mesh.vertices();
   const Triangles& F = mesh.faces();

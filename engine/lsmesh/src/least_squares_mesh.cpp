@@ -1,5 +1,6 @@
 #include "lsmap/lsmesh/least_squares_mesh.h"
 
+#include <cstdio>
 #include <string>
 #include <utility>
 
@@ -13,8 +14,21 @@ namespace {
 // K is singular exactly when some connected component of L's graph holds no
 // constraint; CHOLMOD cannot be relied on to notice (the last pivot of such a
 // block is round-off of either sign), so check the structure up front.
+// A piece left unconnected only because the geometric operators skip
+// degenerate faces: name such a face of it (issue 15: "component (1 vertices)"
+// said nothing about why). -1 if none.
+Index degenerate_face_in(const Mesh& mesh, DisjointSets& sets, Index root) {
+  for (Index f = 0; f < mesh.num_faces(); ++f) {
+    for (int c = 0; c < 3; ++c) {
+      if (sets.find(mesh.faces()(f, c)) == root && is_degenerate_face(mesh, f)) return f;
+    }
+  }
+  return -1;
+}
+
 void check_every_component_constrained(const SparseMatrix& L, const std::vector<MeshPoint>& points,
-                                       const std::string& source) {
+                                       const Mesh& mesh, LaplacianType type) {
+  const std::string& source = mesh.source();
   const Index n = static_cast<Index>(L.rows());
   DisjointSets sets(n);
   for (Index c = 0; c < L.outerSize(); ++c) {
@@ -31,6 +45,19 @@ void check_every_component_constrained(const SparseMatrix& L, const std::vector<
   for (Index v = 0; v < n; ++v) {
     if (!constrained[static_cast<size_t>(sets.find(v))]) {
       const Index size = sets.size_of(v);
+      const Index f =
+          type == LaplacianType::combinatorial ? -1 : degenerate_face_in(mesh, sets, sets.find(v));
+      if (f >= 0) {
+        const auto corner = [&](int c) { return std::to_string(mesh.faces()(f, c)); };
+        throw_input_error(
+            source, "face " + std::to_string(f),
+            "its corners (vertices " + corner(0) + ", " + corner(1) + ", " + corner(2) +
+                ") are collinear or coincide, so the " + to_string(type) +
+                " Laplacian gives it no weight, and vertex " + std::to_string(v) +
+                (size > 1 ? " (and " + std::to_string(size - 1) + " more with it)" : "") +
+                " is left connected to no constraint; expected triangles of nonzero area, or "
+                "--laplacian combinatorial (which uses the connectivity only)");
+      }
       throw_input_error(source, "vertex " + std::to_string(v),
                         "its connected component (" + std::to_string(size) +
                             " vertices) has no constraint; expected at least one per component "
@@ -43,8 +70,13 @@ void check_every_component_constrained(const SparseMatrix& L, const std::vector<
 
 LeastSquaresMesh::LeastSquaresMesh(const Mesh& mesh, const LsMeshOptions& options)
     : mesh_(&mesh), options_(options), solver_(options.solver) {
-  if (!(options.alpha > 0) || !std::isfinite(options.alpha)) {
-    throw UsageError("least-squares mesh: alpha must be a positive finite number");
+  // α² enters K: it must neither overflow nor underflow (issue 15).
+  if (!(options.alpha >= 1e-150 && options.alpha <= 1e150)) {
+    char shown[32];
+    std::snprintf(shown, sizeof shown, "%g", options.alpha);
+    throw UsageError(std::string("least-squares mesh: alpha ") + shown +
+                     " is out of range; expected a positive number from 1e-150 to 1e150 (its "
+                     "square enters the system)");
   }
   Timer t;
   L_ = lsmap::laplacian(mesh, options.laplacian);
@@ -88,7 +120,7 @@ SparseMatrix LeastSquaresMesh::constraint_columns(const std::vector<MeshPoint>& 
 
 void LeastSquaresMesh::set_constraints(std::vector<MeshPoint> points) {
   const SparseMatrix C = constraint_columns(points);
-  check_every_component_constrained(L_, points, mesh_->source());
+  check_every_component_constrained(L_, points, *mesh_, options_.laplacian);
   SparseMatrix K = LtL_ + SparseMatrix(C * C.transpose());
   K.makeCompressed();
   constraints_ = std::move(points);
@@ -97,10 +129,15 @@ void LeastSquaresMesh::set_constraints(std::vector<MeshPoint> points) {
   } catch (const ResourceError& e) {
     throw ResourceError(error_message(mesh_->source(), "", e.what()));
   } catch (const NumericalError& e) {
+    // The hint fits a singular system, not a non-finite entry.
+    const std::string what = e.what();
+    const bool singular = what.find("not positive definite") != std::string::npos ||
+                          what.find("pivot") != std::string::npos;
     throw NumericalError(error_message(mesh_->source(), "",
-                                       std::string(e.what()) +
-                                           " (hint: every connected component and every isolated "
-                                           "vertex needs at least one constraint)"));
+                                       what + (singular ? " (hint: every connected component and "
+                                                          "every isolated vertex needs at least "
+                                                          "one constraint)"
+                                                        : "")));
   }
 }
 
@@ -110,11 +147,14 @@ void LeastSquaresMesh::refactorize() {
   SparseMatrix K = LtL_ + SparseMatrix(C * C.transpose());
   K.makeCompressed();
   try {
-    solver_.factorize(K);  // same pattern: vertex and face rows only touch LᵀL's pattern
+    naming_numerical_errors(mesh_->source(), [&] {
+      solver_.factorize(K);  // same pattern: vertex and face rows only touch LᵀL's pattern
+    });
   } catch (const ResourceError& e) {
     throw ResourceError(error_message(mesh_->source(), "", e.what()));
   } catch (const UsageError&) {
-    solver_.compute(K);  // a row coupling vertices LᵀL does not couple: analyze again
+    // A row coupling vertices LᵀL does not couple: analyze again.
+    naming_numerical_errors(mesh_->source(), [&] { solver_.compute(K); });
   }
 }
 
@@ -122,7 +162,7 @@ void LeastSquaresMesh::add_constraints(const std::vector<MeshPoint>& points) {
   if (points.empty()) return;
   if (!solver_.factorized()) throw UsageError("LeastSquaresMesh: set_constraints() comes first");
   try {
-    solver_.update(constraint_columns(points));
+    naming_numerical_errors(mesh_->source(), [&] { solver_.update(constraint_columns(points)); });
   } catch (const ResourceError& e) {
     throw ResourceError(error_message(mesh_->source(), "", e.what()));
   }
@@ -146,7 +186,9 @@ Matrix LeastSquaresMesh::right_hand_side(const Matrix& targets) const {
 
 Matrix LeastSquaresMesh::solve(const Matrix& targets, int refine_steps) const {
   const Matrix B = right_hand_side(targets);
-  return refine_steps > 0 ? solver_.solve_refined(B, refine_steps) : solver_.solve(B);
+  return naming_numerical_errors(mesh_->source(), [&] {
+    return refine_steps > 0 ? solver_.solve_refined(B, refine_steps) : solver_.solve(B);
+  });
 }
 
 Matrix LeastSquaresMesh::hat_functions(Index first, Index count, int refine_steps) const {
@@ -160,7 +202,9 @@ Matrix LeastSquaresMesh::hat_functions(Index first, Index count, int refine_step
     const int corners = p.is_vertex() ? 1 : 3;
     for (int c = 0; c < corners; ++c) B(p.vertices[c], j) += a2 * p.weights[c];
   }
-  return refine_steps > 0 ? solver_.solve_refined(B, refine_steps) : solver_.solve(B);
+  return naming_numerical_errors(mesh_->source(), [&] {
+    return refine_steps > 0 ? solver_.solve_refined(B, refine_steps) : solver_.solve(B);
+  });
 }
 
 Points least_squares_mesh(const Mesh& mesh, const std::vector<MeshPoint>& points,

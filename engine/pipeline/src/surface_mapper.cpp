@@ -273,8 +273,10 @@ void SurfaceMapper::register_sides() {
     const Points fixed_targets = x.targets.topRows(hard);
     SideRegistration& out = s.registration[i];
     Points moved = x.mapped;
-    out.stats =
-        register_surface(*x.mesh, *there.mesh, *there.surface, fixed, fixed_targets, moved, ro);
+    out.stats = naming_numerical_errors(x.mesh->source(), [&] {
+      return register_surface(*x.mesh, *there.mesh, *there.surface, fixed, fixed_targets, moved,
+                              ro);
+    });
     // Keep the registered M' only if it still lies on the other surface and
     // folds no more than before (SideRegistration).
     auto measure = [&](const Points& p, Scalar& error, Scalar& flipped) {

@@ -62,4 +62,22 @@ std::string format_bytes(double bytes);
 [[noreturn]] void throw_input_error(const std::string& source, const std::string& element,
                                     const std::string& message);
 
+/// Whether `message` already names `source` ("source: ..." or "...: source: ...").
+bool names_source(const std::string& message, const std::string& source);
+
+/// Runs f() and returns what it returns; a NumericalError thrown by f that
+/// does not name `source` yet (a solver's "CholeskySolver::factorize: ...")
+/// is rethrown as NumericalError(error_message(source, "", what)), so that
+/// every numerical failure says which mesh it concerns (issue 15).
+/// @throws whatever f throws, NumericalError renamed as described.
+template <class F>
+decltype(auto) naming_numerical_errors(const std::string& source, F&& f) {
+  try {
+    return f();
+  } catch (const NumericalError& e) {
+    if (source.empty() || names_source(e.what(), source)) throw;
+    throw NumericalError(error_message(source, "", e.what()));
+  }
+}
+
 }  // namespace lsmap

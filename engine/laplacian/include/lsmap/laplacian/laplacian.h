@@ -65,6 +65,11 @@ enum class LaplacianType {
 /// i.e. the sine of its smallest angle is below about this value.
 inline constexpr Scalar kDegenerateTolerance = 1e-12;
 
+/// Whether face f is degenerate in the sense above (two equal corner indices,
+/// or twice its area at most kDegenerateTolerance times its longest squared
+/// edge: collinear or coincident corners).
+bool is_degenerate_face(const Mesh& mesh, Index f);
+
 /// Floor of the dual cell areas used by the area-normalized operators, relative
 /// to the mean positive vertex area (see clamped_vertex_areas()).
 inline constexpr Scalar kMinRelativeVertexArea = 1e-10;
