@@ -439,6 +439,14 @@ good collinear_face_combinatorial "" sliver.off b.off lm.csv
 expect_run collinear_mesh_cotangent_lsmesh 3 "line.off: face 0: its corners (vertices 0, 1, 2) are collinear or coincide" \
   lsmesh line.off -c 2 --laplacian cotangent -o out-line/x.obj --progress none
 [[ ! -e out-line ]] || fail "collinear_mesh_cotangent_lsmesh: left out-line"
+# A coordinate beyond the double range (1e400, 320 digits): says so, naming
+# file, line and element (was "is not a number").
+{ head -n 2 a.off; echo "1e400 0 0"; tail -n +4 a.off; } >range.off
+bad coordinate_beyond_double 3 "range.off: line 3: vertex 0: '1e400' is beyond the range of double (largest magnitude about 1.8e308)" \
+  range.off b.off lm.csv
+{ head -n 2 a.off; echo "0 $(printf '9%.0s' {1..320}) 0"; tail -n +4 a.off; } >digits.off
+bad coordinate_320_digits 3 "digits.off: line 3: vertex 0: '9999999999999999999999999999999999999999...' (320 characters) is beyond the range of double" \
+  digits.off b.off lm.csv
 expect_lsmesh() { # expect_lsmesh ROW MESH: lsmesh exits 0
   local rc=0
   timeout "$limit" "$lsmap" lsmesh "$2" -c 40 -o "out-$1/x.obj" --progress none >"$1.stdout" 2>"$1.stderr" || rc=$?

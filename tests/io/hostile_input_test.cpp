@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -202,4 +203,70 @@ TEST(HostileInput, MessagesNameTheDestinationNotTheStagingFolder) {
 }
 
 }  // namespace
+}  // namespace lsmap
+
+namespace lsmap {
+
+// Issue 15: a number beyond the double range (1e400, 309+ integer digits) says
+// so, naming file, line and element, in every text format; one below the
+// smallest subnormal reads as zero, and subnormals are kept.
+TEST(HostileInput, NumbersBeyondDoubleSayTheyAreOutOfRange) {
+  using test::expect_input_error;
+  using test::write_bytes;
+  const std::string dir = test::temp_dir();
+  const std::string digits(320, '9');
+  const char* range = "is beyond the range of double (largest magnitude about 1.8e308)";
+  expect_input_error(
+      [&] {
+        read_mesh(write_bytes(dir, "b.off", "OFF\n3 1 0\n0 0 0\n1e400 0 0\n0 1 0\n3 0 1 2\n"));
+      },
+      {"b.off", "line 4", "vertex 1", "'1e400' ", range});
+  expect_input_error(
+      [&] {
+        read_mesh(
+            write_bytes(dir, "d.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 -" + digits + " 0\n3 0 1 2\n"));
+      },
+      {"d.off", "line 5", "vertex 2", "(321 characters)", range});
+  expect_input_error(
+      [&] { read_mesh(write_bytes(dir, "b.obj", "v 0 0 0\nv 1 +1e400 0\nv 0 1 0\nf 1 2 3\n")); },
+      {"b.obj", "line 2", "vertex coordinate", "'+1e400'", range});
+  expect_input_error(
+      [&] {
+        read_mesh(write_bytes(dir, "t.obj",
+                              "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt " + digits + ".5 0\nf 1/1 2/1 3/1\n"));
+      },
+      {"t.obj", "line 4", "texture coordinate", range});
+  expect_input_error(
+      [&] {
+        read_mesh(write_bytes(
+            dir, "b.ply",
+            "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+            "property double z\nelement face 1\nproperty list uchar int vertex_indices\n"
+            "end_header\n0 0 0\n1 0 0\n0 " +
+                digits + " 0\n3 0 1 2\n"));
+      },
+      {"b.ply", "line 12", "vertex 2", "(320 characters)", range});
+  expect_input_error(
+      [&] {
+        read_mesh(write_bytes(dir, "b.stl",
+                              "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1e400 "
+                              "0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n"));
+      },
+      {"b.stl", "line 5", "facet 0", "vertex x", range});
+  // Underflow rounds to (signed) zero; subnormals and the largest double are kept.
+  const Mesh m = read_mesh(write_bytes(
+      dir, "u.off",
+      "OFF\n3 1 0\n1e-400 -1e-400 0\n1e-310 0 0\n1.7976931348623157e308 1 0\n3 0 1 2\n"));
+  EXPECT_EQ(m.vertices()(0, 0), 0.0);
+  EXPECT_TRUE(std::signbit(m.vertices()(0, 1)));
+  EXPECT_EQ(m.vertices()(1, 0), 1e-310);
+  EXPECT_EQ(m.vertices()(2, 0), 1.7976931348623157e308);
+  // Still "not a number" for text that is none.
+  expect_input_error(
+      [&] {
+        read_mesh(write_bytes(dir, "x.off", "OFF\n3 1 0\n0 0 0\n1e4x 0 0\n0 1 0\n3 0 1 2\n"));
+      },
+      {"x.off", "line 4", "'1e4x' is not a number"});
+}
+
 }  // namespace lsmap

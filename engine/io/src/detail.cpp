@@ -137,12 +137,78 @@ void split_tokens(std::string_view line, std::vector<std::string_view>& tokens) 
   }
 }
 
+namespace {
+
+// For a token from_chars calls out of range: +1 if its decimal order of
+// magnitude is >= 0 (an overflow), -1 if below (an underflow to zero), 0 if the
+// token is not a plain decimal number. Locale-free, and safe for exponents of
+// any length (they saturate).
+int out_of_range_direction(std::string_view t) {
+  std::size_t i = 0;
+  if (i < t.size() && (t[i] == '-' || t[i] == '+')) ++i;
+  long long int_digits = 0, leading_fraction_zeros = 0;
+  bool nonzero = false, any = false;
+  for (; i < t.size() && t[i] >= '0' && t[i] <= '9'; ++i) {
+    any = true;
+    if (t[i] != '0') nonzero = true;
+    if (nonzero) ++int_digits;
+  }
+  if (i < t.size() && t[i] == '.') {
+    for (++i; i < t.size() && t[i] >= '0' && t[i] <= '9'; ++i) {
+      any = true;
+      if (!nonzero && t[i] == '0') ++leading_fraction_zeros;
+      if (t[i] != '0') nonzero = true;
+    }
+  }
+  if (!any || !nonzero) return 0;
+  long long exponent = 0;
+  if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+    ++i;
+    const bool negative = i < t.size() && t[i] == '-';
+    if (i < t.size() && (t[i] == '-' || t[i] == '+')) ++i;
+    if (i >= t.size()) return 0;
+    for (; i < t.size() && t[i] >= '0' && t[i] <= '9'; ++i) {
+      exponent = std::min(exponent * 10 + (t[i] - '0'), 1000000000LL);
+    }
+    if (negative) exponent = -exponent;
+  }
+  if (i != t.size()) return 0;
+  const long long order =
+      int_digits > 0 ? int_digits - 1 + exponent : exponent - leading_fraction_zeros - 1;
+  return order >= 0 ? 1 : -1;
+}
+
+}  // namespace
+
 bool parse_double(std::string_view token, double& value) {
   if (token.size() > 1 && token[0] == '+' && token[1] != '-') token.remove_prefix(1);
   const char* first = token.data();
   const char* last = first + token.size();
   const auto result = std::from_chars(first, last, value, std::chars_format::general);
+  if (result.ec == std::errc::result_out_of_range && result.ptr == last &&
+      out_of_range_direction(token) < 0) {
+    value = token[0] == '-' ? -0.0 : 0.0;  // below the smallest subnormal
+    return true;
+  }
   return result.ec == std::errc() && result.ptr == last;
+}
+
+bool overflows_double(std::string_view token) {
+  if (token.size() > 1 && token[0] == '+' && token[1] != '-') token.remove_prefix(1);
+  double value = 0;
+  const auto result =
+      std::from_chars(token.data(), token.data() + token.size(), value, std::chars_format::general);
+  return result.ec == std::errc::result_out_of_range && out_of_range_direction(token) > 0;
+}
+
+std::string out_of_range_message(std::string_view token) {
+  constexpr std::size_t shown = 40;
+  std::string out = "'" + std::string(token.substr(0, shown));
+  if (token.size() > shown)
+    out += "...' (" + std::to_string(token.size()) + " characters)";
+  else
+    out += "'";
+  return out + " is beyond the range of double (largest magnitude about 1.8e308)";
 }
 
 bool parse_int(std::string_view token, std::int64_t& value) {

@@ -51,8 +51,18 @@ class LineReader {
 void split_tokens(std::string_view line, std::vector<std::string_view>& tokens);
 
 /// Parses the whole token as a double (accepts a leading '+', "nan", "inf"). False if
-/// it is not a number or has trailing characters.
+/// it is not a number, has trailing characters or its magnitude exceeds the largest
+/// double (see overflows_double()); a magnitude below the smallest subnormal rounds to
+/// a signed zero, as any decimal rounds to its nearest double.
 bool parse_double(std::string_view token, double& value);
+/// True if the token is a decimal number whose magnitude exceeds the largest double
+/// (about 1.8e308: "1e400", 309 or more integer digits), so that a reader can say so
+/// instead of "not a number".
+bool overflows_double(std::string_view token);
+/// The message part for such a token: "'1e400' is beyond the range of double (largest
+/// magnitude about 1.8e308)", the token cut to 40 characters ("'99999…' (320
+/// characters)").
+std::string out_of_range_message(std::string_view token);
 /// Parses the whole token as a signed 64-bit integer (accepts a leading '+').
 bool parse_int(std::string_view token, std::int64_t& value);
 /// True if the token is written as an integer (no '.', exponent, nan or inf).

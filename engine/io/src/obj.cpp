@@ -51,6 +51,12 @@ void parse_reals(const std::vector<std::string_view>& tokens, std::size_t first,
   for (std::size_t k = first; k < first + count; ++k) {
     double x = 0;
     if (!io_detail::parse_double(tokens[k], x)) {
+      if (io_detail::overflows_double(tokens[k])) {
+        throw_input_error(path, line_label(line),
+                          std::string(what) + " value " +
+                              io_detail::out_of_range_message(tokens[k]) +
+                              "; expected a finite number");
+      }
       throw_input_error(path, line_label(line),
                         std::string("'") + std::string(tokens[k]) + "' in " + what +
                             " is not a number; expected a decimal number");
@@ -76,6 +82,7 @@ Mesh read_obj(const std::string& path, MeshReadInfo* info_out) {
   std::vector<Corner> corners;
   std::vector<Polygon> polygons;
   std::size_t colored = 0, ignored_elements = 0;
+  std::vector<std::size_t> material_polygons;  // per usemtl: the polygons before it
   std::int64_t nv = 0, nn = 0, nt = 0;
 
   io_detail::LineReader lines(data);
@@ -142,6 +149,20 @@ Mesh read_obj(const std::string& path, MeshReadInfo* info_out) {
       }
     } else if (key == "l" || key == "p") {
       ++ignored_elements;
+    } else if (key == "mtllib") {
+      for (std::size_t k = 1; k < tokens.size(); ++k) {
+        info.obj_materials.libraries.emplace_back(tokens[k]);
+      }
+    } else if (key == "usemtl" && tokens.size() >= 2) {
+      // The name is the rest of the line (it may hold blanks); the polygon
+      // index becomes a triangle index after the fan triangulation below.
+      const std::size_t at = line.find(tokens[1]);
+      std::string_view name = line.substr(at);
+      while (!name.empty() && (name.back() == ' ' || name.back() == '\t' || name.back() == '\r')) {
+        name.remove_suffix(1);
+      }
+      material_polygons.push_back(polygons.size());
+      info.obj_materials.uses.emplace_back(0, std::string(name));
     }
   }
 
@@ -171,7 +192,13 @@ Mesh read_obj(const std::string& path, MeshReadInfo* info_out) {
   std::vector<Index> pv, pt, pn;
   bool all_t = true, any_t = false, all_n = true, any_n = false;
   MeshReadInfo scratch;
-  for (const Polygon& p : polygons) {
+  std::size_t next_use = 0;
+  for (std::size_t pi = 0; pi < polygons.size() || next_use < material_polygons.size(); ++pi) {
+    while (next_use < material_polygons.size() && material_polygons[next_use] <= pi) {
+      info.obj_materials.uses[next_use++].first = static_cast<Index>(tri_v.size() / 3);
+    }
+    if (pi >= polygons.size()) break;
+    const Polygon& p = polygons[pi];
     pv.clear();
     pt.clear();
     pn.clear();

@@ -60,6 +60,10 @@ double real_at(const std::vector<std::string_view>& tokens, std::size_t k, const
                std::size_t line, const std::string& element, const char* what) {
   double x = 0;
   if (!io_detail::parse_double(tokens[k], x)) {
+    if (io_detail::overflows_double(tokens[k])) {
+      throw_input_error(path, line_label(line) + ": " + element,
+                        io_detail::out_of_range_message(tokens[k]) + "; expected " + what);
+    }
     throw_input_error(
         path, line_label(line) + ": " + element,
         std::string("'") + std::string(tokens[k]) + "' is not a number; expected " + what);

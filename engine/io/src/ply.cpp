@@ -218,6 +218,9 @@ class Body {
     const std::string_view token(data_.data() + pos_, end - pos_);
     double value = 0;
     if (!io_detail::parse_double(token, value)) {
+      if (io_detail::overflows_double(token)) {
+        fail(e, index, property, t, io_detail::out_of_range_message(token));
+      }
       std::string shown(token.substr(0, 40));
       for (std::size_t k = shown.find('\0'); k != std::string::npos; k = shown.find('\0', k)) {
         shown.replace(k, 1, "\\0");  // a NUL would end the message

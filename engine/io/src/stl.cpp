@@ -160,7 +160,13 @@ void read_ascii(const std::string& data, const std::string& path, Welder& welder
   };
   auto real = [&](const char* what) {
     double x = 0;
-    if (!tokens.next(tok) || !io_detail::parse_double(tok, x) || !std::isfinite(x)) {
+    const bool found = tokens.next(tok);
+    if (found && !io_detail::parse_double(tok, x) && io_detail::overflows_double(tok)) {
+      throw_input_error(path, line_label(tokens.line()) + ": facet " + std::to_string(facet),
+                        std::string(what) + ": " + io_detail::out_of_range_message(tok) +
+                            "; expected a finite number");
+    }
+    if (!found || !io_detail::parse_double(tok, x) || !std::isfinite(x)) {
       throw_input_error(path, line_label(tokens.line()) + ": facet " + std::to_string(facet),
                         std::string("expected a finite number (") + what + ")");
     }

@@ -38,7 +38,7 @@ class Buffer {
   std::ostream& os_;
 };
 
-void write_obj_stream(std::ostream& os, const Mesh& mesh) {
+void write_obj_stream(std::ostream& os, const Mesh& mesh, const ObjMaterials& materials) {
   Buffer out(os);
   const auto& attr = mesh.attributes();
   const bool colors = attr.colors.size() > 0;
@@ -46,6 +46,7 @@ void write_obj_stream(std::ostream& os, const Mesh& mesh) {
   const bool corner_uvs = !mesh.corner_uvs().empty();
   const bool vertex_uvs = !corner_uvs && attr.uvs.size() > 0;
   out.text += "# lsmap OBJ\n";
+  for (const std::string& library : materials.libraries) out.text += "mtllib " + library + "\n";
   for (Index i = 0; i < mesh.num_vertices(); ++i) {
     out.text += 'v';
     for (int a = 0; a < 3; ++a) {
@@ -83,7 +84,11 @@ void write_obj_stream(std::ostream& os, const Mesh& mesh) {
       out.maybe_flush();
     }
   }
+  std::size_t next_use = 0;
   for (Index f = 0; f < mesh.num_faces(); ++f) {
+    for (; next_use < materials.uses.size() && materials.uses[next_use].first <= f; ++next_use) {
+      out.text += "usemtl " + materials.uses[next_use].second + "\n";
+    }
     out.text += 'f';
     for (int c = 0; c < 3; ++c) {
       const Index v = mesh.faces()(f, c) + 1;
@@ -280,8 +285,9 @@ void write_ply_stream(std::ostream& os, const Mesh& mesh, const WriteOptions& op
 
 }  // namespace
 
-void write_obj(const std::string& path, const Mesh& mesh, const WriteOptions&) {
-  write_file_atomically(path, [&](std::ostream& os) { write_obj_stream(os, mesh); });
+void write_obj(const std::string& path, const Mesh& mesh, const WriteOptions& options) {
+  write_file_atomically(
+      path, [&](std::ostream& os) { write_obj_stream(os, mesh, options.obj_materials); });
 }
 
 void write_off(const std::string& path, const Mesh& mesh, const WriteOptions&) {

@@ -19,6 +19,19 @@
 
 namespace lsmap {
 
+/// An OBJ's material references (issue 14), kept so that a written OBJ with the
+/// same connectivity stays textured: its `mtllib` files and where each `usemtl`
+/// starts. The .mtl files themselves are not read.
+struct ObjMaterials {
+  /// The `mtllib` arguments in file order, as written (relative to the OBJ's folder
+  /// unless absolute).
+  std::vector<std::string> libraries;
+  /// Per `usemtl`: the first triangle (after fan triangulation) it applies to and the
+  /// material name, in file order.
+  std::vector<std::pair<Index, std::string>> uses;
+  bool empty() const { return libraries.empty() && uses.empty(); }
+};
+
 /// What a reader found beside the mesh itself.
 struct MeshReadInfo {
   /// "obj", "off", "ply-ascii", "ply-binary-le", "ply-binary-be", "stl-ascii", "stl-binary".
@@ -33,6 +46,8 @@ struct MeshReadInfo {
   Index unreferenced_vertices = 0;
   /// Human-readable notes on what was ignored or converted (one sentence each).
   std::vector<std::string> notes;
+  /// OBJ only: `mtllib` and `usemtl` (empty for other formats).
+  ObjMaterials obj_materials;
 };
 
 /// Options of the writers.
@@ -49,6 +64,10 @@ struct WriteOptions {
   /// is written as `nan` in ASCII). write_ply throws UsageError for an empty or
   /// blank-holding name, a name that repeats, or a wrong number of values.
   std::vector<std::pair<std::string, Vector>> ply_vertex_properties;
+  /// OBJ only: `mtllib` lines written after the header and a `usemtl` line before
+  /// each use's first triangle (triangles beyond the mesh's are ignored). Other
+  /// writers ignore it.
+  ObjMaterials obj_materials;
 };
 
 /// Reads a mesh, choosing the format from the extension (case-insensitive):
@@ -60,7 +79,8 @@ Mesh read_mesh(const std::string& path, MeshReadInfo* info = nullptr);
 /// Reads Wavefront OBJ (through tinyobjloader, double precision). `v x y z r g b`
 /// colours become vertex colours (0-255 values are scaled to [0, 1]); `vt` become
 /// CornerUVs (seams kept); `vn` become per-vertex normals when every corner of a vertex
-/// refers to the same normal, otherwise they are dropped with a note. Materials are ignored.
+/// refers to the same normal, otherwise they are dropped with a note. `mtllib` and
+/// `usemtl` are returned in `info->obj_materials` (the .mtl files are not read).
 /// @throws InputError naming the file and line for a missing, unreadable or malformed file.
 Mesh read_obj(const std::string& path, MeshReadInfo* info = nullptr);
 
@@ -94,8 +114,9 @@ Mesh read_stl(const std::string& path, MeshReadInfo* info = nullptr);
 /// InputError if the file cannot be written.
 void write_mesh(const std::string& path, const Mesh& mesh, const WriteOptions& options = {});
 
-/// Writes OBJ: `v x y z [r g b]` (alpha is dropped), `vn` per vertex, `vt` from the
-/// CornerUVs if present, else from per-vertex UVs; faces 1-based.
+/// Writes OBJ: `mtllib` lines of `options.obj_materials`, `v x y z [r g b]` (alpha is
+/// dropped), `vn` per vertex, `vt` from the CornerUVs if present, else from per-vertex
+/// UVs; faces 1-based, each `usemtl` of `options.obj_materials` before its first face.
 /// @throws InputError if the file cannot be written.
 void write_obj(const std::string& path, const Mesh& mesh, const WriteOptions& options = {});
 
