@@ -102,8 +102,9 @@ int run_map(const MapArgs& a) {
 
   if (a.pictures) load_figure_font();  // a missing font fails before the work
   Timer total, t;
-  const Mesh m1 = read_mesh(a.m1);
-  const Mesh m2 = read_mesh(a.m2);
+  MeshReadInfo m1_info, m2_info;  // OBJ materials, kept in M1', M2' (issue 14)
+  const Mesh m1 = read_mesh(a.m1, &m1_info);
+  const Mesh m2 = read_mesh(a.m2, &m2_info);
   const LoadedLandmarks lm = load_landmarks(a.landmarks, m1, m2, policy, a.index_base);
   const double load_s = t.seconds();
   for (const std::string& note : lm.notes) print_note("map", note);
@@ -218,7 +219,8 @@ int run_map(const MapArgs& a) {
 
   OutputStage stage;  // outputs are built in memory, then staged and moved into place together
   MapFolderWriter folder(stage, a.out);
-  folder.mapped_meshes(m1.with_vertices(r.m1_as_m2), m2.with_vertices(r.m2_as_m1), a.format);
+  folder.mapped_meshes(m1.with_vertices(r.m1_as_m2), m2.with_vertices(r.m2_as_m1), a.format,
+                       m1_info.obj_materials, a.m1, m2_info.obj_materials, a.m2);
   folder.correspondences(r.correspondences);
   if (!r.m1_to_m2.empty()) folder.point_map(MapDirection::m1_to_m2, r.m1_to_m2);
   if (!r.m2_to_m1.empty()) folder.point_map(MapDirection::m2_to_m1, r.m2_to_m1);

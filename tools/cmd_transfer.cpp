@@ -1,6 +1,7 @@
 // lsmap transfer: detail transfer between the meshes of a `lsmap map` result
 // (thesis §5.3.3 basis change, or pointwise through M1'/M2').
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -87,16 +88,44 @@ OutKind check_arguments(const TransferArgs& a) {
 struct Inputs {
   MapFolder folder;
   Mesh m1, m2;
-  bool forward;  ///< M1 -> M2
+  bool forward;                           ///< M1 -> M2
+  std::array<ObjMaterials, 2> materials;  ///< of M1, M2 (OBJ inputs; issue 14)
+  std::array<std::string, 2> paths;
   const Mesh& source() const { return forward ? m1 : m2; }
   const Mesh& target() const { return forward ? m2 : m1; }
 };
 
 Inputs load_inputs(const TransferArgs& a) {
   MapFolder folder(a.map_dir);
-  Mesh m1 = read_mesh(a.m1.empty() ? folder.input_path(1) : a.m1);
-  Mesh m2 = read_mesh(a.m2.empty() ? folder.input_path(2) : a.m2);
-  return Inputs{std::move(folder), std::move(m1), std::move(m2), a.from == 1};
+  const std::string p1 = a.m1.empty() ? folder.input_path(1) : a.m1;
+  const std::string p2 = a.m2.empty() ? folder.input_path(2) : a.m2;
+  MeshReadInfo i1, i2;
+  Mesh m1 = read_mesh(p1, &i1);
+  Mesh m2 = read_mesh(p2, &i2);
+  return Inputs{std::move(folder),
+                std::move(m1),
+                std::move(m2),
+                a.from == 1,
+                {i1.obj_materials, i2.obj_materials},
+                {p1, p2}};
+}
+
+/// The materials of a transferred OBJ (issue 14): the target's own (its faces),
+/// or with --uv the source's library and material, since the UVs now index the
+/// source's texture (its first material on every face, with a note if it had more).
+ObjMaterials transferred_materials(const TransferArgs& a, const Inputs& in,
+                                   std::vector<std::string>& notes) {
+  const int src = in.forward ? 0 : 1, tgt = 1 - src;
+  if (!a.uv) return obj_materials_for(in.materials[tgt], in.paths[tgt], a.out);
+  ObjMaterials m = obj_materials_for(in.materials[src], in.paths[src], a.out);
+  if (m.uses.size() > 1) {
+    notes.push_back(in.paths[src] + " uses " + std::to_string(m.uses.size()) +
+                    " materials; the transferred UVs are written with the first, '" +
+                    m.uses[0].second + "', on every face");
+  }
+  if (!m.uses.empty()) m.uses.resize(1);
+  if (!m.uses.empty()) m.uses[0].first = 0;
+  return m;
 }
 
 /// What the loaded source can give: refuses, before computing, an attribute the
@@ -341,7 +370,9 @@ int run_transfer(const TransferArgs& a) {
   } else {
     const Mesh result = transferred_attributes(a, in, method, notes);
     info["transfer_s"] = t.seconds();
-    write_mesh(stage.path_for(a.out), result);
+    WriteOptions wo;
+    wo.obj_materials = transferred_materials(a, in, notes);
+    write_mesh(stage.path_for(a.out), result, wo);
   }
   for (const std::string& n : notes) std::cerr << "lsmap transfer: note: " << n << "\n";
   if (method.pointwise && !a.unmatched.empty())

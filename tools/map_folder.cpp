@@ -80,10 +80,33 @@ std::string MapFolderWriter::file(const std::string& name) {
   return stage_.path_for((fs::path(dir_) / name).string());
 }
 
+ObjMaterials obj_materials_for(const ObjMaterials& materials, const std::string& input_path,
+                               const std::string& output_path) {
+  ObjMaterials out = materials;
+  const fs::path from = fs::absolute(fs::path(input_path)).parent_path();
+  const fs::path to = fs::absolute(fs::path(output_path)).parent_path();
+  for (std::string& library : out.libraries) {
+    const fs::path lib(library);
+    if (lib.is_absolute()) continue;
+    const fs::path rel = (from / lib).lexically_normal().lexically_relative(to.lexically_normal());
+    if (!rel.empty()) library = rel.generic_string();
+  }
+  return out;
+}
+
 void MapFolderWriter::mapped_meshes(const Mesh& m1_as_m2, const Mesh& m2_as_m1,
-                                    const std::string& format) {
-  write_mesh(file("m1_as_m2." + format), m1_as_m2);
-  write_mesh(file("m2_as_m1." + format), m2_as_m1);
+                                    const std::string& format, const ObjMaterials& m1_materials,
+                                    const std::string& m1_path, const ObjMaterials& m2_materials,
+                                    const std::string& m2_path) {
+  const std::string p1 = (fs::path(dir_) / ("m1_as_m2." + format)).string();
+  const std::string p2 = (fs::path(dir_) / ("m2_as_m1." + format)).string();
+  WriteOptions o1, o2;
+  if (format == "obj") {  // M1' has M1's faces (and corner UVs): its materials still fit
+    o1.obj_materials = obj_materials_for(m1_materials, m1_path, p1);
+    o2.obj_materials = obj_materials_for(m2_materials, m2_path, p2);
+  }
+  write_mesh(stage_.path_for(p1), m1_as_m2, o1);
+  write_mesh(stage_.path_for(p2), m2_as_m1, o2);
 }
 
 void MapFolderWriter::correspondences(const Landmarks& pairs) {

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "lsmap/core/error.h"
+#include "lsmap/io/mesh_io.h"
 #include "lsmap/mesh/mesh.h"
 #include "lsmap/mesh/mesh_point.h"
 
@@ -38,15 +39,25 @@ class MapFolderError : public InputError {
 /// The two directions of a map.
 enum class MapDirection { m1_to_m2, m2_to_m1 };
 
+/// The materials of the OBJ `input_path` for an OBJ written to `output_path`:
+/// the same `usemtl`s, each relative `mtllib` rewritten relative to the output's
+/// folder so that it still names the input's .mtl (absolute ones unchanged).
+ObjMaterials obj_materials_for(const ObjMaterials& materials, const std::string& input_path,
+                               const std::string& output_path);
+
 /// Writes a map folder through `stage`: nothing appears before stage.commit().
 class MapFolderWriter {
  public:
   /// Stages the folder `dir` (see OutputStage::create_folder).
   /// @throws what OutputStage::create_folder throws (UsageError, InputError).
   MapFolderWriter(OutputStage& stage, std::string dir);
-  /// m1_as_m2.<format> and m2_as_m1.<format> (format obj, off or ply).
+  /// m1_as_m2.<format> and m2_as_m1.<format> (format obj, off or ply). As .obj,
+  /// M1' keeps M1's materials (`m1_materials`, read from `m1_path`) and M2' M2's,
+  /// their .mtl references rewritten relative to the folder (obj_materials_for).
   /// @throws InputError if a file cannot be written.
-  void mapped_meshes(const Mesh& m1_as_m2, const Mesh& m2_as_m1, const std::string& format);
+  void mapped_meshes(const Mesh& m1_as_m2, const Mesh& m2_as_m1, const std::string& format,
+                     const ObjMaterials& m1_materials = {}, const std::string& m1_path = {},
+                     const ObjMaterials& m2_materials = {}, const std::string& m2_path = {});
   /// correspondences.csv and correspondences.json.
   /// @throws InputError if a file cannot be written.
   void correspondences(const Landmarks& pairs);

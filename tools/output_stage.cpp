@@ -188,11 +188,21 @@ void OutputStage::create_folder(const std::string& folder) {
     missing.push_back(p.string());
     if (p == p.parent_path()) break;
   }
-  fs::create_directories(folder, ec);
+  // Registered before they are made: a signal between mkdir and the
+  // registration left an empty --out behind (cli.robustness signal_TERM failed
+  // so once in 7 runs here); an rmdir of a folder not made yet fails harmlessly.
+  std::vector<int> handles;
   for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
-    if (fs::is_directory(*it)) {
-      created_folders_.push_back(*it);
-      cleanup_handles_.push_back(register_cleanup(*it, CleanupKind::empty_folder));
+    handles.push_back(register_cleanup(*it, CleanupKind::empty_folder));
+  }
+  fs::create_directories(folder, ec);
+  for (std::size_t k = 0; k < handles.size(); ++k) {
+    const std::string& made = missing[missing.size() - 1 - k];
+    if (fs::is_directory(made)) {
+      created_folders_.push_back(made);
+      cleanup_handles_.push_back(handles[k]);
+    } else {
+      unregister_cleanup(handles[k]);
     }
   }
   if (ec || !fs::is_directory(folder)) {

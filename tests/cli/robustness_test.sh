@@ -692,6 +692,38 @@ if [[ -d out-baseline ]]; then
   [[ ! -e big.png && ! -e g_big.csv ]] || fail "report_overflow: an output was written"
 fi
 
+# --- issue 14: OBJ materials survive map and transfer. A textured OBJ (vt,
+# mtllib, two usemtl) in its own folder: M1' keeps vt, the usemtl at the same
+# faces and an mtllib that still names the input's .mtl from the output folder;
+# transfer --uv writes the source's library and first material (with a note).
+mkdir -p textured
+python3 - <<'EOF' || fail "python3 could not write textured/tex.obj"
+l = open("a.off").read().split("\n")
+nv, nf = map(int, l[1].split()[:2])
+out = ["mtllib tex.mtl"] + ["v " + x for x in l[2:2 + nv]]
+out += ["vt %g %g" % ((i % 16) / 16, (i // 16) / 10) for i in range(nv)]
+out.append("usemtl paint one")
+for k, face in enumerate(l[2 + nv:2 + nv + nf]):
+    if k == nf // 2:
+        out.append("usemtl paint2")
+    out.append("f " + " ".join("%d/%d" % (int(i) + 1, int(i) + 1) for i in face.split()[1:]))
+open("textured/tex.obj", "w").write("\n".join(out) + "\n")
+open("textured/tex.mtl", "w").write("newmtl paint one\nKd 1 0 0\nnewmtl paint2\nKd 0 1 0\n")
+EOF
+good obj_materials_map "" textured/tex.obj b.off lm.csv
+m=out-obj_materials_map/m1_as_m2.obj
+[[ $(grep '^mtllib' "$m") == "mtllib ../textured/tex.mtl" ]] || fail "obj_materials_map: mtllib is '$(grep '^mtllib' "$m")'"
+[[ -f out-obj_materials_map/../textured/tex.mtl ]] || fail "obj_materials_map: the mtllib does not resolve"
+[[ $(grep -c '^vt' "$m") -eq 160 ]] || fail "obj_materials_map: $(grep -c '^vt' "$m") vt lines, expected 160"
+# usemtl before face 0 and before face 160 (the 161st f line), as in the input.
+awk '/^usemtl/ { print f + 0 ":" substr($0, 8) } /^f / { f++ }' "$m" >uses.txt
+[[ $(tr '\n' ' ' <uses.txt) == "0:paint one 160:paint2 " ]] || fail "obj_materials_map: usemtl at $(tr '\n' ' ' <uses.txt)"
+grep -q 'mtllib' out-obj_materials_map/m2_as_m1.obj && fail "obj_materials_map: M2' (from an OFF) has an mtllib"
+expect_run obj_materials_transfer 0 "textured/tex.obj uses 2 materials; the transferred UVs are written with the first, 'paint one'" \
+  transfer --map out-obj_materials_map --uv --out tex_on_b.obj
+[[ $(grep '^mtllib\|^usemtl' tex_on_b.obj | tr '\n' ' ') == "mtllib textured/tex.mtl usemtl paint one " ]] ||
+  fail "obj_materials_transfer: $(grep '^mtllib\|^usemtl' tex_on_b.obj | tr '\n' ' ')"
+
 if ((failures)); then
   echo "robustness_test: $failures failure(s)" >&2
   exit 1

@@ -3,8 +3,10 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "lsmap/core/error.h"
 #include "lsmap/io/mesh_io.h"
@@ -199,4 +201,47 @@ TEST(RoundTrip, UnsupportedWriteExtensionIsUsageError) {
 }
 
 }  // namespace
+}  // namespace lsmap
+
+namespace lsmap {
+
+// Issue 14: OBJ `mtllib` / `usemtl` are read (by triangle, after fan
+// triangulation) and written back, so a textured model stays textured.
+TEST(RoundTrip, ObjMaterialsAreReadAndWrittenBack) {
+  const std::string dir = test::temp_dir();
+  const std::string in = dir + "/mat.obj";
+  {
+    std::ofstream f(in);
+    f << "mtllib a.mtl sub/b.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\n"
+         "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.5\n"
+         "usemtl red paint  \nf 1/1 2/2 3/3 4/4\n"  // a quad: triangles 0 and 1
+         "usemtl mtl\nf 2/2 5/5 3/3\nusemtl unused\n";
+  }
+  MeshReadInfo info;
+  const Mesh m = read_mesh(in, &info);
+  ASSERT_EQ(m.num_faces(), 3);
+  const ObjMaterials& mat = info.obj_materials;
+  EXPECT_EQ(mat.libraries, (std::vector<std::string>{"a.mtl", "sub/b.mtl"}));
+  ASSERT_EQ(mat.uses.size(), 3u);
+  EXPECT_EQ(mat.uses[0], (std::pair<Index, std::string>{0, "red paint"}));
+  EXPECT_EQ(mat.uses[1], (std::pair<Index, std::string>{2, "mtl"}));  // after the quad's 2
+  EXPECT_EQ(mat.uses[2], (std::pair<Index, std::string>{3, "unused"}));
+
+  WriteOptions o;
+  o.obj_materials = mat;
+  const std::string out = dir + "/mat_out.obj";
+  write_mesh(out, m, o);
+  MeshReadInfo back;
+  const Mesh m2 = read_mesh(out, &back);
+  EXPECT_EQ(back.obj_materials.libraries, mat.libraries);
+  EXPECT_EQ(back.obj_materials.uses, mat.uses);
+  EXPECT_EQ(m2.faces(), m.faces());
+  EXPECT_EQ(m2.corner_uvs().uv, m.corner_uvs().uv);  // vt kept with the connectivity
+  // Other formats report none, and a plain write writes none.
+  write_mesh(dir + "/plain.obj", m);
+  MeshReadInfo plain;
+  read_mesh(dir + "/plain.obj", &plain);
+  EXPECT_TRUE(plain.obj_materials.empty());
+}
+
 }  // namespace lsmap

@@ -156,7 +156,7 @@ Mesh read_obj(const std::string& path, MeshReadInfo* info_out) {
     } else if (key == "usemtl" && tokens.size() >= 2) {
       // The name is the rest of the line (it may hold blanks); the polygon
       // index becomes a triangle index after the fan triangulation below.
-      const std::size_t at = line.find(tokens[1]);
+      const auto at = static_cast<std::size_t>(tokens[1].data() - line.data());
       std::string_view name = line.substr(at);
       while (!name.empty() && (name.back() == ' ' || name.back() == '\t' || name.back() == '\r')) {
         name.remove_suffix(1);

@@ -106,6 +106,9 @@ void write_obj_stream(std::ostream& os, const Mesh& mesh, const ObjMaterials& ma
     out.text += '\n';
     out.maybe_flush();
   }
+  for (; next_use < materials.uses.size(); ++next_use) {  // uses after the last face
+    out.text += "usemtl " + materials.uses[next_use].second + "\n";
+  }
   out.flush();
 }
 

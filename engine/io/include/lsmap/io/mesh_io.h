@@ -65,7 +65,7 @@ struct WriteOptions {
   /// blank-holding name, a name that repeats, or a wrong number of values.
   std::vector<std::pair<std::string, Vector>> ply_vertex_properties;
   /// OBJ only: `mtllib` lines written after the header and a `usemtl` line before
-  /// each use's first triangle (triangles beyond the mesh's are ignored). Other
+  /// each use's first triangle (uses past the last face after it). Other
   /// writers ignore it.
   ObjMaterials obj_materials;
 };
