@@ -83,6 +83,7 @@ std::string MapFolderWriter::file(const std::string& name) {
 ObjMaterials obj_materials_for(const ObjMaterials& materials, const std::string& input_path,
                                const std::string& output_path) {
   ObjMaterials out = materials;
+  if (out.libraries.empty() || input_path.empty() || output_path.empty()) return out;
   const fs::path from = fs::absolute(fs::path(input_path)).parent_path();
   const fs::path to = fs::absolute(fs::path(output_path)).parent_path();
   for (std::string& library : out.libraries) {

@@ -47,7 +47,7 @@ struct MeshReadInfo {
   /// Human-readable notes on what was ignored or converted (one sentence each).
   std::vector<std::string> notes;
   /// OBJ only: `mtllib` and `usemtl` (empty for other formats).
-  ObjMaterials obj_materials;
+  ObjMaterials obj_materials{};
 };
 
 /// Options of the writers.
@@ -63,11 +63,11 @@ struct WriteOptions {
   /// name (no blanks) and one value per vertex, e.g. a transferred field (NaN
   /// is written as `nan` in ASCII). write_ply throws UsageError for an empty or
   /// blank-holding name, a name that repeats, or a wrong number of values.
-  std::vector<std::pair<std::string, Vector>> ply_vertex_properties;
+  std::vector<std::pair<std::string, Vector>> ply_vertex_properties{};
   /// OBJ only: `mtllib` lines written after the header and a `usemtl` line before
   /// each use's first triangle (uses past the last face after it). Other
   /// writers ignore it.
-  ObjMaterials obj_materials;
+  ObjMaterials obj_materials{};
 };
 
 /// Reads a mesh, choosing the format from the extension (case-insensitive):
