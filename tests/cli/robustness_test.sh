@@ -55,6 +55,16 @@ good() {
     fail "$row: stderr lacks the note '$note': $(tail -n 3 "$tmp/$row.stderr")"
 }
 
+# expect_run ROW CODE PATTERN COMMAND...: any lsmap subcommand exits CODE with PATTERN on stderr.
+expect_run() {
+  local row=$1 code=$2 pattern=$3 rc=0
+  shift 3
+  timeout "$limit" "$lsmap" "$@" >"$tmp/$row.stdout" 2>"$tmp/$row.stderr" || rc=$?
+  [[ $rc -eq $code ]] || fail "$row: exit $rc, expected $code; stderr: $(tail -n 3 "$tmp/$row.stderr")"
+  grep -qF -- "$pattern" "$tmp/$row.stderr" ||
+    fail "$row: stderr lacks '$pattern': $(tail -n 3 "$tmp/$row.stderr")"
+}
+
 # check_json ROW FILE 'key": value'...: `check --json FILE` exits 0 and reports each pattern.
 check_json() {
   local row=$1 file=$2
@@ -387,6 +397,93 @@ EOF
 check_scale scale_1 scale_1e-6 scale_1e6 scale_1e-6_to_1e6 scale_both_1e-6 scale_both_1e6
 check_scale dec_1 dec_both_1e-6 dec_both_1e6
 
+# --- extreme scales (issue 15): the pipeline and lsmesh compute in unit frames
+# (a power-of-two scale to a diagonal in [0.5, 1)), so 1e150, 1e-200 and 1e307
+# units map as scale 1 times the scale (relative 1e-9), with the same
+# correspondences; an extent beyond double (1e308) is refused naming the file.
+for s in 1e150 1e-200 1e307 1e308; do
+  TORUS_BUMP=0.03 torus 1 0.5 16 10 "$s" >"a_$s.off"
+  TORUS_BUMP=0.03 torus 1 0.2 16 10 "$s" >"b_$s.off"
+done
+map_threads=1
+good scale_both_1e150 "" a_1e150.off b_1e150.off lm.csv
+good scale_both_1e-200 "" a_1e-200.off b_1e-200.off lm.csv
+good scale_both_1e307 "" a_1e307.off b_1e307.off lm.csv
+good scale_1e-200_to_1e150 "" a_1e-200.off b_1e150.off lm.csv
+map_threads=2
+check_scale scale_1 scale_both_1e150 scale_both_1e-200 scale_both_1e307 scale_1e-200_to_1e150
+bad scale_1e308 3 "b_1e308.off: the bounding-box diagonal exceeds the largest double" \
+  a_bump.off b_1e308.off lm.csv
+# An α whose square leaves the double range: exit 2 (was exit 4, "matrix entry
+# (0, 0) is inf" with a hint about unconstrained components).
+bad alpha_out_of_range 2 "alpha 1e+155 is out of range; expected a positive number from 1e-150 to 1e150" \
+  a_bump.off b_bump.off lm.csv --alpha 1e155
+# A face with collinear corners under a geometric Laplacian: a clear message
+# naming the file and the face (was "vertex 160: its connected component (1
+# vertices) has no constraint"). sliver.off: a.off plus the midpoint of edge
+# 0-1 on a face (0, 160, 1) only; line.off: every vertex on one line.
+python3 - <<'EOF' || fail "python3 could not write sliver.off"
+l = open("a.off").read().split("\n")
+nv, nf = map(int, l[1].split()[:2])
+v = l[2:2 + nv]
+p0, p1 = (list(map(float, v[i].split())) for i in (0, 1))
+mid = " ".join("%.17g" % ((a + b) / 2) for a, b in zip(p0, p1))
+open("sliver.off", "w").write("\n".join(["OFF", "%d %d 0" % (nv + 1, nf + 1)] + v + [mid] +
+                                        l[2 + nv:2 + nv + nf] + ["3 0 %d 1" % nv]) + "\n")
+EOF
+printf 'OFF\n4 2 0\n0 0 0\n1 0 0\n2 0 0\n3 0 0\n3 0 1 2\n3 1 2 3\n' >line.off
+bad collinear_face_cotangent 3 \
+  "sliver.off: face 320: its corners (vertices 0, 160, 1) are collinear or coincide, so the cotangent Laplacian gives it no weight, and vertex 160 is left connected to no constraint" \
+  sliver.off b.off lm.csv --laplacian cotangent
+good collinear_face_combinatorial "" sliver.off b.off lm.csv
+expect_run collinear_mesh_cotangent_lsmesh 3 "line.off: face 0: its corners (vertices 0, 1, 2) are collinear or coincide" \
+  lsmesh line.off -c 2 --laplacian cotangent -o out-line/x.obj --progress none
+[[ ! -e out-line ]] || fail "collinear_mesh_cotangent_lsmesh: left out-line"
+# A coordinate beyond the double range (1e400, 320 digits): says so, naming
+# file, line and element (was "is not a number").
+{ head -n 2 a.off; echo "1e400 0 0"; tail -n +4 a.off; } >range.off
+bad coordinate_beyond_double 3 "range.off: line 3: vertex 0: '1e400' is beyond the range of double (largest magnitude about 1.8e308)" \
+  range.off b.off lm.csv
+{ head -n 2 a.off; echo "0 $(printf '9%.0s' {1..320}) 0"; tail -n +4 a.off; } >digits.off
+bad coordinate_320_digits 3 "digits.off: line 3: vertex 0: '9999999999999999999999999999999999999999...' (320 characters) is beyond the range of double" \
+  digits.off b.off lm.csv
+expect_lsmesh() { # expect_lsmesh ROW MESH: lsmesh exits 0
+  local rc=0
+  timeout "$limit" "$lsmap" lsmesh "$2" -c 40 -o "out-$1/x.obj" --progress none >"$1.stdout" 2>"$1.stderr" || rc=$?
+  [[ $rc -eq 0 ]] || fail "$1: lsmesh exit $rc: $(tail -n 2 "$1.stderr")"
+}
+expect_lsmesh lsmesh_scale_1 a_bump.off
+expect_lsmesh lsmesh_scale_1e-200 a_1e-200.off
+expect_lsmesh lsmesh_scale_1e307 a_1e307.off
+python3 - "$tmp" <<'EOF' || fail "extreme scales: the maps differ from scale 1 times the scale (see above)"
+import os, sys
+tmp = sys.argv[1]
+def obj(path):
+    return [list(map(float, l.split()[1:4])) for l in open(path) if l.startswith("v ")]
+def compare(base, row, files):
+    ok = True
+    for f, scale in files:
+        a = obj(os.path.join(tmp, "out-" + base, f))
+        b = obj(os.path.join(tmp, "out-" + row, f))
+        size = max(abs(x) for r in a for x in r)
+        worst = max(abs(y / scale - x) for ra, rb in zip(a, b) for x, y in zip(ra, rb))
+        if len(a) != len(b) or not worst <= 1e-9 * size:
+            print(row, f, "differs from", base, "times", scale, "by", worst / size, file=sys.stderr)
+            ok = False
+    return ok
+ok = True
+for row, s1, s2 in [("scale_both_1e150", 1e150, 1e150), ("scale_both_1e-200", 1e-200, 1e-200),
+                    ("scale_both_1e307", 1e307, 1e307), ("scale_1e-200_to_1e150", 1e-200, 1e150)]:
+    ok &= compare("scale_1", row, [("m1_as_m2.obj", s2), ("m2_as_m1.obj", s1)])
+    corr = [open(os.path.join(tmp, "out-" + r, "correspondences.csv")).read() for r in ("scale_1", row)]
+    if corr[0] != corr[1]:
+        print(row, "correspondences differ from scale_1", file=sys.stderr)
+        ok = False
+for row, s in [("lsmesh_scale_1e-200", 1e-200), ("lsmesh_scale_1e307", 1e307)]:
+    ok &= compare("lsmesh_scale_1", row, [("x.obj", s)])
+sys.exit(0 if ok else 1)
+EOF
+
 # --- row 32: an output that cannot be written part-way. report.json is a folder,
 # m1_as_m2.obj an older result: exit 3 naming report.json, and the folder is as
 # it was (no new output, the old file untouched, no staging folder left).
@@ -537,15 +634,6 @@ good stale_staging "" a.off b.off lm.csv
 left=$(ls -A "$stale" | grep -E 'staging|tmp-' | tr '\n' ' ')
 [[ $left == ".lsmap-staging-$$-live " ]] || fail "stale_staging: left '$left'"
 
-# expect_run ROW CODE PATTERN COMMAND...: any lsmap subcommand exits CODE with PATTERN on stderr.
-expect_run() {
-  local row=$1 code=$2 pattern=$3 rc=0
-  shift 3
-  timeout "$limit" "$lsmap" "$@" >"$tmp/$row.stdout" 2>"$tmp/$row.stderr" || rc=$?
-  [[ $rc -eq $code ]] || fail "$row: exit $rc, expected $code; stderr: $(tail -n 3 "$tmp/$row.stderr")"
-  grep -qF -- "$pattern" "$tmp/$row.stderr" ||
-    fail "$row: stderr lacks '$pattern': $(tail -n 3 "$tmp/$row.stderr")"
-}
 
 # Row 39: count arguments that overflow: exit 2 with a readable bound, no wrap-around.
 expect_run count_overflow 2 "--constraints: 99999999999999999999 is too large; expected a count of at most 2147483647" \
@@ -603,6 +691,38 @@ if [[ -d out-baseline ]]; then
   expect_run transfer_report_overflow 3 "out-big/report.json: is not valid JSON" transfer --map out-big --field field.csv --out g_big.csv
   [[ ! -e big.png && ! -e g_big.csv ]] || fail "report_overflow: an output was written"
 fi
+
+# --- issue 14: OBJ materials survive map and transfer. A textured OBJ (vt,
+# mtllib, two usemtl) in its own folder: M1' keeps vt, the usemtl at the same
+# faces and an mtllib that still names the input's .mtl from the output folder;
+# transfer --uv writes the source's library and first material (with a note).
+mkdir -p textured
+python3 - <<'EOF' || fail "python3 could not write textured/tex.obj"
+l = open("a.off").read().split("\n")
+nv, nf = map(int, l[1].split()[:2])
+out = ["mtllib tex.mtl"] + ["v " + x for x in l[2:2 + nv]]
+out += ["vt %g %g" % ((i % 16) / 16, (i // 16) / 10) for i in range(nv)]
+out.append("usemtl paint one")
+for k, face in enumerate(l[2 + nv:2 + nv + nf]):
+    if k == nf // 2:
+        out.append("usemtl paint2")
+    out.append("f " + " ".join("%d/%d" % (int(i) + 1, int(i) + 1) for i in face.split()[1:]))
+open("textured/tex.obj", "w").write("\n".join(out) + "\n")
+open("textured/tex.mtl", "w").write("newmtl paint one\nKd 1 0 0\nnewmtl paint2\nKd 0 1 0\n")
+EOF
+good obj_materials_map "" textured/tex.obj b.off lm.csv
+m=out-obj_materials_map/m1_as_m2.obj
+[[ $(grep '^mtllib' "$m") == "mtllib ../textured/tex.mtl" ]] || fail "obj_materials_map: mtllib is '$(grep '^mtllib' "$m")'"
+[[ -f out-obj_materials_map/../textured/tex.mtl ]] || fail "obj_materials_map: the mtllib does not resolve"
+[[ $(grep -c '^vt' "$m") -eq 160 ]] || fail "obj_materials_map: $(grep -c '^vt' "$m") vt lines, expected 160"
+# usemtl before face 0 and before face 160 (the 161st f line), as in the input.
+awk '/^usemtl/ { print f + 0 ":" substr($0, 8) } /^f / { f++ }' "$m" >uses.txt
+[[ $(tr '\n' ' ' <uses.txt) == "0:paint one 160:paint2 " ]] || fail "obj_materials_map: usemtl at $(tr '\n' ' ' <uses.txt)"
+grep -q 'mtllib' out-obj_materials_map/m2_as_m1.obj && fail "obj_materials_map: M2' (from an OFF) has an mtllib"
+expect_run obj_materials_transfer 0 "textured/tex.obj uses 2 materials; the transferred UVs are written with the first, 'paint one'" \
+  transfer --map out-obj_materials_map --uv --out tex_on_b.obj
+[[ $(grep '^mtllib\|^usemtl' tex_on_b.obj | tr '\n' ' ') == "mtllib textured/tex.mtl usemtl paint one " ]] ||
+  fail "obj_materials_transfer: $(grep '^mtllib\|^usemtl' tex_on_b.obj | tr '\n' ' ')"
 
 if ((failures)); then
   echo "robustness_test: $failures failure(s)" >&2
