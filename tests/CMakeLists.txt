@@ -69,7 +69,7 @@ lsmap_add_test(pairing LIBS lsmap::pairing lsmap::metrics lsmap::io CORPUS
   "PairGuard.ToscaCatAcceptsGroundTruthAndRejectsSwappedLegs")
 lsmap_add_test(register LIBS lsmap::register lsmap::lsmesh)
 lsmap_add_test(pipeline LIBS lsmap::pipeline lsmap::io lsmap::landmarks CORPUS
-  "RegistrationStage.RegistrationBeatsLandmarksOnlyAndUnfoldsOnAGroundTruthPair:RegistrationStage.RetriesTheOtherStartWhenTheFirstIsRejected")
+  "RegistrationStage.RegistrationBeatsLandmarksOnlyAndUnfoldsOnAGroundTruthPair:RegistrationStage.CowBullKeepsBothSidesFromTheLandmarksStart")
 lsmap_add_test(transfer LIBS lsmap::transfer lsmap::pipeline lsmap::io lsmap::metrics)
 add_test(NAME cli.transfer
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/transfer/transfer_cli_test.sh $<TARGET_FILE:lsmap> ${PROJECT_SOURCE_DIR})

@@ -51,13 +51,17 @@ void expect_same_correspondences(const MapResult& a, const MapResult& b) {
 
 }  // namespace
 
+// Without the registration every step is a linear solve or a comparison of
+// relative quantities, so the scaled pair's map is the scale-1 map times the
+// scale to round-off (the scaled inputs differ from the exact products by
+// round-off, 1e-16 relative: 1e150 is no power of two).
 TEST(Normalization, ExtremeScalesGiveTheScaleOneMapTimesTheScale) {
   const Mesh a = test::torus(kNu, kNv, 1.0, 0.5, 0.03), b = test::torus(kNu, kNv, 1.0, 0.2, 0.03);
-  MapOptions o;  // fast mode: enrichment, the guard and the registration stage
+  MapOptions o;  // fast mode: enrichment and the guard
   o.iterations = 3;
+  o.register_mode = RegisterMode::none;
   const MapResult base = map_surfaces(a, b, ring_landmarks(), o);
   ASSERT_GT(base.correspondences.size(), ring_landmarks().size());  // enrichment added pairs
-  ASSERT_TRUE(base.registered);
   for (Scalar s : {1e150, 1e-200, 1e307, 3.0, 1e-5}) {
     SCOPED_TRACE(s);
     const MapResult r =
@@ -76,6 +80,38 @@ TEST(Normalization, ExtremeScalesGiveTheScaleOneMapTimesTheScale) {
     // The alignment is a similarity between the scaled meshes: same scale and rotation.
     EXPECT_NEAR(r.alignment.scale, base.alignment.scale, 1e-9 * base.alignment.scale);
     EXPECT_LT((r.alignment.rotation - base.alignment.rotation).norm(), 1e-9);
+  }
+}
+
+// With the registration (the fast default) the maps at every scale are as good
+// as at scale 1 and finite, but not equal to round-off: its search along the
+// normal casts Embree's single-precision rays, and on these regular tori rays
+// pass through edges, so a 1e-16 change of the input can turn a hit into a miss
+// (a vertex then keeps its rejected pair). Measured at 3fdc426: M1' differs from
+// the scale-1 map by up to 2 % of its size at one vertex, the mean
+// approximation error by 5e-4 relative, the flipped share by one face of 320.
+TEST(Normalization, ExtremeScalesRegisterAsWellAsScaleOne) {
+  const Mesh a = test::torus(kNu, kNv, 1.0, 0.5, 0.03), b = test::torus(kNu, kNv, 1.0, 0.2, 0.03);
+  MapOptions o;
+  o.iterations = 3;
+  const MapResult base = map_surfaces(a, b, ring_landmarks(), o);
+  ASSERT_TRUE(base.registered);
+  for (Scalar s : {1e150, 1e-200, 1e307}) {
+    SCOPED_TRACE(s);
+    const MapResult r =
+        map_surfaces(scaled(a, s, "a.off"), scaled(b, s, "b.off"), ring_landmarks(), o);
+    ASSERT_TRUE(r.m1_as_m2.allFinite() && r.m2_as_m1.allFinite());
+    expect_same_correspondences(r, base);  // the enrichment is before the registration
+    EXPECT_LT(relative_difference(r.m1_as_m2, base.m1_as_m2, s), 0.05);
+    EXPECT_LT(relative_difference(r.m2_as_m1, base.m2_as_m1, s), 0.05);
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_EQ(r.registration[k].accepted, base.registration[k].accepted) << k;
+    }
+    EXPECT_NEAR(r.m1_as_m2_metrics.error.mean, base.m1_as_m2_metrics.error.mean,
+                0.01 * base.m1_as_m2_metrics.error.mean);
+    EXPECT_NEAR(r.m2_as_m1_metrics.error.mean, base.m2_as_m1_metrics.error.mean,
+                0.01 * base.m2_as_m1_metrics.error.mean);
+    EXPECT_NEAR(r.m1_as_m2_metrics.flipped_share, base.m1_as_m2_metrics.flipped_share, 0.01);
   }
 }
 

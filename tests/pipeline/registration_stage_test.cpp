@@ -352,11 +352,9 @@ TEST(RegistrationStage, RegistrationBeatsLandmarksOnlyAndUnfoldsOnAGroundTruthPa
 }
 
 // The demo pair (CGAL cow -> bull, data/demo's 36 landmarks, 1 iteration as
-// the perf gate's map-cow-bull-fast): M1' registered from the landmarks-only
-// map stays 1.35 % of the diagonal off the bull (rejected), from the enriched
-// one 1.08 % (kept: the enriched M' itself is farther off), so the stage tries
-// the other start and keeps it; M2' is kept from the first start.
-TEST(RegistrationStage, RetriesTheOtherStartWhenTheFirstIsRejected) {
+// the perf gate's map-cow-bull-fast): both sides are registered from the
+// landmarks-only map and kept, each folding less than either least-squares map.
+TEST(RegistrationStage, CowBullKeepsBothSidesFromTheLandmarksStart) {
   LSMAP_REQUIRE_CORPUS();
   const Mesh cow = read_mesh(test::cgal_mesh("cow.off"));
   const Mesh bull = read_mesh(test::cgal_mesh("bull.off"));
@@ -378,8 +376,12 @@ TEST(RegistrationStage, RetriesTheOtherStartWhenTheFirstIsRejected) {
   std::printf("M1': retried %d, start %s, accepted %d, error %.5f / LO %.5f -> %.5f\n", m1.retried,
               to_string(m1.start).c_str(), m1.accepted, m1.error_before, m1.error_landmarks_only,
               m1.error_after);
-  EXPECT_TRUE(m1.retried);
-  EXPECT_EQ(m1.start, RegisterStart::enriched);
+  // Since the search along the normal (3fdc426) M1' is kept from the first
+  // start; before it, it was rejected there (1.35 % off the bull) and kept only
+  // from the retry's enriched start. The retry path has no case in the shared
+  // data now (every GT pair keeps both sides: perf-reports/ground-truth.md).
+  EXPECT_FALSE(m1.retried);
+  EXPECT_EQ(m1.start, RegisterStart::landmarks);
   EXPECT_TRUE(m1.accepted);
   EXPECT_LE(r.m1_as_m2_metrics.flipped_share,
             std::min(m1.flipped_before, m1.flipped_landmarks_only));
