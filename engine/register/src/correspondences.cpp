@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -37,6 +38,16 @@ TargetSurface::TargetSurface(const Mesh& m, const SurfaceIndex& i, bool flip_nor
     total += (m.vertex(topo.endpoints(e, 0)) - m.vertex(topo.endpoints(e, 1))).norm();
   mean_edge_length = topo.num_edges() > 0 ? total / topo.num_edges() : 0;
   faces_of_vertex = vertex_faces(m);
+  face_centers.resize(m.num_faces(), 3);
+  face_radii.resize(m.num_faces());
+  for (Index f = 0; f < m.num_faces(); ++f) {
+    const Vec3 c =
+        (m.vertex(m.faces()(f, 0)) + m.vertex(m.faces()(f, 1)) + m.vertex(m.faces()(f, 2))) / 3;
+    Scalar r = 0;
+    for (int k = 0; k < 3; ++k) r = std::max(r, (m.vertex(m.faces()(f, k)) - c).norm());
+    face_centers.row(f) = c.transpose();
+    face_radii[f] = r;
+  }
   boundary_sides.assign(static_cast<std::size_t>(m.num_faces()), 0);
   for (Index f = 0; f < m.num_faces(); ++f)
     for (int c = 0; c < 3; ++c) {
@@ -86,17 +97,31 @@ Correspondences find_correspondences(const TargetSurface& target, const Points& 
     const bool known = bounded && previous->hits[s].found();
     if (known && local_limit > 0 && (q - out.queried_at.row(i).transpose()).norm() < local_limit) {
       // Local re-projection onto the faces around the previous closest face.
+      // The result is the smallest (distance, face) over the faces around f0's corners, so the
+      // order of the visits does not matter: f0 first (most often the answer), each face once,
+      // and a face whose bounding sphere lies beyond the best distance so far is skipped (it
+      // cannot be closer; the margin covers the bound's round-off).
       SurfacePoint best;
       const Index f0 = previous->hits[s].face;
+      std::array<Index, 48> seen;
+      std::size_t seen_count = 0;
+      auto visit = [&](Index f) {
+        for (std::size_t k = 0; k < seen_count; ++k)
+          if (seen[k] == f) return;
+        if (seen_count < seen.size()) seen[seen_count++] = f;
+        const Scalar bound =
+            (q - target.face_centers.row(f).transpose()).norm() - target.face_radii[f];
+        if (bound > best.distance * (1 + 1e-9) + 1e-12 * target.mean_edge_length) return;
+        const TrianglePoint tp =
+            closest_point_on_triangle(q, target.mesh->vertex(TF(f, 0)),
+                                      target.mesh->vertex(TF(f, 1)), target.mesh->vertex(TF(f, 2)));
+        const Scalar d = std::sqrt(tp.squared_distance);
+        if (d < best.distance || (d == best.distance && f < best.face))
+          best = {f, tp.weights, tp.point, d};
+      };
+      visit(f0);
       for (int c = 0; c < 3; ++c)
-        for (Index f : target.faces_of_vertex.row(TF(f0, c))) {
-          const TrianglePoint tp = closest_point_on_triangle(q, target.mesh->vertex(TF(f, 0)),
-                                                             target.mesh->vertex(TF(f, 1)),
-                                                             target.mesh->vertex(TF(f, 2)));
-          const Scalar d = std::sqrt(tp.squared_distance);
-          if (d < best.distance || (d == best.distance && f < best.face))
-            best = {f, tp.weights, tp.point, d};
-        }
+        for (Index f : target.faces_of_vertex.row(TF(f0, c))) visit(f);
       hits[s] = best;
       return;
     }

@@ -28,6 +28,10 @@ struct TargetSurface {
   std::vector<std::uint8_t> boundary_sides;
   Scalar mean_edge_length = 0;  ///< over the target's unique edges
   Adjacency faces_of_vertex;    ///< the target's vertex -> faces
+  /// Per face, a bounding sphere (centroid, largest corner distance): the local re-projection
+  /// skips a face whose sphere is farther than the best point found so far.
+  Points face_centers;
+  Vector face_radii;
 };
 
 /// When a closest-point pair is rejected.
