@@ -90,6 +90,36 @@ TEST(Registration, SerialAndParallelGiveTheSameResult) {
   EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-12);
 }
 
+TEST(Registration, StopRuleEndsAConvergedStageEarlyWithTheFullBudgetsResult) {
+  // The default four stages with 50 iterations each converge on the bent strip: with the stop
+  // rule at 1e-3 mean edge lengths each stage ends once an iteration moves no vertex farther
+  // (measured: 97 of 200 iterations), and the result is the full budget's to 1 % of an edge
+  // (measured 0.3 %).
+  const BentStrip s;
+  const SurfaceIndex index(s.target);
+  RegistrationOptions o;
+  o.iterations = 200;
+  o.stop_displacement = 0;
+  Points full = s.ls_start(), stopped = full;
+  const RegistrationStats a =
+      register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, full, o);
+  o.stop_displacement = 1e-3;
+  const RegistrationStats b =
+      register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, stopped, o);
+  const Scalar edge = 0.1;  // the source's grid spacing (the start is near that size)
+  const Scalar diff = (full - stopped).rowwise().norm().maxCoeff();
+  std::cout << "stop rule: " << b.iterations << " of " << a.iterations
+            << " iterations, max difference " << diff / edge << " edges, errors "
+            << s.mean_error(full) << " / " << s.mean_error(stopped) << "\n";
+  EXPECT_EQ(a.iterations, 200);
+  EXPECT_EQ(a.stopped_early, 0);
+  EXPECT_LT(b.iterations, 150);
+  EXPECT_EQ(b.iterations + b.stopped_early, 200);
+  EXPECT_EQ(static_cast<int>(b.iteration_seconds.size()), b.iterations);
+  EXPECT_LT(diff, 1e-2 * edge);
+  EXPECT_LT(std::abs(s.mean_error(stopped) - s.mean_error(full)), 2e-3 * edge);  // measured 1.1e-3
+}
+
 TEST(Registration, RejectsBadInput) {
   const BentStrip s;
   const SurfaceIndex index(s.target);

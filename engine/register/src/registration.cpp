@@ -30,6 +30,7 @@ RegistrationOptions RegistrationOptions::resolved(Index vertices) const {
   if (o.data_weight_start <= 0) o.data_weight_start = kDefaultDataWeightStart;
   if (o.data_weight_end <= 0) o.data_weight_end = kDefaultDataWeightEnd;
   if (o.constraint_weight <= 0) o.constraint_weight = 1e12;
+  if (o.stop_displacement < 0) o.stop_displacement = kDefaultRegistrationStopDisplacement;
   o.fold_repair.parallel = o.parallel;
   return o;
 }
@@ -227,6 +228,13 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
     }
   }
 
+  // The stop rule's length: the mean edge length of the start.
+  Scalar mean_edge = 0;
+  for (Index e = 0; e < topo.num_edges(); ++e)
+    mean_edge += (positions.row(topo.endpoints(e, 0)) - positions.row(topo.endpoints(e, 1))).norm();
+  mean_edge /= std::max<Index>(1, topo.num_edges());
+  const Scalar stop_length = o.stop_displacement * mean_edge;
+
   const int per_stage = o.iterations / o.stages, extra = o.iterations % o.stages;
   Matrix rhs(n, 3), x(n, 3);
   Vector d(n);
@@ -275,11 +283,20 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
       stats.rhs_seconds += part.seconds();
       part.reset();
       solver.solve(rhs, x);
+      Scalar moved = 0;  // the largest displacement of this iteration
+      for (Index i = 0; i < n; ++i)
+        moved = std::max(moved, (x.row(i) - positions.row(i)).squaredNorm());
+      moved = std::sqrt(moved);
       positions = x;
       stats.solve_seconds += part.seconds();
       stats.iteration_seconds.push_back(it.seconds());
       ++done;
       report_progress(o.progress, "register", done, o.iterations);
+      // Converged within this stage: the remaining iterations would move nothing that matters.
+      if (o.stop_displacement > 0 && moved <= stop_length) {
+        stats.stopped_early += count - 1 - k;
+        break;
+      }
     }
   }
   stats.iterations = done;

@@ -58,6 +58,11 @@ struct RegistrationOptions {
   /// applied to the start before the first iteration: an enriched M' has local folds that the
   /// first local step would otherwise fit rotations to (and keep). 0: none.
   int presmooth_iterations = 0;
+  /// Stop rule: a stage ends before its iterations are spent once an iteration moves no vertex
+  /// farther than this fraction of the start's mean edge length (the remaining ones of that
+  /// stage are skipped, not carried over). 0: every iteration runs; negative: the default
+  /// (kDefaultRegistrationStopDisplacement).
+  Scalar stop_displacement = -1;
   CorrespondenceOptions correspondences;
   ArapWeightOptions weights;
   FoldRepairOptions fold_repair;
@@ -78,6 +83,8 @@ inline constexpr Index kRegistrationFullBudgetVertices = 30000;
 inline constexpr int kDefaultRegistrationStages = 4;
 inline constexpr Scalar kDefaultDataWeightStart = 1;
 inline constexpr Scalar kDefaultDataWeightEnd = 3000;
+/// Off: on the real pairs the largest displacement does not settle (docs/registration.md).
+inline constexpr Scalar kDefaultRegistrationStopDisplacement = 0;
 
 /// What a registration did and how long it took.
 struct RegistrationStats {
@@ -101,6 +108,8 @@ struct RegistrationStats {
   /// Parts of the iterations (sums over all): closest points with their tests and the normals,
   /// local rotations, right-hand sides, solves.
   double closest_seconds = 0, rotation_seconds = 0, rhs_seconds = 0, solve_seconds = 0;
+  /// Iterations of the budget that the stop rule skipped (RegistrationOptions::stop_displacement).
+  int stopped_early = 0;
 };
 
 /// Moves `positions` (one row per vertex of `source`: the current M', source's connectivity) onto
