@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "lsmap/core/error.h"
+#include "lsmap/mesh/mesh_point.h"
 
 namespace lsmap {
 namespace {
@@ -60,4 +61,24 @@ TEST(Mesh, WithVerticesKeepsConnectivity) {
   EXPECT_THROW(m.with_vertices(Points(3, 3)), InputError);
 }
 
+}  // namespace lsmap
+
+namespace lsmap {
+namespace {
+
+TEST(MeshPoint, IndexesIntoChecksVertexFaceAndCorners) {
+  const Mesh m = unit_square();
+  EXPECT_TRUE(indexes_into(m, MeshPoint::at_vertex(3)));
+  EXPECT_FALSE(indexes_into(m, MeshPoint::at_vertex(4)));
+  EXPECT_FALSE(indexes_into(m, MeshPoint::at_vertex(-1)));
+  MeshPoint p = MeshPoint::on_face(m, 1, Vec3(0.2, 0.3, 0.5));
+  EXPECT_TRUE(indexes_into(m, p));
+  p.face = 2;
+  EXPECT_FALSE(indexes_into(m, p));
+  p.face = 1;
+  p.vertices[2] = 7;
+  EXPECT_FALSE(indexes_into(m, p));
+}
+
+}  // namespace
 }  // namespace lsmap

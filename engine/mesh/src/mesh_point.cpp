@@ -18,6 +18,16 @@ bool valid_barycentric_weights(const Vec3& w) {
   return w.allFinite() && w.minCoeff() >= -1e-9 && std::abs(w.sum() - 1) <= 1e-6;
 }
 
+bool indexes_into(const Mesh& mesh, const MeshPoint& p) {
+  if (!p.is_vertex() && p.face >= mesh.num_faces()) return false;
+  const int corners = p.is_vertex() ? 1 : 3;
+  for (int c = 0; c < corners; ++c) {
+    const Index v = p.vertices[static_cast<std::size_t>(c)];
+    if (v < 0 || v >= mesh.num_vertices()) return false;
+  }
+  return true;
+}
+
 MeshPoint MeshPoint::on_face(const Mesh& mesh, Index f, const Vec3& w) {
   if (f < 0 || f >= mesh.num_faces()) {
     throw_input_error(mesh.source(), "face " + std::to_string(f),

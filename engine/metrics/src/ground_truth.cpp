@@ -252,14 +252,7 @@ MapError ground_truth_map_error(const std::vector<MeshPoint>& m1_on_m2, const Me
   const std::vector<std::pair<Index, Index>> pairs =
       evaluated_pairs(static_cast<Index>(m1_on_m2.size()), target, truth, options, area);
   for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const MeshPoint& p = m1_on_m2[static_cast<std::size_t>(pairs[k].first)];
-    const bool face_ok = p.is_vertex() || p.face < target.num_faces();
-    bool ok = face_ok;
-    for (int c = 0; ok && c < (p.is_vertex() ? 1 : 3); ++c) {
-      ok = p.vertices[static_cast<std::size_t>(c)] >= 0 &&
-           p.vertices[static_cast<std::size_t>(c)] < target.num_vertices();
-    }
-    if (!ok) {
+    if (!indexes_into(target, m1_on_m2[static_cast<std::size_t>(pairs[k].first)])) {
       throw_input_error(target.source(), "point of vertex " + std::to_string(pairs[k].first),
                         "out of range on the target (" + std::to_string(target.num_vertices()) +
                             " vertices, " + std::to_string(target.num_faces()) + " faces)");

@@ -16,20 +16,13 @@ Matrix transfer_through_points(const Mesh& source, const std::vector<MeshPoint>&
   Matrix g(static_cast<Index>(points.size()), f.cols());
   for (size_t k = 0; k < points.size(); ++k) {
     const MeshPoint& p = points[k];
-    const bool face_ok = p.is_vertex() || p.face < source.num_faces();
-    const int corners = p.is_vertex() ? 1 : 3;
-    bool ok = face_ok;
-    for (int c = 0; ok && c < corners; ++c) {
-      const Index v = p.vertices[static_cast<size_t>(c)];
-      ok = v >= 0 && v < n;
-    }
-    if (!ok) {
+    if (!indexes_into(source, p)) {
       throw_input_error(source.source(), "point " + std::to_string(k),
                         "its vertex or face is out of range (the mesh has " + std::to_string(n) +
                             " vertices, " + std::to_string(source.num_faces()) + " faces)");
     }
     g.row(static_cast<Index>(k)) = p.weights[0] * f.row(p.vertices[0]);
-    for (int c = 1; c < corners; ++c) {
+    for (int c = 1; c < (p.is_vertex() ? 1 : 3); ++c) {
       g.row(static_cast<Index>(k)) += p.weights[c] * f.row(p.vertices[static_cast<size_t>(c)]);
     }
   }

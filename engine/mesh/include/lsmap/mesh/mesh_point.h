@@ -39,6 +39,10 @@ struct MeshPoint {
 /// MeshPoint::on_face and of landmark files). Never throws.
 bool valid_barycentric_weights(const Vec3& w);
 
+/// True if p indexes into `mesh`: a vertex point's vertex, or a face point's
+/// face and its three corners, are in range. Never throws.
+bool indexes_into(const Mesh& mesh, const MeshPoint& p);
+
 /// One landmark pair: a point of M1 and the point of M2 it corresponds to.
 struct LandmarkPair {
   std::string name;  ///< optional (from JSON / .pp files)
