@@ -4,6 +4,7 @@
 #include <utility>
 #include <vector>
 
+#include "lsmap/mesh/unit_frame.h"  // stable_bbox_diagonal
 #include "lsmap/pipeline/map_result.h"
 
 namespace lsmap {
@@ -13,11 +14,6 @@ std::string percent(Scalar share) {
   char text[32];
   std::snprintf(text, sizeof text, "%.1f %%", 100 * share);
   return text;
-}
-
-Scalar diagonal(const Points& p) {
-  if (p.rows() == 0) return 0;
-  return (p.colwise().maxCoeff() - p.colwise().minCoeff()).norm();
 }
 
 }  // namespace
@@ -36,7 +32,8 @@ std::vector<std::string> quality_warnings(const Mesh& m1, const Mesh& m2, const 
   const SideView sides[] = {{"M1'", "M2", "M1' (M1 on M2)", &r.m1_as_m2, &m2, &r.m1_as_m2_metrics},
                             {"M2'", "M1", "M2' (M2 on M1)", &r.m2_as_m1, &m1, &r.m2_as_m1_metrics}};
   for (const SideView& s : sides) {
-    const Scalar d = diagonal(*s.positions), target_d = s.target_mesh->bbox_diagonal();
+    const Scalar d = stable_bbox_diagonal(*s.positions);
+    const Scalar target_d = stable_bbox_diagonal(s.target_mesh->vertices());
     if (target_d > 0 && d < kWarnCollapse * target_d) {
       out.push_back(std::string(s.mapped) + " collapsed: its bounding-box diagonal is " +
                     percent(d / target_d) + " of " + s.target +
