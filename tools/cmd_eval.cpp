@@ -65,12 +65,9 @@ int run_eval(const EvalArgs& a) {
   const Mesh target = folder ? read_mesh(folder->input_path(2)) : read_mesh(a.target);
   std::optional<std::vector<MeshPoint>> images;
   if (folder) {
-    images = folder->read_point_map(MapDirection::m1_to_m2, mapped.num_vertices(), target);
-    if (!images) {
-      throw_input_error(folder->point_map_path(MapDirection::m1_to_m2), "",
-                        "not found: eval --map reads the map's dense correspondences (lsmap map "
-                        "writes them); give MAPPED TARGET instead to project M1' onto M2");
-    }
+    images = folder->required_point_map(MapDirection::m1_to_m2, mapped.num_vertices(), target,
+                                        "eval --map",
+                                        "give MAPPED TARGET instead to project M1' onto M2");
   }
   GroundTruth truth = GroundTruth::identity();
   if (a.gt != "identity") {

@@ -177,15 +177,10 @@ Method prepare_basis(const TransferArgs& a, const Inputs& in, std::size_t memory
 // (m2_to_m1.csv for M1 -> M2), as lsmap map computed it. Nothing is projected.
 Method prepare_dense(const Inputs& in) {
   const MapDirection direction = in.forward ? MapDirection::m2_to_m1 : MapDirection::m1_to_m2;
-  std::optional<std::vector<MeshPoint>> points =
-      in.folder.read_point_map(direction, in.target().num_vertices(), in.source());
-  if (!points) {
-    throw_input_error(in.folder.point_map_path(direction), "",
-                      "not found: --method dense reads the map's dense correspondences (lsmap "
-                      "map writes them); use --method pointwise to project instead");
-  }
   Method m;
-  auto shared = std::make_shared<const std::vector<MeshPoint>>(std::move(*points));
+  auto shared = std::make_shared<const std::vector<MeshPoint>>(
+      in.folder.required_point_map(direction, in.target().num_vertices(), in.source(),
+                                   "--method dense", "use --method pointwise to project instead"));
   const Mesh* source = &in.source();
   m.apply = [shared, source](const Matrix& x) {
     return transfer_through_points(*source, *shared, x);

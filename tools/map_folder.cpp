@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "cli_inputs.h"
+#include "lsmap/core/error.h"
 #include "lsmap/io/atomic_file.h"
 #include "lsmap/io/input_file.h"
 #include "lsmap/io/mesh_io.h"
@@ -251,6 +252,19 @@ std::array<std::vector<Index>, 2> MapFolder::read_correspondence_vertices(Index 
     }
     return out;
   });
+}
+
+std::vector<MeshPoint> MapFolder::required_point_map(MapDirection direction, Index source_vertices,
+                                                     const Mesh& target, const std::string& reader,
+                                                     const std::string& alternative) const {
+  std::optional<std::vector<MeshPoint>> points = read_point_map(direction, source_vertices, target);
+  if (!points) {
+    throw_input_error(point_map_path(direction), "",
+                      "not found: " + reader +
+                          " reads the map's dense correspondences (lsmap map writes them); " +
+                          alternative);
+  }
+  return std::move(*points);
 }
 
 std::string MapFolder::point_map_path(MapDirection direction) const {

@@ -126,6 +126,14 @@ class MapFolder {
   std::optional<std::vector<MeshPoint>> read_point_map(MapDirection direction,
                                                        Index source_vertices,
                                                        const Mesh& target) const;
+  /// read_point_map() for a command that cannot do without it.
+  /// @param reader       who needs it, for the message ("eval --map")
+  /// @param alternative  what the user can do instead, for the message
+  /// @throws InputError naming the file ("not found: READER reads the map's dense
+  ///         correspondences ...; ALTERNATIVE") if the folder lacks it; else as read_point_map().
+  std::vector<MeshPoint> required_point_map(MapDirection direction, Index source_vertices,
+                                            const Mesh& target, const std::string& reader,
+                                            const std::string& alternative) const;
   /// DIR/m1_to_m2.csv or DIR/m2_to_m1.csv (whether or not it exists).
   std::string point_map_path(MapDirection direction) const;
 
