@@ -7,7 +7,8 @@
 #   paper   the thesis as written: paper mode, 3 iterations (no registration)
 #   fastnr  fast mode without registration: 3 iterations, --register none
 #   fast    the fast default: 3 iterations, registration from the default start
-#   fast-landmarks / fast-enriched   fast with --register-start landmarks / enriched
+#   fast-landmarks / fast-enriched / fast-aligned / fast-best
+#           fast with --register-start landmarks / enriched / aligned / best
 # Collects perf-reports/ground-truth.{json,md}.
 #
 # Usage: bench/ground_truth.sh [BUILD_DIR]   (from anywhere; default BUILD_DIR = build)
@@ -17,7 +18,8 @@
 #   every GT pair; else the deterministic subsample of `lsmap eval --max-vertices`),
 #   GT_PAIRS (space-separated pair names to run a subset), GT_REPEAT_PAIR
 #   (sumner-horse_ref-horse01: its fast run is repeated to show that the map is
-#   reproducible run to run; empty = none).
+#   reproducible run to run; empty = none), GT_REPORT (path without extension of
+#   the report pair; default perf-reports/ground-truth).
 # Scratch outputs: .cache/ground-truth/ (git-ignored). A failing run is
 # recorded (exit code, last stderr line) and the script goes on.
 set -uo pipefail
@@ -90,6 +92,8 @@ config_args() {
     fast) echo "--mode fast --iterations 3" ;;
     fast-landmarks) echo "--mode fast --iterations 3 --register-start landmarks" ;;
     fast-enriched) echo "--mode fast --iterations 3 --register-start enriched" ;;
+    fast-aligned) echo "--mode fast --iterations 3 --register-start aligned" ;;
+    fast-best) echo "--mode fast --iterations 3 --register-start best" ;;
     *) echo "ground_truth.sh: unknown configuration '$1'" >&2; exit 2 ;;
   esac
 }
@@ -162,7 +166,8 @@ dirty = bool(dirty)
 date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
 labels = {"lo": "landmarks only", "paper": "paper", "fastnr": "fast, no registration",
           "fast": "fast default", "fast-landmarks": "fast, start landmarks",
-          "fast-enriched": "fast, start enriched"}
+          "fast-enriched": "fast, start enriched", "fast-aligned": "fast, start aligned",
+          "fast-best": "fast, start best"}
 
 
 def last_line(path):
@@ -242,7 +247,8 @@ report = {"generated_by": "bench/ground_truth.sh", "commit": commit, "worktree_d
           "metric": "geodesic (edge-graph Dijkstra) distance on M2 between phi(v) and the GT image, "
                     "divided by sqrt(area(M2)); phi(v) = closest point on M2 to v's position in M1'",
           "pairs": [pairs[n] for n in order]}
-with open(os.path.join(here, "perf-reports", "ground-truth.json"), "w") as out:
+report = os.environ.get("GT_REPORT") or os.path.join(here, "perf-reports", "ground-truth")
+with open(report + ".json", "w") as out:
     json.dump(report, out, indent=1)
     out.write("\n")
 
@@ -381,7 +387,7 @@ md += ["", "*flipped* = share of faces whose normal is > 90° from the target's 
        "share of M2's area hit by the image of M1 (docs/map-metrics.md); *time* = `lsmap map`'s own total (load to "
        "write, metrics included). Per-run details are in `ground-truth.json`; scratch outputs in "
        "`.cache/ground-truth/`.", ""]
-with open(os.path.join(here, "perf-reports", "ground-truth.md"), "w") as out:
+with open(report + ".md", "w") as out:
     out.write("\n".join(md))
 print("\n".join(md))
 PY

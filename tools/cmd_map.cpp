@@ -59,7 +59,15 @@ nlohmann::json similarity_json(const Similarity& s, bool fitted) {
 
 nlohmann::json registration_json(const SideRegistration& side) {
   const RegistrationStats& st = side.stats;
+  nlohmann::json tries = nlohmann::json::array();
+  for (const RegistrationTry& t : side.tries)
+    tries.push_back({{"start", to_string(t.start)},
+                     {"accepted", t.accepted},
+                     {"error_mean_after", t.error_after},
+                     {"flipped_after", t.flipped_after},
+                     {"seconds", t.seconds}});
   return {{"accepted", side.accepted},
+          {"tries", tries},
           {"skipped", side.skipped},
           {"start", to_string(side.start)},
           {"retried", side.retried},
@@ -74,6 +82,7 @@ nlohmann::json registration_json(const SideRegistration& side) {
           {"iteration_s", st.iteration_seconds},
           {"setup_s", st.setup_seconds},
           {"fold_repair_s", st.fold_repair_seconds},
+          {"warmup_s", st.warmup_seconds},
           {"seconds", st.seconds},
           {"folds_before", st.folds_before},
           {"folds_after", st.folds_after},

@@ -50,9 +50,11 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
       ->check(CLI::IsMember({"none", "arap"}));
   app.add_option("--register-start", a.register_start,
                  "Where the registration starts: landmarks (default: the landmarks-only "
-                 "least-squares map, before enrichment) or enriched (the map after the "
-                 "iterations)")
-      ->check(CLI::IsMember({"landmarks", "enriched"}));
+                 "least-squares map, before enrichment), enriched (the map after the "
+                 "iterations), aligned (the mesh itself, similarity-fitted to the landmarks and "
+                 "bent onto them as rigidly as possible) or best (from landmarks and from "
+                 "aligned; the kept one that folds less wins)")
+      ->check(CLI::IsMember({"landmarks", "enriched", "aligned", "best"}));
   app.add_option("--component-policy", a.policy,
                  "A component without landmarks: require (error, default) or pin (kept in "
                  "place)")

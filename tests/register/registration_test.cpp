@@ -78,6 +78,36 @@ TEST(Registration, ReproducesHardLandmarksExactlyIncludingPointsOnFaces) {
         << "landmark " << k;
 }
 
+TEST(Registration, WarmupBendsTheSourceOntoTheLandmarksAsRigidlyAsPossible) {
+  // From the flat strip itself (the pipeline's `aligned` start) and a data term too weak to
+  // matter, the ARAP warm-up alone has to bend it most of the way onto the bent truth: the
+  // landmarks pin both long edges at five places, and the bend is an isometry.
+  const BentStrip s;
+  const SurfaceIndex index(s.target);
+  RegistrationOptions o;
+  o.iterations = 1;
+  o.stages = 1;
+  o.data_weight_start = o.data_weight_end = 1e-9;
+  o.repair_folds = false;
+  Points cold = s.source.vertices(), warm = cold;
+  const Scalar start_mean = s.mean_error(cold);
+  register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, cold, o);
+  o.warmup_iterations = 60;
+  const RegistrationStats st =
+      register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, warm, o);
+  std::cout << "warm-up: start mean " << start_mean << ", one Laplacian step " << s.mean_error(cold)
+            << ", 60 ARAP iterations " << s.mean_error(warm) << " (max " << s.max_error(warm)
+            << "), " << st.warmup_seconds << " s\n";
+  EXPECT_GT(start_mean, 0.5);
+  EXPECT_LT(s.mean_error(warm), s.mean_error(cold) / 3);
+  EXPECT_LT(s.mean_error(warm), 0.03);  // under a third of the grid spacing (measured 0.019)
+  EXPECT_GT(st.warmup_seconds, 0);
+  for (std::size_t k = 0; k < s.fixed.size(); ++k)
+    EXPECT_LT(
+        (s.fixed[k].position(warm) - s.fixed_targets.row(static_cast<Index>(k)).transpose()).norm(),
+        1e-13);
+}
+
 TEST(Registration, SerialAndParallelGiveTheSameResult) {
   const BentStrip s;
   const SurfaceIndex index(s.target);

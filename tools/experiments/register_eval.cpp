@@ -14,10 +14,12 @@
 #include "lsmap/core/timer.h"
 #include "lsmap/io/mesh_io.h"
 #include "lsmap/landmarks/landmark_file.h"
+#include "lsmap/mesh/geodesic.h"
 #include "lsmap/metrics/ground_truth.h"
 #include "lsmap/metrics/quality.h"
 #include "lsmap/pipeline/surface_mapper.h"
 #include "lsmap/register/registration.h"
+#include "lsmap/register/similarity.h"
 
 namespace lsmap::experiments {
 namespace {
@@ -46,6 +48,45 @@ std::vector<std::pair<Index, Index>> landmark_pairs(const RegisterEvalOptions& o
   return pairs;
 }
 
+// Identity GT only: the share of M1' faces whose normal is more than 90 degrees from the
+// normal of the same face on M2 (a face turned over against its true image; -1 otherwise).
+Scalar inverted_share(const Mesh& m1, const Points& p, const Mesh& m2, bool identity) {
+  if (!identity || m1.faces().rows() != m2.faces().rows() || m1.faces() != m2.faces()) return -1;
+  const Triangles& F = m1.faces();
+  Index count = 0;
+  for (Index f = 0; f < F.rows(); ++f) {
+    auto normal = [&](const Points& x) {
+      const Vec3 a = x.row(F(f, 0)), b = x.row(F(f, 1)), c = x.row(F(f, 2));
+      return Vec3((b - a).cross(c - a));
+    };
+    if (normal(p).dot(normal(m2.vertices())) < 0) ++count;
+  }
+  return static_cast<Scalar>(count) / std::max<Index>(1, F.rows());
+}
+
+// How far the pair is from an isometry at the landmarks: the median and mean over landmark
+// pairs (i, j) of |d1(i, j) - d2(i, j)| / max(d1, d2), edge-graph distances over sqrt(area).
+std::pair<Scalar, Scalar> landmark_distortion(const Mesh& m1, const Mesh& m2,
+                                              const std::vector<std::pair<Index, Index>>& pairs) {
+  const EdgeGraphGeodesics g1(m1), g2(m2);
+  const Scalar s1 = std::sqrt(m1.area()), s2 = std::sqrt(m2.area());
+  std::vector<Vector> d1, d2;
+  for (const auto& [a, b] : pairs)
+    d1.push_back(g1.distances_from(a) / s1), d2.push_back(g2.distances_from(b) / s2);
+  std::vector<Scalar> r;
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    for (std::size_t j = i + 1; j < pairs.size(); ++j) {
+      const Scalar a = d1[i][pairs[j].first], b = d2[i][pairs[j].second];
+      if (std::isfinite(a) && std::isfinite(b) && std::max(a, b) > 0)
+        r.push_back(std::abs(a - b) / std::max(a, b));
+    }
+  if (r.empty()) return {0, 0};
+  Scalar mean = 0;
+  for (Scalar x : r) mean += x;
+  std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
+  return {r[r.size() / 2], mean / static_cast<Scalar>(r.size())};
+}
+
 struct Start {
   std::string name;
   Points m1_as_m2, m2_as_m1;
@@ -69,7 +110,9 @@ CLI::App* add_register_eval(CLI::App& app, RegisterEvalOptions& o, std::string& 
   sub->add_option("--gt-base", o.gt_base, "Index base of the dense map")->capture_default_str();
   sub->add_option("--landmarks", o.landmarks, "CSV landmarks (default: FPS from the GT)");
   sub->add_option("--count", o.count, "FPS landmark count")->capture_default_str();
-  sub->add_option("--starts", o.starts, "lo and/or en, comma-separated")->capture_default_str();
+  sub->add_option("--starts", o.starts,
+                  "lo, en and/or rest (the mesh itself, similarity-fitted), comma-separated")
+      ->capture_default_str();
   sub->add_option("--map-iterations", o.map_iterations, "Enrichment iterations of the en start")
       ->capture_default_str();
   sub->add_option("--iterations", o.iterations, "Registration iterations (list; 0 = default)")
@@ -84,6 +127,7 @@ CLI::App* add_register_eval(CLI::App& app, RegisterEvalOptions& o, std::string& 
       ->delimiter(',');
   sub->add_option("--coverage", o.coverage, "Coverage weight (list; 0 = off)")->delimiter(',');
   sub->add_option("--presmooth", o.presmooth, "Presmoothing sweeps (list)")->delimiter(',');
+  sub->add_option("--warmup", o.warmup, "ARAP warm-up iterations")->capture_default_str();
   sub->add_option("--local-search", o.local_search, "Local re-projection limit, edges (list)")
       ->delimiter(',');
   sub->add_option("--repair", o.repair, "Fold repair 1/0")->capture_default_str();
@@ -121,6 +165,9 @@ void run_register_eval(const RegisterEvalOptions& o) {
     landmarks.push_back(p);
   }
   const std::string name = o.name.empty() ? o.m1 : o.name;
+  const auto [distortion_median, distortion_mean] = landmark_distortion(m1, m2, pairs);
+  std::cout << "# landmark distortion median " << distortion_median << " mean " << distortion_mean
+            << "\n";
   std::cout << "# " << name << ": " << m1.num_vertices() << " -> " << m2.num_vertices() << " v, "
             << landmarks.size() << " landmarks, " << limit.threads() << " threads\n";
 
@@ -132,7 +179,18 @@ void run_register_eval(const RegisterEvalOptions& o) {
   };
   std::vector<Start> starts;
   for (const std::string& s : split(o.starts)) {
-    if (s != "lo" && s != "en") throw UsageError("--starts: expected lo or en, got " + s);
+    if (s != "lo" && s != "en" && s != "rest")
+      throw UsageError("--starts: expected lo, en or rest, got " + s);
+    if (s == "rest") {  // each mesh itself, similarity-fitted to the other's landmarks
+      Points a(static_cast<Index>(pairs.size()), 3), b(static_cast<Index>(pairs.size()), 3);
+      for (std::size_t k = 0; k < pairs.size(); ++k) {
+        a.row(static_cast<Index>(k)) = m1.vertices().row(pairs[k].first);
+        b.row(static_cast<Index>(k)) = m2.vertices().row(pairs[k].second);
+      }
+      starts.push_back({s, fit_similarity(a, b).apply(m1.vertices()),
+                        fit_similarity(b, a).apply(m2.vertices()), 0.0});
+      continue;
+    }
     MapOptions mo;
     mo.mode = MapMode::fast;
     mo.iterations = s == "lo" ? 0 : o.map_iterations;
@@ -181,6 +239,7 @@ void run_register_eval(const RegisterEvalOptions& o) {
                         ro.repair_folds = o.repair != 0;
                         ro.coverage_weight = coverage;
                         ro.presmooth_iterations = presmooth;
+                        ro.warmup_iterations = o.warmup;
                         ro.correspondences.local_search_edges = local;
                         const RegistrationOptions shown = ro.resolved(m1.num_vertices());
                         SideResult a, b;
@@ -195,6 +254,8 @@ void run_register_eval(const RegisterEvalOptions& o) {
                           b.flipped = flipped_share(m2.with_vertices(b.positions), m1);
                         }
                         const MapError e = gt_error(a.positions);
+                        const Scalar inverted =
+                            inverted_share(m1, a.positions, m2, evaluate && o.gt == "identity");
                         double per_it = 0;
                         for (double x : a.stats.iteration_seconds) per_it += x;
                         per_it /= std::max<std::size_t>(1, a.stats.iteration_seconds.size());
@@ -204,13 +265,13 @@ void run_register_eval(const RegisterEvalOptions& o) {
                                   << shown.correspondences.max_normal_angle_degrees << " "
                                   << std::setprecision(1) << shown.correspondences.outlier_factor
                                   << " cov " << coverage << " ps " << presmooth << " ls " << local
-                                  << " | " << std::setprecision(4) << e.mean << " " << e.median
-                                  << " | " << a.flipped << " " << b.flipped << " | "
-                                  << a.stats.folds_before << ">" << a.stats.folds_after << " "
-                                  << b.stats.folds_before << ">" << b.stats.folds_after << " | "
-                                  << std::setprecision(2) << a.stats.seconds << " ("
-                                  << std::setprecision(3) << per_it << ", setup "
-                                  << a.stats.setup_seconds << ", repair "
+                                  << " wu " << o.warmup << " | " << std::setprecision(4) << e.mean
+                                  << " " << e.median << " | " << a.flipped << " " << b.flipped
+                                  << " inv " << inverted << " | " << a.stats.folds_before << ">"
+                                  << a.stats.folds_after << " " << b.stats.folds_before << ">"
+                                  << b.stats.folds_after << " | " << std::setprecision(2)
+                                  << a.stats.seconds << " (" << std::setprecision(3) << per_it
+                                  << ", setup " << a.stats.setup_seconds << ", repair "
                                   << a.stats.fold_repair_seconds << "; cp "
                                   << a.stats.closest_seconds << " rot " << a.stats.rotation_seconds
                                   << " rhs " << a.stats.rhs_seconds << " sol "
@@ -230,6 +291,7 @@ void run_register_eval(const RegisterEvalOptions& o) {
                               {"outlier", outlier},
                               {"coverage", coverage},
                               {"presmooth", presmooth},
+                              {"warmup", o.warmup},
                               {"local_search", local},
                               {"repair", o.repair},
                               {"threads", limit.threads()},
@@ -237,6 +299,7 @@ void run_register_eval(const RegisterEvalOptions& o) {
                               {"gt_median", e.median},
                               {"flipped1", a.flipped},
                               {"flipped2", b.flipped},
+                              {"inverted1", inverted},
                               {"folds1", {a.stats.folds_before, a.stats.folds_after}},
                               {"folds2", {b.stats.folds_before, b.stats.folds_after}},
                               {"seconds1", a.stats.seconds},

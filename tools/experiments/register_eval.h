@@ -30,6 +30,7 @@ struct RegisterEvalOptions {
   std::vector<int> iterations{0}, stages{0};
   std::vector<Scalar> lambda_start{0}, lambda_end{0}, angle{60}, outlier{3}, coverage{0};
   std::vector<int> presmooth{0};
+  int warmup = 0;  ///< RegistrationOptions::warmup_iterations
   std::vector<Scalar> local_search{0.5};
   int repair = 1;  ///< fold repair on (1) or off (0)
   int threads = 2;

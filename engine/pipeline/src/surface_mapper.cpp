@@ -51,7 +51,10 @@ std::string to_string(RegisterMode mode) {
 RegisterStart parse_register_start(const std::string& name) {
   if (name == "landmarks") return RegisterStart::landmarks;
   if (name == "enriched") return RegisterStart::enriched;
-  throw UsageError("unknown registration start '" + name + "'; expected landmarks or enriched");
+  if (name == "aligned") return RegisterStart::aligned;
+  if (name == "best") return RegisterStart::best;
+  throw UsageError("unknown registration start '" + name +
+                   "'; expected landmarks, enriched, aligned or best");
 }
 
 std::string to_string(RegisterStart start) {
@@ -60,6 +63,10 @@ std::string to_string(RegisterStart start) {
       return "landmarks";
     case RegisterStart::enriched:
       return "enriched";
+    case RegisterStart::aligned:
+      return "aligned";
+    case RegisterStart::best:
+      return "best";
     default:
       return "by_mode";
   }
@@ -90,6 +97,31 @@ namespace {
 int blas_share(bool parallel) {
   const int cores = tbb::this_task_arena::max_concurrency();
   return parallel ? std::max(1, cores / 2) : cores;
+}
+
+// The fixed points' positions on `mesh` (rows in the order of `fixed`).
+Points fixed_positions(const Mesh& mesh, const std::vector<MeshPoint>& fixed) {
+  Points p(static_cast<Index>(fixed.size()), 3);
+  for (std::size_t k = 0; k < fixed.size(); ++k)
+    p.row(static_cast<Index>(k)) = fixed[k].position(mesh.vertices()).transpose();
+  return p;
+}
+
+// Whether the fixed points determine a similarity (fit_similarity's conditions).
+bool aligned_start_possible(const Mesh& mesh, const std::vector<MeshPoint>& fixed,
+                            const Points& targets) {
+  try {
+    (void)fit_similarity(fixed_positions(mesh, fixed), targets);
+    return true;
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
+// The `aligned` start (RegisterStart): the mesh itself under the similarity that takes its
+// fixed points closest to their targets; register_surface's warm-up then bends it onto them.
+Points aligned_start(const Mesh& mesh, const std::vector<MeshPoint>& fixed, const Points& targets) {
+  return fit_similarity(fixed_positions(mesh, fixed), targets).apply(mesh.vertices());
 }
 
 // The landmark's point on side `s`'s mesh (src on M1, dst on M2).
@@ -325,27 +357,67 @@ void SurfaceMapper::register_sides() {
     // folds no more than either least-squares map (SideRegistration).
     const Scalar flipped_bound = std::min(out.flipped_before, out.flipped_landmarks_only);
     const Scalar error_bound = std::min(out.error_before, out.error_landmarks_only);
-    auto attempt = [&](RegisterStart start) {
-      out.start = start;
-      Points moved = start == RegisterStart::landmarks ? s.landmarks_only[i] : x.mapped;
-      out.stats = naming_numerical_errors(x.mesh->source(), [&] {
-        return register_surface(*x.mesh, *there.mesh, *there.surface, fixed, fixed_targets, moved,
-                                ro);
-      });
-      measure(moved, out.error_after, out.flipped_after);
-      out.accepted = out.flipped_after <= flipped_bound &&
-                     out.error_after <= std::max(error_bound, kMaxRegisteredApproximationError);
-      if (out.accepted) x.mapped = std::move(moved);
+    struct Outcome {
+      RegisterStart start = RegisterStart::landmarks;
+      RegistrationStats stats;
+      Points moved;
+      Scalar error = 0, flipped = 0;
+      bool accepted = false;
     };
-    attempt(s.options.register_start);
-    // Rejected: the other least-squares map may register well where this one
-    // did not (cow -> bull's M1' from the landmarks-only start is held 1.4 %
-    // off the bull, from the enriched one 1.1 %), so it gets one try.
-    if (!out.accepted && s.iterations > 0) {
-      out.retried = true;
-      attempt(s.options.register_start == RegisterStart::landmarks ? RegisterStart::enriched
-                                                                   : RegisterStart::landmarks);
+    auto attempt = [&](RegisterStart start) {
+      Outcome r;
+      r.start = start;
+      RegistrationOptions rs = ro;
+      if (start == RegisterStart::aligned) {
+        r.moved = aligned_start(*x.mesh, fixed, fixed_targets);
+        rs.warmup_iterations = kAlignedStartWarmup;
+      } else {
+        r.moved = start == RegisterStart::landmarks ? s.landmarks_only[i] : x.mapped;
+      }
+      r.stats = naming_numerical_errors(x.mesh->source(), [&] {
+        return register_surface(*x.mesh, *there.mesh, *there.surface, fixed, fixed_targets, r.moved,
+                                rs);
+      });
+      measure(r.moved, r.error, r.flipped);
+      r.accepted = r.flipped <= flipped_bound &&
+                   r.error <= std::max(error_bound, kMaxRegisteredApproximationError);
+      out.tries.push_back({start, r.accepted, r.error, r.flipped, r.stats.seconds});
+      return r;
+    };
+    // A kept try beats a rejected one; then fewer flipped faces, then the smaller error.
+    auto better = [](const Outcome& a, const Outcome& b) {
+      if (a.accepted != b.accepted) return a.accepted;
+      if (a.flipped != b.flipped) return a.flipped < b.flipped;
+      return a.error < b.error;
+    };
+    // The aligned start needs a similarity from the landmarks (3 or more, not collinear).
+    const bool can_align = aligned_start_possible(*x.mesh, fixed, fixed_targets);
+    RegisterStart first = s.options.register_start;
+    if (first == RegisterStart::best || (first == RegisterStart::aligned && !can_align))
+      first = RegisterStart::landmarks;
+    Outcome chosen = attempt(first);
+    if (s.options.register_start == RegisterStart::best && can_align) {
+      Outcome aligned = attempt(RegisterStart::aligned);
+      if (better(aligned, chosen)) chosen = std::move(aligned);
     }
+    // All rejected: the other least-squares map may register well where these did
+    // not (cow -> bull's M1' from the landmarks-only start is held 1.4 % off the
+    // bull, from the enriched one 1.1 %), so it gets one try.
+    if (!chosen.accepted) {
+      const RegisterStart other =
+          first == RegisterStart::enriched ? RegisterStart::landmarks : RegisterStart::enriched;
+      if (s.iterations > 0 || first == RegisterStart::aligned) {
+        out.retried = true;
+        Outcome again = attempt(first == RegisterStart::aligned ? RegisterStart::landmarks : other);
+        if (better(again, chosen)) chosen = std::move(again);
+      }
+    }
+    out.start = chosen.start;
+    out.stats = std::move(chosen.stats);
+    out.error_after = chosen.error;
+    out.flipped_after = chosen.flipped;
+    out.accepted = chosen.accepted;
+    if (out.accepted) x.mapped = std::move(chosen.moved);
   });
   s.times.registration += t.seconds();
   s.registered = true;

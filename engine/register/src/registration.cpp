@@ -228,6 +228,21 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
     }
   }
 
+  if (o.warmup_iterations > 0) {  // ARAP with the landmarks alone: W + hard, one factorization
+    Timer wt;
+    solver.factorize(base);
+    stats.factorize_seconds += wt.seconds();
+    Matrix wrhs(n, 3), wx(n, 3);
+    for (int k = 0; k < o.warmup_iterations; ++k) {
+      const std::vector<Eigen::Matrix3d> R = fit_rotations(model, positions, o.parallel);
+      wrhs = arap_rhs(model, R, o.parallel);
+      wrhs += hard_rhs;
+      solver.solve(wrhs, wx);
+      positions = wx;
+    }
+    stats.warmup_seconds = wt.seconds();
+  }
+
   // The stop rule's length: the mean edge length of the start.
   Scalar mean_edge = 0;
   for (Index e = 0; e < topo.num_edges(); ++e)

@@ -37,17 +37,25 @@ std::string to_string(RegisterMode mode);
 
 /// Where the registration starts (issue 12): `landmarks` = the landmarks-only
 /// least-squares M' (the mapper's first solve, before any enrichment),
-/// `enriched` = M' after the enrichment iterations. `by_mode`: the measured
-/// default kDefaultRegisterStart (docs/registration.md, "Start").
-enum class RegisterStart { by_mode, landmarks, enriched };
+/// `enriched` = M' after the enrichment iterations, `aligned` = the mesh itself,
+/// similarity-fitted to the other mesh's landmark positions and bent onto them
+/// as rigidly as possible (kAlignedStartWarmup ARAP iterations, no data term),
+/// `best` = registered from `landmarks` and from `aligned`, the kept one that
+/// folds less wins (SideRegistration). `by_mode`: the measured default
+/// kDefaultRegisterStart (docs/registration.md, "Start").
+enum class RegisterStart { by_mode, landmarks, enriched, aligned, best };
 
 /// The start by_mode resolves to (measured on training GT pairs, checked on
 /// held-out ones: docs/registration.md).
 inline constexpr RegisterStart kDefaultRegisterStart = RegisterStart::landmarks;
 
-/// "landmarks" or "enriched"; UsageError otherwise.
+/// ARAP warm-up iterations of the `aligned` start
+/// (RegistrationOptions::warmup_iterations; docs/registration.md, "Start").
+inline constexpr int kAlignedStartWarmup = 30;
+
+/// "landmarks", "enriched", "aligned" or "best"; UsageError otherwise.
 RegisterStart parse_register_start(const std::string& name);
-/// "landmarks", "enriched" (or "by_mode").
+/// "landmarks", "enriched", "aligned", "best" (or "by_mode").
 std::string to_string(RegisterStart start);
 
 /// The enrichment guard's tolerance in fast mode (PairGuardOptions::tolerance).

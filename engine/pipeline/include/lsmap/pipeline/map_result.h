@@ -43,13 +43,27 @@ struct MappedMetrics {
 /// enriched M' (what fast mode without registration gives). A side rejected
 /// from its start (and enriched, so the two maps differ) is registered once
 /// more from the other least-squares map (`retried`; `start`, `stats` and the
-/// `*_after` fields are then the second try's). A side whose
+/// `*_after` fields are then the second try's). With the `best` start a side is
+/// registered from the landmarks-only M' and from the aligned mesh; of the
+/// tries the rule keeps, the one with the smaller flipped share wins (then the
+/// smaller error), and `start`, `stats` and `*_after` are its. A side whose
 /// enriched M' already lies on the other surface and is not folded (see
 /// kSkipRegistrationError) is not registered at all (`skipped`).
+/// One registration of a side from one start, as the keep rule judged it.
+struct RegistrationTry {
+  RegisterStart start = RegisterStart::landmarks;  ///< landmarks, enriched or aligned
+  bool accepted = false;                           ///< it passed the keep rule
+  Scalar error_after = 0, flipped_after = 0;       ///< of the registered M'
+  double seconds = 0;                              ///< register_surface's wall time
+};
+
 struct SideRegistration {
-  RegistrationStats stats;
-  RegisterStart start = RegisterStart::landmarks;  ///< the M' it started from (last try)
-  bool retried = false;   ///< the first start was rejected and the other one was tried
+  RegistrationStats stats;  ///< of the try whose result `start` names
+  /// The start of the registered M' that was kept, or of the last try when none was.
+  RegisterStart start = RegisterStart::landmarks;
+  bool retried = false;  ///< every planned start was rejected and another one was tried
+  /// Every registration run, in order: one, two for `best`, one more on a retry.
+  std::vector<RegistrationTry> tries;
   bool accepted = false;  ///< the registered positions were kept
   bool skipped = false;   ///< not registered: the enriched M' was already on the surface, unfolded
   /// Approximation error mean (diagonals) and flipped share of the enriched

@@ -58,6 +58,10 @@ struct RegistrationOptions {
   /// applied to the start before the first iteration: an enriched M' has local folds that the
   /// first local step would otherwise fit rotations to (and keep). 0: none.
   int presmooth_iterations = 0;
+  /// Pure ARAP local/global iterations (landmarks hard, no data term, no closest points) run on
+  /// the start before the first stage: from a start that is the source itself, similarity-fitted
+  /// to the landmarks, they bend it onto the landmarks as rigidly as possible. 0: none.
+  int warmup_iterations = 0;
   /// Stop rule: a stage ends before its iterations are spent once an iteration moves no vertex
   /// farther than this fraction of the start's mean edge length (the remaining ones of that
   /// stage are skipped, not carried over). 0: every iteration runs; negative: the default
@@ -92,6 +96,7 @@ struct RegistrationStats {
   std::vector<double> iteration_seconds;  ///< wall seconds of each iteration
   double setup_seconds = 0;               ///< operators + factorizations
   double fold_repair_seconds = 0;
+  double warmup_seconds = 0;  ///< the ARAP warm-up (RegistrationOptions::warmup_iterations)
   /// Folded faces (folds.h: faces with an edge whose two normals turned more than 90 degrees
   /// against each other, relative to the source) before and after the fold repair.
   Index folds_before = 0, folds_after = 0;
