@@ -203,6 +203,49 @@ TEST(RegistrationStage, KeepsARegisteredSideOnlyIfItStaysOnTheSurfaceAndFoldsNoM
   }
 }
 
+TEST(RegistrationStage, ARejectedAlignedStartIsRetriedFromTheLandmarksMap) {
+  // The tori again, landmarks only: the thick torus bent as rigidly as possible onto the thin
+  // one's landmarks cannot lie on it, so the aligned try is rejected and the side is registered
+  // once more from the landmarks-only map (a retry that needs no enrichment: the two starts
+  // differ anyway), under the same keep rule.
+  const ThreadLimit one(1);
+  const Tori t;
+  const MapResult none =
+      map_surfaces(t.a, t.b, t.lm, options(MapMode::fast, 0, RegisterMode::none));
+  const MapResult lo = map_surfaces(
+      t.a, t.b, t.lm, options(MapMode::fast, 0, RegisterMode::arap, RegisterStart::landmarks));
+  const MapResult al = map_surfaces(
+      t.a, t.b, t.lm, options(MapMode::fast, 0, RegisterMode::arap, RegisterStart::aligned));
+  int retried = 0;
+  const Points* lsq[] = {&none.m1_as_m2, &none.m2_as_m1};
+  const Points* kept[] = {&al.m1_as_m2, &al.m2_as_m1};
+  const Points* lo_kept[] = {&lo.m1_as_m2, &lo.m2_as_m1};
+  for (int s = 0; s < 2; ++s) {
+    const SideRegistration& side = al.registration[static_cast<size_t>(s)];
+    ASSERT_FALSE(side.tries.empty());
+    EXPECT_EQ(side.tries[0].start, RegisterStart::aligned);
+    std::printf("side %d: aligned accepted %d (error %.5f, flipped %.4f), tries %zu, kept %s\n",
+                s + 1, side.tries[0].accepted, side.tries[0].error_after,
+                side.tries[0].flipped_after, side.tries.size(), to_string(side.start).c_str());
+    if (side.tries[0].accepted) {
+      EXPECT_FALSE(side.retried);
+      EXPECT_EQ(side.tries.size(), 1u);
+      continue;
+    }
+    ++retried;
+    EXPECT_TRUE(side.retried);
+    ASSERT_EQ(side.tries.size(), 2u);
+    EXPECT_EQ(side.tries[1].start, RegisterStart::landmarks);
+    // The retry is the landmarks start's registration: the same verdict and the same map.
+    const SideRegistration& ref = lo.registration[static_cast<size_t>(s)];
+    EXPECT_EQ(side.tries[1].accepted, ref.accepted);
+    EXPECT_EQ(side.tries[1].flipped_after, ref.flipped_after);
+    EXPECT_EQ(side.accepted, ref.accepted);
+    EXPECT_EQ(*kept[s], side.accepted ? *lo_kept[s] : *lsq[s]);
+  }
+  EXPECT_GT(retried, 0);
+}
+
 TEST(RegistrationStage, SkipsASideAlreadyOnTheSurfaceAndUnfolded) {
   // E2 after 3 iterations: M1', M2' lie on the other torus to 0.03-0.05 % of
   // the diagonal with 0.05-0.1 % of their faces flipped, within the
