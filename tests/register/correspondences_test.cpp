@@ -63,26 +63,8 @@ TEST(Correspondences, LocalReProjectionAgreesWithTheBvhQuery) {
         << i;
 }
 
-// Two parallel sheets 0.02 apart, like the two sides of a thin part: z = +0.01 facing +z and
-// z = -0.01 facing -z (its winding reversed). Spacing 0.1, so the gap is a fifth of an edge.
-Mesh thin_slab() {
-  const Mesh top = test::grid(11, 11, 1, 1);
-  const Index n = top.num_vertices(), m = top.num_faces();
-  Points V(2 * n, 3);
-  Triangles F(2 * m, 3);
-  V.topRows(n) = top.vertices();
-  V.bottomRows(n) = top.vertices();
-  V.topRows(n).col(2).array() = 0.01;
-  V.bottomRows(n).col(2).array() = -0.01;
-  for (Index f = 0; f < m; ++f) {
-    F.row(f) = top.faces().row(f);
-    F.row(m + f) << top.faces()(f, 0) + n, top.faces()(f, 2) + n, top.faces()(f, 1) + n;
-  }
-  return Mesh(V, F, {}, {}, "thin slab");
-}
-
 TEST(Correspondences, AVertexAgainstTheOppositeSheetIsPairedWithItsOwn) {
-  const Mesh slab = thin_slab();
+  const Mesh slab = test::thin_slab();
   const SurfaceIndex index(slab);
   const TargetSurface target(slab, index, false);
   Points P(4, 3), N(4, 3);

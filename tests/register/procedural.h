@@ -39,4 +39,23 @@ inline Points bend(const Points& flat, Scalar rho) {
   return B;
 }
 
+/// Two parallel sheets `gap` apart, like the two sides of a thin part: a 11 x 11 grid over
+/// [0, 1]^2 at z = +gap / 2 facing +z and at z = -gap / 2 facing -z (its winding reversed), the
+/// upper sheet's vertices first. Spacing 0.1, so the default gap is a fifth of an edge.
+inline Mesh thin_slab(Scalar gap = 0.02) {
+  const Mesh top = grid(11, 11, 1, 1);
+  const Index n = top.num_vertices(), m = top.num_faces();
+  Points V(2 * n, 3);
+  Triangles F(2 * m, 3);
+  V.topRows(n) = top.vertices();
+  V.bottomRows(n) = top.vertices();
+  V.topRows(n).col(2).array() = gap / 2;
+  V.bottomRows(n).col(2).array() = -gap / 2;
+  for (Index f = 0; f < m; ++f) {
+    F.row(f) = top.faces().row(f);
+    F.row(m + f) << top.faces()(f, 0) + n, top.faces()(f, 2) + n, top.faces()(f, 1) + n;
+  }
+  return Mesh(V, F, {}, {}, "thin slab");
+}
+
 }  // namespace lsmap::test

@@ -78,6 +78,47 @@ TEST(Registration, ReproducesHardLandmarksExactlyIncludingPointsOnFaces) {
         << "landmark " << k;
 }
 
+TEST(Registration, OnSheetPassPutsTheFreeVerticesOnTheTargetAndKeepsTheLandmarksExact) {
+  BentStrip s;
+  const Index f = 123;  // a landmark inside a face too
+  const MeshPoint on = MeshPoint::on_face(s.source, f, Vec3(0.2, 0.3, 0.5));
+  s.fixed.push_back(on);
+  s.fixed_targets.conservativeResize(s.fixed_targets.rows() + 1, 3);
+  s.fixed_targets.row(s.fixed_targets.rows() - 1) = on.position(s.truth).transpose();
+  const SurfaceIndex index(s.target);
+  RegistrationOptions o;
+  o.iterations = 4;  // stopped early, so the vertices are still off the surface
+  Points off = s.ls_start(), snapped = off;
+  const RegistrationStats a =
+      register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, off, o);
+  o.on_sheet_pass = true;
+  const RegistrationStats b =
+      register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, snapped, o);
+  auto distances = [&](const Points& P) {
+    Vector d(P.rows());
+    for (Index i = 0; i < P.rows(); ++i) d[i] = index.closest_point(P.row(i).transpose()).distance;
+    return d;
+  };
+  const Vector da = distances(off), db = distances(snapped);
+  std::cout << "on-sheet pass: mean distance to the target " << da.mean() << " -> " << db.mean()
+            << ", moved " << b.on_sheet_moved << " of " << b.on_sheet_candidates << ", undone "
+            << b.on_sheet_undone << ", " << b.on_sheet_seconds << " s\n";
+  EXPECT_EQ(a.on_sheet_moved, 0);
+  EXPECT_EQ(a.on_sheet_candidates, 0);
+  EXPECT_GT(da.mean(), 1e-4);  // measured 3.8e-4 (a 200th of an edge)
+  EXPECT_LT(db.mean(), da.mean() / 10);
+  EXPECT_GT(b.on_sheet_moved, s.source.num_vertices() / 2);
+  EXPECT_LE(b.on_sheet_moved, b.on_sheet_candidates);
+  EXPECT_GT(b.on_sheet_mean_move, 0);
+  EXPECT_LE(b.on_sheet_folds, b.folds_after);
+  for (std::size_t k = 0; k < s.fixed.size(); ++k)
+    EXPECT_LT(
+        (s.fixed[k].position(snapped) - s.fixed_targets.row(static_cast<Index>(k)).transpose())
+            .norm(),
+        1e-13)
+        << "landmark " << k;
+}
+
 TEST(Registration, SerialAndParallelGiveTheSameResult) {
   const BentStrip s;
   const SurfaceIndex index(s.target);

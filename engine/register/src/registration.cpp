@@ -321,6 +321,20 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
         static_cast<Index>(find_folds(source, topo, positions).folded_faces.size());
   }
 
+  if (o.on_sheet_pass) {
+    Timer os;
+    const OnSheetResult r = move_onto_own_sheet(source, topo, surface, positions, locked,
+                                                o.correspondences, o.on_sheet, o.parallel);
+    stats.on_sheet_candidates = r.candidates;
+    stats.on_sheet_moved = r.moved;
+    stats.on_sheet_undone = r.undone;
+    stats.on_sheet_mean_move = r.mean_move;
+    stats.on_sheet_max_move = r.max_move;
+    stats.on_sheet_folds =
+        static_cast<Index>(find_folds(source, topo, positions).folded_faces.size());
+    stats.on_sheet_seconds = os.seconds();
+  }
+
   // The penalty leaves the fixed points off their targets by ~1e-12 of the mesh size; shift the
   // corners of each by its residual so that it is reproduced to round-off (weights sum to 1).
   for (std::size_t k = 0; k < fixed.size(); ++k) {

@@ -23,6 +23,7 @@
 #include "lsmap/register/arap.h"
 #include "lsmap/register/correspondences.h"
 #include "lsmap/register/folds.h"
+#include "lsmap/register/on_sheet.h"
 #include "lsmap/spatial/surface_index.h"
 
 namespace lsmap {
@@ -63,9 +64,13 @@ struct RegistrationOptions {
   /// stage are skipped, not carried over). 0: every iteration runs; negative: the default
   /// (kDefaultRegistrationStopDisplacement).
   Scalar stop_displacement = -1;
+  /// The on-sheet pass (on_sheet.h) after the fold repair: each free vertex with an accepted
+  /// pair on its own sheet is put on it, undone where a face would turn over or a fold appear.
+  bool on_sheet_pass = false;
   CorrespondenceOptions correspondences;
   ArapWeightOptions weights;
   FoldRepairOptions fold_repair;
+  OnSheetOptions on_sheet;  ///< used when on_sheet_pass
 
   /// These options with every default filled in (for a mesh of at most
   /// kRegistrationFullBudgetVertices vertices).
@@ -110,6 +115,13 @@ struct RegistrationStats {
   double closest_seconds = 0, rotation_seconds = 0, rhs_seconds = 0, solve_seconds = 0;
   /// Iterations of the budget that the stop rule skipped (RegistrationOptions::stop_displacement).
   int stopped_early = 0;
+  /// The on-sheet pass (RegistrationOptions::on_sheet_pass; all 0 when off): free vertices with
+  /// an accepted pair, vertices moved, projections undone, the mean / largest move, folded faces
+  /// after it (at most folds_after: the pass adds no fold edge), its wall seconds.
+  Index on_sheet_candidates = 0, on_sheet_moved = 0, on_sheet_undone = 0;
+  Scalar on_sheet_mean_move = 0, on_sheet_max_move = 0;
+  Index on_sheet_folds = 0;
+  double on_sheet_seconds = 0;
 };
 
 /// Moves `positions` (one row per vertex of `source`: the current M', source's connectivity) onto

@@ -1,0 +1,58 @@
+#pragma once
+/// @file on_sheet.h
+/// The on-sheet pass of register_surface(): after the continuation and the fold repair, each
+/// free vertex that has an accepted pair on its own sheet of the target (the data term's pairs,
+/// correspondences.h: the closest point that passes the normal test, or the point the search
+/// along the normal finds) is put on it. The ARAP term leaves vertices a little off the surface
+/// (about 0.005 of sqrt(area) on the GT pairs), and on a thin part (ears, head, paws) that is
+/// enough for a face to lie nearer the opposite sheet than its own: such a face is counted as
+/// flipped by flipped_share() and is misplaced (docs/registration.md, "Flips: where they are").
+///
+/// The move is a direct projection with an undo: a moved vertex goes back to where it was when
+/// one of its faces would turn over against its pre-pass normal (or collapse) or one of its
+/// edges would become a fold edge (folds.h) that was not one before. So the pass never inverts a
+/// face and never adds a fold; the landmarks (the `locked` vertices) are never moved.
+
+#include <cstdint>
+#include <vector>
+
+#include "lsmap/mesh/topology.h"
+#include "lsmap/register/correspondences.h"
+
+namespace lsmap {
+
+/// Options of the on-sheet pass.
+struct OnSheetOptions {
+  /// Rounds of (pairs at the current positions, projection, undo): a vertex undone in one round
+  /// may fit in the next, once its neighbours are on the sheet.
+  int rounds = 2;
+  /// A vertex moves only if its pair is at most this many mean target edges away (0: any
+  /// accepted pair; the data term's distance test bounds it anyway).
+  Scalar max_move_edges = 0;
+  /// A face counts as collapsed (and its moved vertices are undone) when its area falls below
+  /// this share of its pre-pass area.
+  Scalar min_area_ratio = 0.01;
+};
+
+/// What the pass did.
+struct OnSheetResult {
+  Index candidates = 0;  ///< free vertices with an accepted pair (first round)
+  Index moved = 0;       ///< vertices that moved (over all rounds, each counted once)
+  Index undone = 0;      ///< projections undone (over all rounds)
+  Scalar mean_move = 0;  ///< mean distance of the moved vertices from their pre-pass positions
+  Scalar max_move = 0;   ///< largest such distance
+  int rounds = 0;        ///< rounds run (a round that moves nothing ends the pass)
+};
+
+/// The on-sheet pass (see the file comment) on `positions` (one row per vertex of `source`,
+/// `topology` = edges(source)). Pairs are found with `correspondences` (exact queries, the
+/// normals of the current positions); `locked` (one entry per vertex, or empty) marks the
+/// vertices that never move. Source boundary vertices may land on the target's rim.
+/// @throws InputError if positions or locked do not have one row per source vertex.
+OnSheetResult move_onto_own_sheet(const Mesh& source, const EdgeTopology& topology,
+                                  const TargetSurface& target, Points& positions,
+                                  const std::vector<std::uint8_t>& locked,
+                                  const CorrespondenceOptions& correspondences,
+                                  const OnSheetOptions& options = {}, bool parallel = true);
+
+}  // namespace lsmap

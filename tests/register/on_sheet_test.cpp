@@ -1,0 +1,140 @@
+// The on-sheet pass: vertices of a thin part that lie nearer the opposite sheet are put on their
+// own, a projection that would collapse a face is undone, locked vertices stay.
+#include "lsmap/register/on_sheet.h"
+
+#include <gtest/gtest.h>
+
+#include "lsmap/core/error.h"
+#include "procedural.h"
+
+namespace lsmap {
+namespace {
+
+Vec3 normal_of(const Points& V, const Triangles& F, Index f) {
+  const Vec3 a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+  return (b - a).cross(c - a);
+}
+
+// Faces of `P` whose centroid's closest point on the slab lies on the other sheet than the
+// face's own (faces below m are the upper sheet's).
+Index faces_nearer_the_other_sheet(const Mesh& slab, const SurfaceIndex& index, const Points& P) {
+  const Index m = slab.num_faces() / 2;
+  Index count = 0;
+  for (Index f = 0; f < slab.num_faces(); ++f) {
+    const Vec3 c =
+        (P.row(slab.faces()(f, 0)) + P.row(slab.faces()(f, 1)) + P.row(slab.faces()(f, 2))) / 3;
+    const SurfacePoint h = index.closest_point(c);
+    if ((h.face < m) != (f < m)) ++count;
+  }
+  return count;
+}
+
+TEST(OnSheet, VerticesOfAThinPartNearerTheOppositeSheetGoOntoTheirOwn) {
+  // The slab's two sheets (z = +-0.01) as target. M' has the upper sheet's interior sunk to
+  // z = -0.004, 0.006 from the lower sheet and 0.014 from its own (facing up, so its closest
+  // points fail the normal test and the search along the normal finds its sheet), the lower
+  // one's at -0.011, both off the grid. The rims are on their sheets and locked (as if the slab
+  // went on), and so is the upper sheet's middle vertex.
+  const Mesh slab = test::thin_slab();
+  const SurfaceIndex index(slab);
+  const TargetSurface target(slab, index, false);
+  const Index n = slab.num_vertices(), half = n / 2;
+  Points P = slab.vertices();
+  std::vector<std::uint8_t> locked(static_cast<std::size_t>(n), 0);
+  for (Index i = 0; i < n; ++i) {
+    const Index a = i % half % 11, b = i % half / 11;
+    if (a == 0 || a == 10 || b == 0 || b == 10) {
+      locked[static_cast<std::size_t>(i)] = 1;
+      continue;
+    }
+    P(i, 2) = i < half ? -0.004 : -0.011;
+    P(i, 0) += 0.01 * std::sin(3.0 * i);  // off the grid, so the pairs are not vertex hits
+    P(i, 1) += 0.01 * std::cos(5.0 * i);
+  }
+  const Points before = P;
+  const Index pinned = 60;  // the upper sheet's middle vertex
+  locked[static_cast<std::size_t>(pinned)] = 1;
+  const Index free = 2 * 81 - 1;
+  EXPECT_GT(faces_nearer_the_other_sheet(slab, index, P), 100);  // of the upper sheet's 200
+
+  const OnSheetResult r =
+      move_onto_own_sheet(slab, edges(slab), target, P, locked, CorrespondenceOptions{});
+  EXPECT_EQ(r.candidates, free);
+  EXPECT_EQ(r.moved, free);
+  EXPECT_EQ(r.undone, 0);
+  EXPECT_NEAR(r.max_move, 0.014, 1e-3);  // 0.014 up, along normals tilted by the locked ones
+  for (Index i = 0; i < n; ++i) {
+    if (locked[static_cast<std::size_t>(i)]) {
+      EXPECT_EQ(P.row(i), before.row(i)) << i;
+    } else {
+      EXPECT_NEAR(P(i, 2), i < half ? 0.01 : -0.01, 1e-6) << i;  // single-precision rays
+    }
+  }
+  EXPECT_EQ(faces_nearer_the_other_sheet(slab, index, P), 0);
+  for (Index f = 0; f < slab.num_faces(); ++f)
+    EXPECT_GT(normal_of(P, slab.faces(), f).dot(normal_of(before, slab.faces(), f)), 0) << f;
+}
+
+TEST(OnSheet, AProjectionThatWouldCollapseAFaceIsUndone) {
+  // Target: the plane z = 0. M': the grid 0.01 above it, with column 5 (x = 0.5) lifted to
+  // z = 0.06 and pushed to x = 0.5998, 0.0002 short of column 6: the faces between the two
+  // columns stand nearly upright. Projected straight down they would be slivers of about 0.4 %
+  // of their area: the pass leaves both columns (every moved vertex of such a face) where they
+  // were and puts every other vertex on the plane.
+  const Mesh plane = test::grid(11, 11, 1, 1);
+  const SurfaceIndex index(plane);
+  const TargetSurface target(plane, index, false);
+  const Index n = plane.num_vertices();
+  Points P = plane.vertices();
+  P.col(2).array() = 0.01;
+  auto column = [](Index i) { return i % 11; };
+  for (Index i = 0; i < n; ++i)
+    if (column(i) == 5) P(i, 0) = 0.5998, P(i, 2) = 0.06;
+  const Points before = P;
+  const Triangles& F = plane.faces();
+  // The premise: the plain projection (straight down) collapses faces.
+  Points down = P;
+  down.col(2).setZero();
+  Index slivers = 0;
+  for (Index f = 0; f < F.rows(); ++f)
+    if (normal_of(down, F, f).norm() < 0.01 * normal_of(P, F, f).norm()) ++slivers;
+  EXPECT_GT(slivers, 0);
+
+  const OnSheetResult r = move_onto_own_sheet(plane, edges(plane), target, P, {},
+                                              CorrespondenceOptions{}, OnSheetOptions{}, false);
+  EXPECT_GT(r.undone, 0);
+  for (Index f = 0; f < F.rows(); ++f) {
+    const Vec3 now = normal_of(P, F, f), was = normal_of(before, F, f);
+    EXPECT_GT(now.dot(was), 0) << f;
+    EXPECT_GE(now.norm(), 0.01 * was.norm()) << f;
+  }
+  Index on_plane = 0, kept = 0;
+  for (Index i = 0; i < n; ++i) {
+    if (column(i) == 5 || column(i) == 6) {
+      // Interior ones were undone (the rim's may be paired with the rim and stay as well).
+      if (P.row(i) == before.row(i)) ++kept;
+    } else {
+      EXPECT_NEAR(P(i, 2), 0, 1e-12) << i;
+      ++on_plane;
+    }
+  }
+  EXPECT_EQ(on_plane, n - 22);
+  EXPECT_GE(kept, 18);
+  EXPECT_EQ(r.moved, n - kept);
+}
+
+TEST(OnSheet, RejectsMismatchedRows) {
+  const Mesh plane = test::grid(5, 5, 1, 1);
+  const SurfaceIndex index(plane);
+  const TargetSurface target(plane, index, false);
+  Points P = plane.vertices().topRows(3);
+  EXPECT_THROW(move_onto_own_sheet(plane, edges(plane), target, P, {}, CorrespondenceOptions{}),
+               InputError);
+  Points Q = plane.vertices();
+  EXPECT_THROW(move_onto_own_sheet(plane, edges(plane), target, Q, std::vector<std::uint8_t>(3, 0),
+                                   CorrespondenceOptions{}),
+               InputError);
+}
+
+}  // namespace
+}  // namespace lsmap
