@@ -31,7 +31,9 @@ struct RegisterEvalOptions {
   std::vector<Scalar> lambda_start{0}, lambda_end{0}, angle{60}, outlier{3}, coverage{0};
   std::vector<int> presmooth{0};
   std::vector<Scalar> local_search{0.5};
-  int repair = 1;  ///< fold repair on (1) or off (0)
+  std::vector<int> on_sheet{0};  ///< the on-sheet pass off (0) / on (1) (list)
+  int on_sheet_rounds = 0;       ///< its rounds (0: OnSheetOptions' default)
+  int repair = 1;                ///< fold repair on (1) or off (0)
   int threads = 2;
   int repeat = 1;           ///< run each setting this many times (timing noise)
   bool both_sides = true;   ///< also register M2' onto M1
