@@ -51,36 +51,44 @@ TEST(OnSheet, VerticesOfAThinPartNearerTheOppositeSheetGoOntoTheirOwn) {
     P(i, 0) += 0.01 * std::sin(3.0 * i);  // off the grid, so the pairs are not vertex hits
     P(i, 1) += 0.01 * std::cos(5.0 * i);
   }
-  const Points before = P;
   const Index pinned = 60;  // the upper sheet's middle vertex
   locked[static_cast<std::size_t>(pinned)] = 1;
   const Index free = 2 * 81 - 1;
   EXPECT_GT(faces_nearer_the_other_sheet(slab, index, P), 100);  // of the upper sheet's 200
 
-  const OnSheetResult r =
-      move_onto_own_sheet(slab, edges(slab), target, P, locked, CorrespondenceOptions{});
-  EXPECT_EQ(r.candidates, free);
-  EXPECT_EQ(r.moved, free);
-  EXPECT_EQ(r.undone, 0);
-  EXPECT_NEAR(r.max_move, 0.014, 1e-3);  // 0.014 up, along normals tilted by the locked ones
-  for (Index i = 0; i < n; ++i) {
-    if (locked[static_cast<std::size_t>(i)]) {
-      EXPECT_EQ(P.row(i), before.row(i)) << i;
-    } else {
-      EXPECT_NEAR(P(i, 2), i < half ? 0.01 : -0.01, 1e-6) << i;  // single-precision rays
+  // The projection alone, and after the stiff ARAP stage (the default options with a model).
+  const ArapModel model = make_arap_model(slab);
+  for (const ArapModel* m : {static_cast<const ArapModel*>(nullptr), &model}) {
+    SCOPED_TRACE(m ? "with the stiff stage" : "projection only");
+    Points Q = P;
+    const OnSheetResult r =
+        move_onto_own_sheet(slab, edges(slab), target, Q, m, locked, CorrespondenceOptions{});
+    EXPECT_EQ(r.candidates, free);
+    EXPECT_EQ(r.moved, free);
+    EXPECT_EQ(r.undone, 0);
+    if (!m) {
+      EXPECT_NEAR(r.max_move, 0.014, 1e-3);  // 0.014 up, along normals tilted by the locks
     }
+    for (Index i = 0; i < n; ++i) {
+      if (locked[static_cast<std::size_t>(i)]) {
+        EXPECT_EQ(Q.row(i), P.row(i)) << i;
+      } else {
+        EXPECT_NEAR(Q(i, 2), i < half ? 0.01 : -0.01, 1e-6) << i;  // single-precision rays
+      }
+    }
+    EXPECT_EQ(faces_nearer_the_other_sheet(slab, index, Q), 0);
+    for (Index f = 0; f < slab.num_faces(); ++f)
+      EXPECT_GT(normal_of(Q, slab.faces(), f).dot(normal_of(P, slab.faces(), f)), 0) << f;
   }
-  EXPECT_EQ(faces_nearer_the_other_sheet(slab, index, P), 0);
-  for (Index f = 0; f < slab.num_faces(); ++f)
-    EXPECT_GT(normal_of(P, slab.faces(), f).dot(normal_of(before, slab.faces(), f)), 0) << f;
 }
 
-TEST(OnSheet, AProjectionThatWouldCollapseAFaceIsUndone) {
+TEST(OnSheet, AProjectionThatWouldCollapseAFaceIsTakenBack) {
   // Target: the plane z = 0. M': the grid 0.01 above it, with column 5 (x = 0.5) lifted to
   // z = 0.06 and pushed to x = 0.5998, 0.0002 short of column 6: the faces between the two
   // columns stand nearly upright. Projected straight down they would be slivers of about 0.4 %
-  // of their area: the pass leaves both columns (every moved vertex of such a face) where they
-  // were and puts every other vertex on the plane.
+  // of their area. Without backtracking the pass leaves both columns (every moved vertex of such
+  // a face) where they were; with it (the default) they go part of the way down; every other
+  // vertex goes onto the plane, and no face collapses or turns over.
   const Mesh plane = test::grid(11, 11, 1, 1);
   const SurfaceIndex index(plane);
   const TargetSurface target(plane, index, false);
@@ -90,7 +98,6 @@ TEST(OnSheet, AProjectionThatWouldCollapseAFaceIsUndone) {
   auto column = [](Index i) { return i % 11; };
   for (Index i = 0; i < n; ++i)
     if (column(i) == 5) P(i, 0) = 0.5998, P(i, 2) = 0.06;
-  const Points before = P;
   const Triangles& F = plane.faces();
   // The premise: the plain projection (straight down) collapses faces.
   Points down = P;
@@ -100,27 +107,38 @@ TEST(OnSheet, AProjectionThatWouldCollapseAFaceIsUndone) {
     if (normal_of(down, F, f).norm() < 0.01 * normal_of(P, F, f).norm()) ++slivers;
   EXPECT_GT(slivers, 0);
 
-  const OnSheetResult r = move_onto_own_sheet(plane, edges(plane), target, P, {},
-                                              CorrespondenceOptions{}, OnSheetOptions{}, false);
-  EXPECT_GT(r.undone, 0);
-  for (Index f = 0; f < F.rows(); ++f) {
-    const Vec3 now = normal_of(P, F, f), was = normal_of(before, F, f);
-    EXPECT_GT(now.dot(was), 0) << f;
-    EXPECT_GE(now.norm(), 0.01 * was.norm()) << f;
-  }
-  Index on_plane = 0, kept = 0;
-  for (Index i = 0; i < n; ++i) {
-    if (column(i) == 5 || column(i) == 6) {
-      // Interior ones were undone (the rim's may be paired with the rim and stay as well).
-      if (P.row(i) == before.row(i)) ++kept;
+  for (const int steps : {0, OnSheetOptions{}.backtrack_steps}) {
+    SCOPED_TRACE(steps);
+    OnSheetOptions o;
+    o.backtrack_steps = steps;
+    Points Q = P;
+    const OnSheetResult r = move_onto_own_sheet(plane, edges(plane), target, Q, nullptr, {},
+                                                CorrespondenceOptions{}, o, false);
+    for (Index f = 0; f < F.rows(); ++f) {
+      const Vec3 now = normal_of(Q, F, f), was = normal_of(P, F, f);
+      EXPECT_GT(now.dot(was), 0) << f;
+      EXPECT_GE(now.norm(), 0.01 * was.norm()) << f;
+    }
+    Index on_plane = 0, kept = 0, part = 0;
+    for (Index i = 0; i < n; ++i) {
+      if (column(i) == 5 || column(i) == 6) {
+        if (Q.row(i) == P.row(i)) ++kept;
+        if (Q(i, 2) > 0 && Q(i, 2) < P(i, 2)) ++part;
+      } else {
+        EXPECT_NEAR(Q(i, 2), 0, 1e-12) << i;
+        ++on_plane;
+      }
+    }
+    EXPECT_EQ(on_plane, n - 22);
+    if (steps == 0) {
+      EXPECT_GT(r.undone, 0);
+      EXPECT_GE(kept, 18);  // the interior ones at least (the rim's may go too)
+      EXPECT_EQ(r.moved, n - kept);
     } else {
-      EXPECT_NEAR(P(i, 2), 0, 1e-12) << i;
-      ++on_plane;
+      EXPECT_GE(part, 18);  // part of the way down
+      EXPECT_EQ(r.moved, n);
     }
   }
-  EXPECT_EQ(on_plane, n - 22);
-  EXPECT_GE(kept, 18);
-  EXPECT_EQ(r.moved, n - kept);
 }
 
 TEST(OnSheet, RejectsMismatchedRows) {
@@ -128,11 +146,12 @@ TEST(OnSheet, RejectsMismatchedRows) {
   const SurfaceIndex index(plane);
   const TargetSurface target(plane, index, false);
   Points P = plane.vertices().topRows(3);
-  EXPECT_THROW(move_onto_own_sheet(plane, edges(plane), target, P, {}, CorrespondenceOptions{}),
-               InputError);
+  EXPECT_THROW(
+      move_onto_own_sheet(plane, edges(plane), target, P, nullptr, {}, CorrespondenceOptions{}),
+      InputError);
   Points Q = plane.vertices();
-  EXPECT_THROW(move_onto_own_sheet(plane, edges(plane), target, Q, std::vector<std::uint8_t>(3, 0),
-                                   CorrespondenceOptions{}),
+  EXPECT_THROW(move_onto_own_sheet(plane, edges(plane), target, Q, nullptr,
+                                   std::vector<std::uint8_t>(3, 0), CorrespondenceOptions{}),
                InputError);
 }
 

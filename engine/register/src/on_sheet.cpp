@@ -6,6 +6,8 @@
 #include <string>
 
 #include "lsmap/core/error.h"
+#include "lsmap/laplacian/laplacian.h"
+#include "lsmap/solve/cholesky.h"
 
 namespace lsmap {
 
@@ -22,18 +24,74 @@ Points face_normals(const Points& V, const Triangles& F) {
   return N;
 }
 
+// The stiff stage of the pass: `iterations` ARAP local/global iterations with the data term at
+// `data_weight` (vertex area shares, as register_surface), pairs found anew each iteration
+// (rejected ones pull to their own position), the kSkipVertex vertices fixed. Returns the
+// positions it reaches (P0 is not changed).
+Points solve_stage(const Mesh& source, const ArapModel& model, const TargetSurface& target,
+                   const Points& P0, const std::vector<std::uint8_t>& flags,
+                   const CorrespondenceOptions& copts, const OnSheetOptions& options,
+                   bool parallel) {
+  const Index n = source.num_vertices();
+  const SparseMatrix& W = model.W;
+  Vector area = vertex_areas(source);
+  area /= std::max(area.sum(), 1e-300);
+  std::vector<Index> local(static_cast<std::size_t>(n), -1), free;
+  for (Index i = 0; i < n; ++i)
+    if (!(flags[static_cast<std::size_t>(i)] & kSkipVertex)) {
+      local[static_cast<std::size_t>(i)] = static_cast<Index>(free.size());
+      free.push_back(i);
+    }
+  const Index m = static_cast<Index>(free.size());
+  Points P = P0;
+  if (m == 0) return P;
+  const Scalar tie = 1e-8 * model.mean_weight;  // a free part that touches no fixed vertex
+  std::vector<Triplet> t;
+  for (Index k = 0; k < m; ++k) {
+    const Index i = free[static_cast<std::size_t>(k)];
+    for (SparseMatrix::InnerIterator it(W, i); it; ++it) {
+      const Index j = local[static_cast<std::size_t>(it.row())];
+      if (j >= 0) t.emplace_back(j, k, it.value());
+    }
+    t.emplace_back(k, k, options.data_weight * area[i] + tie);
+  }
+  SparseMatrix A(m, m);
+  A.setFromTriplets(t.begin(), t.end());
+  CholeskySolver solver;
+  solver.compute(A);
+  Matrix rhs(m, 3), x(m, 3);
+  for (int it = 0; it < options.solve_iterations; ++it) {
+    const Points normals = vertex_normals(P, source.faces());
+    const Correspondences corr = find_correspondences(target, P, normals, copts, flags, parallel);
+    const std::vector<Eigen::Matrix3d> R = fit_rotations(model, P, parallel);
+    for (Index k = 0; k < m; ++k) {
+      const Index i = free[static_cast<std::size_t>(k)];
+      Vec3 b = arap_rhs_at(model, R, i) + tie * P.row(i).transpose() +
+               options.data_weight * area[i] * corr.targets.row(i).transpose();
+      for (SparseMatrix::InnerIterator e(W, i); e; ++e)
+        if (local[static_cast<std::size_t>(e.row())] < 0)
+          b -= e.value() * P.row(e.row()).transpose();
+      rhs.row(k) = b.transpose();
+    }
+    solver.solve(rhs, x);
+    for (Index k = 0; k < m; ++k) P.row(free[static_cast<std::size_t>(k)]) = x.row(k);
+  }
+  return P;
+}
+
 }  // namespace
 
 OnSheetResult move_onto_own_sheet(const Mesh& source, const EdgeTopology& topo,
-                                  const TargetSurface& target, Points& P,
+                                  const TargetSurface& target, Points& P, const ArapModel* model,
                                   const std::vector<std::uint8_t>& locked,
                                   const CorrespondenceOptions& copts, const OnSheetOptions& options,
                                   bool parallel) {
   const Index n = source.num_vertices();
-  if (P.rows() != n || (!locked.empty() && static_cast<Index>(locked.size()) != n))
-    throw_input_error(
-        source.source(), "",
-        "move_onto_own_sheet: expected positions and locks for " + std::to_string(n) + " vertices");
+  if (P.rows() != n || (!locked.empty() && static_cast<Index>(locked.size()) != n) ||
+      (model != nullptr && model->rest.rows() != n))
+    throw_input_error(source.source(), "",
+                      "move_onto_own_sheet: expected positions, locks and rest shape for " +
+                          std::to_string(n) + " vertices");
   OnSheetResult result;
   const Triangles& F = source.faces();
   const Index nf = F.rows();
@@ -72,13 +130,16 @@ OnSheetResult move_onto_own_sheet(const Mesh& source, const EdgeTopology& topo,
                               ? options.max_move_edges * target.mean_edge_length
                               : std::numeric_limits<Scalar>::infinity();
   const Scalar min_ratio = std::max<Scalar>(options.min_area_ratio, 0);
+  const Scalar min_turn_cos = std::max<Scalar>(
+      0, std::cos(std::clamp<Scalar>(options.max_turn_degrees, 0, 90) * M_PI / 180));
 
   // A face is bad when it turned over against its pre-pass normal, collapsed, or has an edge
   // that is a fold now and was not one before.
   auto bad = [&](Index f) {
     const Vec3 now = face_normal(P, F, f);
     const Vec3 was = normals0.row(f).transpose();
-    if (was.squaredNorm() > 0 && (now.dot(was) <= 0 || now.norm() < min_ratio * was.norm()))
+    if (was.squaredNorm() > 0 && (now.dot(was) <= min_turn_cos * now.norm() * was.norm() ||
+                                  now.norm() < min_ratio * was.norm()))
       return Index(-2);
     for (int c = 0; c < 3; ++c) {
       const Index e = topo.face_edges(f, c);
@@ -91,51 +152,51 @@ OnSheetResult move_onto_own_sheet(const Mesh& source, const EdgeTopology& topo,
     return Index(-1);
   };
 
-  std::vector<std::uint8_t> moved(static_cast<std::size_t>(n), 0);
+  std::vector<std::uint8_t> moved(static_cast<std::size_t>(n), 0);  // halvings left + 1, or 0
+  std::vector<Scalar> share(static_cast<std::size_t>(n), 0);        // of the way to the goal
   std::vector<int> stamp(static_cast<std::size_t>(nf), -1);
   std::vector<Index> work, next;
   int visit = 0;
-  for (int round = 0; round < std::max(1, options.rounds); ++round) {
+  // Moves every vertex with `go` set to its row of `goal`, then takes back (halfway
+  // backtrack_steps times, then entirely) the moved vertices of every bad face, and of the face
+  // across a new fold edge, until no face is bad. Returns the moves taken back entirely.
+  auto guarded_move = [&](const Points& goal, const std::vector<std::uint8_t>& go) {
     const Points before = P;
-    const Points vn = vertex_normals(P, F);
-    const Correspondences corr = find_correspondences(target, P, vn, copts, flags, parallel);
-    std::fill(moved.begin(), moved.end(), 0);
-    Index count = 0;
-    for (Index i = 0; i < n; ++i) {
-      const std::size_t s = static_cast<std::size_t>(i);
-      if (!corr.accepted[s] || (flags[s] & kSkipVertex)) continue;
-      if (round == 0) ++result.candidates;
-      const Vec3 c = corr.targets.row(i).transpose();
-      if ((c - P.row(i).transpose()).norm() > max_move) continue;
-      P.row(i) = c.transpose();
-      moved[s] = 1;
-      ++count;
-    }
-    // Undo: check the faces around moved vertices; a bad face's moved vertices (and those of
-    // the face across a new fold edge) go back, and their faces are checked again.
+    const std::uint8_t steps =
+        static_cast<std::uint8_t>(1 + std::clamp(options.backtrack_steps, 0, 16));
     work.clear();
     ++visit;
-    for (Index i = 0; i < n; ++i)
-      if (moved[static_cast<std::size_t>(i)])
-        for (Index f : faces_of.row(i))
-          if (stamp[static_cast<std::size_t>(f)] != visit)
-            stamp[static_cast<std::size_t>(f)] = visit, work.push_back(f);
+    for (Index i = 0; i < n; ++i) {
+      const std::size_t s = static_cast<std::size_t>(i);
+      moved[s] = go[s] ? steps : 0;
+      if (!go[s]) continue;
+      share[s] = 1;
+      P.row(i) = goal.row(i);
+      for (Index f : faces_of.row(i))
+        if (stamp[static_cast<std::size_t>(f)] != visit)
+          stamp[static_cast<std::size_t>(f)] = visit, work.push_back(f);
+    }
     Index undone = 0;
+    auto undo_face = [&](Index f) {
+      for (int c = 0; c < 3; ++c) {
+        const Index v = F(f, c);
+        const std::size_t sv = static_cast<std::size_t>(v);
+        if (!moved[sv]) continue;
+        if (--moved[sv] > 0) {
+          share[sv] /= 2;
+          P.row(v) = before.row(v) + share[sv] * (goal.row(v) - before.row(v));
+        } else {
+          P.row(v) = before.row(v);
+          ++undone;
+        }
+        for (Index g : faces_of.row(v))
+          if (stamp[static_cast<std::size_t>(g)] != visit)
+            stamp[static_cast<std::size_t>(g)] = visit, next.push_back(g);
+      }
+    };
     while (!work.empty()) {
       next.clear();
       ++visit;
-      auto undo_face = [&](Index f) {
-        for (int c = 0; c < 3; ++c) {
-          const Index v = F(f, c);
-          if (!moved[static_cast<std::size_t>(v)]) continue;
-          moved[static_cast<std::size_t>(v)] = 0;
-          P.row(v) = before.row(v);
-          ++undone;
-          for (Index g : faces_of.row(v))
-            if (stamp[static_cast<std::size_t>(g)] != visit)
-              stamp[static_cast<std::size_t>(g)] = visit, next.push_back(g);
-        }
-      };
       for (Index f : work) {
         const Index b = bad(f);
         if (b == -1) continue;
@@ -144,6 +205,31 @@ OnSheetResult move_onto_own_sheet(const Mesh& source, const EdgeTopology& topo,
       }
       work.swap(next);
     }
+    return undone;
+  };
+
+  std::vector<std::uint8_t> go(static_cast<std::size_t>(n), 0);
+  if (model != nullptr && options.solve_iterations > 0 && options.data_weight > 0) {
+    // A last stiff stage: ARAP with the data term at data_weight, the locked vertices fixed.
+    const Points goal = solve_stage(source, *model, target, P, flags, copts, options, parallel);
+    for (Index i = 0; i < n; ++i)
+      go[static_cast<std::size_t>(i)] = !(flags[static_cast<std::size_t>(i)] & kSkipVertex);
+    result.undone += guarded_move(goal, go);
+  }
+  for (int round = 0; round < options.rounds; ++round) {
+    const Points vn = vertex_normals(P, F);
+    const Correspondences corr = find_correspondences(target, P, vn, copts, flags, parallel);
+    Index count = 0;
+    for (Index i = 0; i < n; ++i) {
+      const std::size_t s = static_cast<std::size_t>(i);
+      go[s] = 0;
+      if (!corr.accepted[s] || (flags[s] & kSkipVertex)) continue;
+      if (round == 0) ++result.candidates;
+      if ((corr.targets.row(i) - P.row(i)).norm() > max_move) continue;
+      go[s] = 1;
+      ++count;
+    }
+    const Index undone = guarded_move(corr.targets, go);
     result.undone += undone;
     ++result.rounds;
     if (count - undone <= 0) break;  // nothing moved this round

@@ -323,7 +323,7 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
 
   if (o.on_sheet_pass) {
     Timer os;
-    const OnSheetResult r = move_onto_own_sheet(source, topo, surface, positions, locked,
+    const OnSheetResult r = move_onto_own_sheet(source, topo, surface, positions, &model, locked,
                                                 o.correspondences, o.on_sheet, o.parallel);
     stats.on_sheet_candidates = r.candidates;
     stats.on_sheet_moved = r.moved;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "lsmap/mesh/topology.h"
+#include "lsmap/register/arap.h"
 #include "lsmap/register/correspondences.h"
 
 namespace lsmap {
@@ -26,9 +27,21 @@ struct OnSheetOptions {
   /// Rounds of (pairs at the current positions, projection, undo): a vertex undone in one round
   /// may fit in the next, once its neighbours are on the sheet.
   int rounds = 2;
+  /// Before the projection, this many ARAP iterations with the data term at `data_weight`
+  /// (register_surface's lambda; its last stage has 3000) and the locked vertices fixed: the
+  /// vertices go towards their sheets together, as a shape, so fewer projections need undoing
+  /// (the result is guarded like a projection). 0, or no model given: none.
+  int solve_iterations = 3;
+  Scalar data_weight = 1e4;
   /// A vertex moves only if its pair is at most this many mean target edges away (0: any
   /// accepted pair; the data term's distance test bounds it anyway).
   Scalar max_move_edges = 0;
+  /// A moved vertex of a bad face first goes back half of its way this many times (a quarter,
+  /// ... of the move is kept) before it is undone; 0: undone at once.
+  int backtrack_steps = 4;
+  /// A face counts as turned over (and its moved vertices are taken back) when its normal
+  /// turns by this many degrees or more against its pre-pass normal (at most 90).
+  Scalar max_turn_degrees = 90;
   /// A face counts as collapsed (and its moved vertices are undone) when its area falls below
   /// this share of its pre-pass area.
   Scalar min_area_ratio = 0.01;
@@ -38,7 +51,7 @@ struct OnSheetOptions {
 struct OnSheetResult {
   Index candidates = 0;  ///< free vertices with an accepted pair (first round)
   Index moved = 0;       ///< vertices that moved (over all rounds, each counted once)
-  Index undone = 0;      ///< projections undone (over all rounds)
+  Index undone = 0;      ///< projections undone entirely (over all rounds)
   Scalar mean_move = 0;  ///< mean distance of the moved vertices from their pre-pass positions
   Scalar max_move = 0;   ///< largest such distance
   int rounds = 0;        ///< rounds run (a round that moves nothing ends the pass)
@@ -47,11 +60,12 @@ struct OnSheetResult {
 /// The on-sheet pass (see the file comment) on `positions` (one row per vertex of `source`,
 /// `topology` = edges(source)). Pairs are found with `correspondences` (exact queries, the
 /// normals of the current positions); `locked` (one entry per vertex, or empty) marks the
-/// vertices that never move. Source boundary vertices may land on the target's rim.
+/// vertices that never move. Source boundary vertices may land on the target's rim. `model`
+/// (optional: the registration's ARAP model of source) is needed for solve_iterations.
 /// @throws InputError if positions or locked do not have one row per source vertex.
 OnSheetResult move_onto_own_sheet(const Mesh& source, const EdgeTopology& topology,
                                   const TargetSurface& target, Points& positions,
-                                  const std::vector<std::uint8_t>& locked,
+                                  const ArapModel* model, const std::vector<std::uint8_t>& locked,
                                   const CorrespondenceOptions& correspondences,
                                   const OnSheetOptions& options = {}, bool parallel = true);
 
