@@ -87,6 +87,13 @@ CLI::App* add_register_eval(CLI::App& app, RegisterEvalOptions& o, std::string& 
   sub->add_option("--local-search", o.local_search, "Local re-projection limit, edges (list)")
       ->delimiter(',');
   sub->add_option("--on-sheet", o.on_sheet, "On-sheet pass 1/0 (list)")->delimiter(',');
+  sub->add_option("--on-sheet-backtrack", o.on_sheet_backtrack,
+                  "On-sheet pass backtrack steps (list; -1 = default)")
+      ->delimiter(',');
+  sub->add_option("--on-sheet-solve", o.on_sheet_solve,
+                  "On-sheet pass: stiff ARAP iterations before the projection");
+  sub->add_option("--on-sheet-weight", o.on_sheet_weight, "... their data weight (0: default)");
+  sub->add_option("--on-sheet-turn", o.on_sheet_turn, "On-sheet pass: largest face turn, degrees");
   sub->add_option("--on-sheet-rounds", o.on_sheet_rounds, "On-sheet pass rounds (0 = default)");
   sub->add_option("--repair", o.repair, "Fold repair 1/0")->capture_default_str();
   sub->add_option("--threads", o.threads, "Threads")->capture_default_str();
@@ -173,107 +180,114 @@ void run_register_eval(const RegisterEvalOptions& o) {
                   for (int presmooth : o.presmooth)
                     for (Scalar local : o.local_search)
                       for (int snap : o.on_sheet)
-                        for (int rep = 0; rep < o.repeat; ++rep) {
-                          RegistrationOptions ro;
-                          ro.iterations = it;
-                          ro.stages = st;
-                          ro.data_weight_start = l0;
-                          ro.data_weight_end = l1;
-                          ro.correspondences.max_normal_angle_degrees = angle;
-                          ro.correspondences.outlier_factor = outlier;
-                          ro.repair_folds = o.repair != 0;
-                          ro.coverage_weight = coverage;
-                          ro.presmooth_iterations = presmooth;
-                          ro.correspondences.local_search_edges = local;
-                          ro.on_sheet_pass = snap != 0;
-                          if (o.on_sheet_rounds > 0) ro.on_sheet.rounds = o.on_sheet_rounds;
-                          const RegistrationOptions shown = ro.resolved(m1.num_vertices());
-                          SideResult a, b;
-                          a.positions = s.m1_as_m2;
-                          a.stats =
-                              register_surface(m1, m2, index2, fixed1, targets1, a.positions, ro);
-                          a.flipped = flipped_share(m1.with_vertices(a.positions), m2);
-                          if (o.both_sides) {
-                            b.positions = s.m2_as_m1;
-                            b.stats =
-                                register_surface(m2, m1, index1, fixed2, targets2, b.positions, ro);
-                            b.flipped = flipped_share(m2.with_vertices(b.positions), m1);
-                          }
-                          const MapError e = gt_error(a.positions);
-                          double per_it = 0;
-                          for (double x : a.stats.iteration_seconds) per_it += x;
-                          per_it /= std::max<std::size_t>(1, a.stats.iteration_seconds.size());
-                          std::cout
-                              << std::fixed << s.name << " " << shown.iterations << " "
-                              << shown.stages << " " << std::setprecision(0)
-                              << shown.data_weight_start << " " << shown.data_weight_end << " "
-                              << shown.correspondences.max_normal_angle_degrees << " "
-                              << std::setprecision(1) << shown.correspondences.outlier_factor
-                              << " cov " << coverage << " ps " << presmooth << " ls " << local
-                              << " snap " << snap << " | " << std::setprecision(4) << e.mean << " "
-                              << e.median << " | " << a.flipped << " " << b.flipped << " | "
-                              << a.stats.folds_before << ">" << a.stats.folds_after << " "
-                              << b.stats.folds_before << ">" << b.stats.folds_after << " | "
-                              << std::setprecision(2) << a.stats.seconds << " ("
-                              << std::setprecision(3) << per_it << ", setup "
-                              << a.stats.setup_seconds << ", repair " << a.stats.fold_repair_seconds
-                              << "; cp " << a.stats.closest_seconds << " rot "
-                              << a.stats.rotation_seconds << " rhs " << a.stats.rhs_seconds
-                              << " sol " << a.stats.solve_seconds << ") " << std::setprecision(2)
-                              << b.stats.seconds;
-                          if (snap)
+                        for (int bt : o.on_sheet_backtrack)
+                          for (int rep = 0; rep < o.repeat; ++rep) {
+                            RegistrationOptions ro;
+                            ro.iterations = it;
+                            ro.stages = st;
+                            ro.data_weight_start = l0;
+                            ro.data_weight_end = l1;
+                            ro.correspondences.max_normal_angle_degrees = angle;
+                            ro.correspondences.outlier_factor = outlier;
+                            ro.repair_folds = o.repair != 0;
+                            ro.coverage_weight = coverage;
+                            ro.presmooth_iterations = presmooth;
+                            ro.correspondences.local_search_edges = local;
+                            ro.on_sheet_pass = snap != 0;
+                            if (o.on_sheet_rounds > 0) ro.on_sheet.rounds = o.on_sheet_rounds;
+                            if (bt >= 0) ro.on_sheet.backtrack_steps = bt;
+                            if (o.on_sheet_solve >= 0)
+                              ro.on_sheet.solve_iterations = o.on_sheet_solve;
+                            if (o.on_sheet_weight > 0) ro.on_sheet.data_weight = o.on_sheet_weight;
+                            if (o.on_sheet_turn > 0) ro.on_sheet.max_turn_degrees = o.on_sheet_turn;
+                            const RegistrationOptions shown = ro.resolved(m1.num_vertices());
+                            SideResult a, b;
+                            a.positions = s.m1_as_m2;
+                            a.stats =
+                                register_surface(m1, m2, index2, fixed1, targets1, a.positions, ro);
+                            a.flipped = flipped_share(m1.with_vertices(a.positions), m2);
+                            if (o.both_sides) {
+                              b.positions = s.m2_as_m1;
+                              b.stats = register_surface(m2, m1, index1, fixed2, targets2,
+                                                         b.positions, ro);
+                              b.flipped = flipped_share(m2.with_vertices(b.positions), m1);
+                            }
+                            const MapError e = gt_error(a.positions);
+                            double per_it = 0;
+                            for (double x : a.stats.iteration_seconds) per_it += x;
+                            per_it /= std::max<std::size_t>(1, a.stats.iteration_seconds.size());
                             std::cout
-                                << " | snap1 " << a.stats.on_sheet_moved << "/"
-                                << a.stats.on_sheet_candidates << " undone "
-                                << a.stats.on_sheet_undone << " move " << std::setprecision(5)
-                                << a.stats.on_sheet_mean_move << " max "
-                                << a.stats.on_sheet_max_move << " folds " << a.stats.on_sheet_folds
-                                << " " << std::setprecision(3) << a.stats.on_sheet_seconds
-                                << " s; snap2 " << b.stats.on_sheet_moved << "/"
-                                << b.stats.on_sheet_candidates << " undone "
-                                << b.stats.on_sheet_undone << " folds " << b.stats.on_sheet_folds
-                                << " " << b.stats.on_sheet_seconds << " s";
-                          std::cout << "\n" << std::flush;
-                          if (!o.out.empty()) {
-                            nlohmann::json j = {
-                                {"pair", name},
-                                {"start", s.name},
-                                {"start_seconds", s.seconds},
-                                {"iterations", shown.iterations},
-                                {"stages", shown.stages},
-                                {"lambda_start", shown.data_weight_start},
-                                {"lambda_end", shown.data_weight_end},
-                                {"angle", angle},
-                                {"outlier", outlier},
-                                {"coverage", coverage},
-                                {"presmooth", presmooth},
-                                {"local_search", local},
-                                {"on_sheet", snap},
-                                {"on_sheet_moved1", a.stats.on_sheet_moved},
-                                {"on_sheet_undone1", a.stats.on_sheet_undone},
-                                {"on_sheet_seconds1", a.stats.on_sheet_seconds},
-                                {"on_sheet_seconds2", b.stats.on_sheet_seconds},
-                                {"repair", o.repair},
-                                {"threads", limit.threads()},
-                                {"gt_mean", e.mean},
-                                {"gt_median", e.median},
-                                {"flipped1", a.flipped},
-                                {"flipped2", b.flipped},
-                                {"folds1", {a.stats.folds_before, a.stats.folds_after}},
-                                {"folds2", {b.stats.folds_before, b.stats.folds_after}},
-                                {"seconds1", a.stats.seconds},
-                                {"seconds2", b.stats.seconds},
-                                {"setup1", a.stats.setup_seconds},
-                                {"per_iteration1", per_it},
-                                {"repair1", a.stats.fold_repair_seconds},
-                                {"closest1", a.stats.closest_seconds},
-                                {"rotations1", a.stats.rotation_seconds},
-                                {"rhs1", a.stats.rhs_seconds},
-                                {"solve1", a.stats.solve_seconds},
-                                {"accepted1", a.stats.accepted_share}};
-                            std::ofstream(o.out, std::ios::app) << j.dump() << "\n";
+                                << std::fixed << s.name << " " << shown.iterations << " "
+                                << shown.stages << " " << std::setprecision(0)
+                                << shown.data_weight_start << " " << shown.data_weight_end << " "
+                                << shown.correspondences.max_normal_angle_degrees << " "
+                                << std::setprecision(1) << shown.correspondences.outlier_factor
+                                << " cov " << coverage << " ps " << presmooth << " ls " << local
+                                << " snap " << snap << " bt " << bt << " | " << std::setprecision(4)
+                                << e.mean << " " << e.median << " | " << a.flipped << " "
+                                << b.flipped << " | " << a.stats.folds_before << ">"
+                                << a.stats.folds_after << " " << b.stats.folds_before << ">"
+                                << b.stats.folds_after << " | " << std::setprecision(2)
+                                << a.stats.seconds << " (" << std::setprecision(3) << per_it
+                                << ", setup " << a.stats.setup_seconds << ", repair "
+                                << a.stats.fold_repair_seconds << "; cp " << a.stats.closest_seconds
+                                << " rot " << a.stats.rotation_seconds << " rhs "
+                                << a.stats.rhs_seconds << " sol " << a.stats.solve_seconds << ") "
+                                << std::setprecision(2) << b.stats.seconds;
+                            if (snap)
+                              std::cout << " | snap1 " << a.stats.on_sheet_moved << "/"
+                                        << a.stats.on_sheet_candidates << " undone "
+                                        << a.stats.on_sheet_undone << " move "
+                                        << std::setprecision(5) << a.stats.on_sheet_mean_move
+                                        << " max " << a.stats.on_sheet_max_move << " folds "
+                                        << a.stats.on_sheet_folds << " " << std::setprecision(3)
+                                        << a.stats.on_sheet_seconds << " s; snap2 "
+                                        << b.stats.on_sheet_moved << "/"
+                                        << b.stats.on_sheet_candidates << " undone "
+                                        << b.stats.on_sheet_undone << " folds "
+                                        << b.stats.on_sheet_folds << " " << b.stats.on_sheet_seconds
+                                        << " s";
+                            std::cout << "\n" << std::flush;
+                            if (!o.out.empty()) {
+                              nlohmann::json j = {
+                                  {"pair", name},
+                                  {"start", s.name},
+                                  {"start_seconds", s.seconds},
+                                  {"iterations", shown.iterations},
+                                  {"stages", shown.stages},
+                                  {"lambda_start", shown.data_weight_start},
+                                  {"lambda_end", shown.data_weight_end},
+                                  {"angle", angle},
+                                  {"outlier", outlier},
+                                  {"coverage", coverage},
+                                  {"presmooth", presmooth},
+                                  {"local_search", local},
+                                  {"on_sheet", snap},
+                                  {"on_sheet_moved1", a.stats.on_sheet_moved},
+                                  {"on_sheet_undone1", a.stats.on_sheet_undone},
+                                  {"on_sheet_seconds1", a.stats.on_sheet_seconds},
+                                  {"on_sheet_seconds2", b.stats.on_sheet_seconds},
+                                  {"repair", o.repair},
+                                  {"threads", limit.threads()},
+                                  {"gt_mean", e.mean},
+                                  {"gt_median", e.median},
+                                  {"flipped1", a.flipped},
+                                  {"flipped2", b.flipped},
+                                  {"folds1", {a.stats.folds_before, a.stats.folds_after}},
+                                  {"folds2", {b.stats.folds_before, b.stats.folds_after}},
+                                  {"seconds1", a.stats.seconds},
+                                  {"seconds2", b.stats.seconds},
+                                  {"setup1", a.stats.setup_seconds},
+                                  {"per_iteration1", per_it},
+                                  {"repair1", a.stats.fold_repair_seconds},
+                                  {"closest1", a.stats.closest_seconds},
+                                  {"rotations1", a.stats.rotation_seconds},
+                                  {"rhs1", a.stats.rhs_seconds},
+                                  {"solve1", a.stats.solve_seconds},
+                                  {"accepted1", a.stats.accepted_share}};
+                              std::ofstream(o.out, std::ios::app) << j.dump() << "\n";
+                            }
                           }
-                        }
 }
 
 }  // namespace lsmap::experiments

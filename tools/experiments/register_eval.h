@@ -31,9 +31,13 @@ struct RegisterEvalOptions {
   std::vector<Scalar> lambda_start{0}, lambda_end{0}, angle{60}, outlier{3}, coverage{0};
   std::vector<int> presmooth{0};
   std::vector<Scalar> local_search{0.5};
-  std::vector<int> on_sheet{0};  ///< the on-sheet pass off (0) / on (1) (list)
-  int on_sheet_rounds = 0;       ///< its rounds (0: OnSheetOptions' default)
-  int repair = 1;                ///< fold repair on (1) or off (0)
+  std::vector<int> on_sheet{0};             ///< the on-sheet pass off (0) / on (1) (list)
+  int on_sheet_rounds = 0;                  ///< its rounds (0: OnSheetOptions' default)
+  int on_sheet_solve = -1;                  ///< its solve_iterations (-1: default)
+  Scalar on_sheet_weight = 0;               ///< its data_weight (0: default)
+  Scalar on_sheet_turn = 0;                 ///< its max_turn_degrees (0: default)
+  std::vector<int> on_sheet_backtrack{-1};  ///< its backtrack_steps (list; -1: default)
+  int repair = 1;                           ///< fold repair on (1) or off (0)
   int threads = 2;
   int repeat = 1;           ///< run each setting this many times (timing noise)
   bool both_sides = true;   ///< also register M2' onto M1
