@@ -88,6 +88,7 @@ TEST(Registration, OnSheetPassPutsTheFreeVerticesOnTheTargetAndKeepsTheLandmarks
   const SurfaceIndex index(s.target);
   RegistrationOptions o;
   o.iterations = 4;  // stopped early, so the vertices are still off the surface
+  o.on_sheet_pass = false;
   Points off = s.ls_start(), snapped = off;
   const RegistrationStats a =
       register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, off, o);
