@@ -8,10 +8,13 @@
 /// enough for a face to lie nearer the opposite sheet than its own: such a face is counted as
 /// flipped by flipped_share() and is misplaced (docs/registration.md, "Flips: where they are").
 ///
-/// The move is a direct projection with an undo: a moved vertex goes back to where it was when
-/// one of its faces would turn over against its pre-pass normal (or collapse) or one of its
-/// edges would become a fold edge (folds.h) that was not one before. So the pass never inverts a
-/// face and never adds a fold; the landmarks (the `locked` vertices) are never moved.
+/// Two moves, each guarded: first a short stiff ARAP stage (the data term at a high weight, the
+/// locked vertices fixed), so the vertices go towards their sheets as a shape; then a direct
+/// projection onto the pairs. After each, a moved vertex goes (half-way, a few times, then all
+/// the way) back to where it was when one of its faces would turn over against its pre-pass
+/// normal (or collapse) or one of its edges would become a fold edge (folds.h) that was not one
+/// before. So the pass never inverts a face and never adds a fold; the landmarks (the `locked`
+/// vertices) are never moved. Measurements: docs/registration.md, "Flips: the on-sheet pass".
 
 #include <cstdint>
 #include <vector>
@@ -32,7 +35,7 @@ struct OnSheetOptions {
   /// vertices go towards their sheets together, as a shape, so fewer projections need undoing
   /// (the result is guarded like a projection). 0, or no model given: none.
   int solve_iterations = 3;
-  Scalar data_weight = 1e4;
+  Scalar data_weight = 1e4;  ///< lambda of the stiff stage (docs/registration.md: 1e4 chosen)
   /// A vertex moves only if its pair is at most this many mean target edges away (0: any
   /// accepted pair; the data term's distance test bounds it anyway).
   Scalar max_move_edges = 0;
@@ -51,7 +54,7 @@ struct OnSheetOptions {
 struct OnSheetResult {
   Index candidates = 0;  ///< free vertices with an accepted pair (first round)
   Index moved = 0;       ///< vertices that moved (over all rounds, each counted once)
-  Index undone = 0;      ///< projections undone entirely (over all rounds)
+  Index undone = 0;      ///< moves taken back entirely (stiff stage and rounds)
   Scalar mean_move = 0;  ///< mean distance of the moved vertices from their pre-pass positions
   Scalar max_move = 0;   ///< largest such distance
   int rounds = 0;        ///< rounds run (a round that moves nothing ends the pass)
