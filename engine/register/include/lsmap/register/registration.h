@@ -116,8 +116,8 @@ struct RegistrationStats {
   /// Iterations of the budget that the stop rule skipped (RegistrationOptions::stop_displacement).
   int stopped_early = 0;
   /// The on-sheet pass (RegistrationOptions::on_sheet_pass; all 0 when off): free vertices with
-  /// an accepted pair, vertices moved, projections undone, the mean / largest move, folded faces
-  /// after it (at most folds_after: the pass adds no fold edge), its wall seconds.
+  /// an accepted pair, vertices moved, moves taken back entirely, the mean / largest move, folded
+  /// faces after it (at most folds_after: the pass adds no fold edge), its wall seconds.
   Index on_sheet_candidates = 0, on_sheet_moved = 0, on_sheet_undone = 0;
   Scalar on_sheet_mean_move = 0, on_sheet_max_move = 0;
   Index on_sheet_folds = 0;
