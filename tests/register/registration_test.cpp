@@ -120,6 +120,119 @@ TEST(Registration, StopRuleEndsAConvergedStageEarlyWithTheFullBudgetsResult) {
   EXPECT_LT(std::abs(s.mean_error(stopped) - s.mean_error(full)), 2e-3 * edge);  // measured 1.1e-3
 }
 
+TEST(Registration, CoarseEarlyStagesQueryASubsampleAndStillRecoverTheBend) {
+  // The three stiff stages on the 1-ring independent set (about a quarter of the vertices), the
+  // last one on all: fewer queries, and the bend is recovered within the bounds of the full
+  // data term (RecoversAnIsometricBendFromASmoothStart).
+  const BentStrip s;
+  const SurfaceIndex index(s.target);
+  RegistrationOptions o;
+  o.coarse_stages = 0;
+  o.freeze_iterations = 0;
+  Points full = s.ls_start(), coarse = full;
+  const RegistrationStats a =
+      register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, full, o);
+  o.coarse_stages = 3;
+  const RegistrationStats b =
+      register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, coarse, o);
+  std::cout << "coarse stages: " << b.coarse_data_vertices << " of " << b.data_vertices
+            << " data vertices, queries " << b.queries << " vs " << a.queries << ", mean error "
+            << s.mean_error(coarse) << " vs " << s.mean_error(full) << ", max "
+            << s.max_error(coarse) << "\n";
+  EXPECT_EQ(a.coarse_stages, 0);
+  EXPECT_EQ(a.coarse_data_vertices, a.data_vertices);
+  EXPECT_EQ(b.coarse_stages, 3);
+  EXPECT_GT(b.coarse_data_vertices, b.data_vertices / 6);
+  EXPECT_LT(b.coarse_data_vertices, b.data_vertices / 2);
+  // 10 iterations per stage: a queries every unlocked data vertex 40 times, b 10 times, plus
+  // its unlocked coarse vertices 30 times.
+  ASSERT_EQ(a.queries % 40, 0);
+  const Index fine = a.queries / 40;
+  EXPECT_EQ((b.queries - 10 * fine) % 30, 0);
+  EXPECT_LT(b.queries, a.queries / 2);
+  EXPECT_EQ(b.frozen_pairs, 0);
+  EXPECT_LT(s.mean_error(coarse), 0.002);
+  EXPECT_LT(s.max_error(coarse), 0.01);
+  EXPECT_EQ(b.folds_after, 0);
+  // The last stage always has every data vertex.
+  o.stages = 2;
+  o.coarse_stages = 5;
+  EXPECT_EQ(o.resolved().coarse_stages, 1);
+}
+
+TEST(Registration, AFrozenVertexIsQueriedAgainWhenItOrANeighbourMoves) {
+  const Mesh g = test::grid(5, 5, 1, 1);
+  const ArapModel m = make_arap_model(g);
+  const Index n = g.num_vertices();
+  std::vector<std::uint8_t> flags(static_cast<std::size_t>(n), 0);
+  std::vector<SurfacePoint> hits(static_cast<std::size_t>(n));
+  for (SurfacePoint& h : hits) h.face = 0;
+  std::vector<int> steady(static_cast<std::size_t>(n), 3);
+  const Points anchors = g.vertices();
+  Points P = anchors;
+  const Scalar length = 0.01;  // a 40th of the grid spacing
+  auto frozen = [&] { return frozen_vertices(m.W, flags, hits, steady, P, anchors, length, 3); };
+  for (std::uint8_t f : frozen()) EXPECT_EQ(f, 1);
+  // The centre (12) moves by more than the length: it and its neighbours are queried again.
+  P(12, 2) += 2 * length;
+  std::vector<std::uint8_t> near(static_cast<std::size_t>(n), 0);
+  near[12] = 1;
+  for (Index f = 0; f < g.num_faces(); ++f)
+    for (int c = 0; c < 3; ++c)
+      if (g.faces()(f, c) == 12)
+        for (int e = 0; e < 3; ++e) near[static_cast<std::size_t>(g.faces()(f, e))] = 1;
+  const std::vector<std::uint8_t> after = frozen();
+  Index thawed = 0;
+  for (Index i = 0; i < n; ++i) {
+    EXPECT_EQ(after[static_cast<std::size_t>(i)], near[static_cast<std::size_t>(i)] ? 0 : 1)
+        << "vertex " << i;
+    thawed += near[static_cast<std::size_t>(i)];
+  }
+  EXPECT_GE(thawed, 7);  // the centre and its (at least six) neighbours
+  // Less than the length: still frozen.
+  P(12, 2) = anchors(12, 2) + 0.5 * length;
+  for (std::uint8_t f : frozen()) EXPECT_EQ(f, 1);
+  // Not steady long enough, no data term, no last hit: never frozen.
+  steady[0] = 2;
+  flags[1] |= kSkipVertex;
+  hits[2].face = -1;
+  const std::vector<std::uint8_t> rules = frozen();
+  EXPECT_EQ(rules[0], 0);
+  EXPECT_EQ(rules[1], 0);
+  EXPECT_EQ(rules[2], 0);
+  EXPECT_EQ(rules[3], 1);
+  EXPECT_THROW(frozen_vertices(m.W, flags, hits, steady, P.topRows(3), anchors, length, 3),
+               InputError);
+}
+
+TEST(Registration, FreezeReusesSettledPairsAndKeepsTheResult) {
+  // 200 iterations: the strip settles within each stage, so most later queries are frozen; the
+  // result stays that of the unfrozen run to a small fraction of an edge.
+  const BentStrip s;
+  const SurfaceIndex index(s.target);
+  RegistrationOptions o;
+  o.iterations = 200;
+  o.coarse_stages = 0;
+  o.freeze_iterations = 0;
+  Points full = s.ls_start(), frozen = full;
+  const RegistrationStats a =
+      register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, full, o);
+  o.freeze_iterations = 3;
+  const RegistrationStats b =
+      register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, frozen, o);
+  const Scalar edge = 0.1;
+  const Scalar diff = (full - frozen).rowwise().norm().maxCoeff();
+  std::cout << "freeze: " << b.queries << " queries + " << b.frozen_pairs << " frozen pairs ("
+            << a.queries << " without), max difference " << diff / edge << " edges, errors "
+            << s.mean_error(full) << " / " << s.mean_error(frozen) << "\n";
+  EXPECT_EQ(a.frozen_pairs, 0);
+  EXPECT_EQ(b.queries + b.frozen_pairs, a.queries);
+  EXPECT_GT(b.frozen_pairs, a.queries / 4);
+  EXPECT_LT(diff, 1e-2 * edge);
+  EXPECT_LT(s.mean_error(frozen), 0.002);
+  EXPECT_EQ(b.folds_after, 0);
+}
+
 TEST(Registration, RejectsBadInput) {
   const BentStrip s;
   const SurfaceIndex index(s.target);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "lsmap/core/error.h"
 #include "lsmap/core/timer.h"
@@ -31,6 +32,11 @@ RegistrationOptions RegistrationOptions::resolved(Index vertices) const {
   if (o.data_weight_end <= 0) o.data_weight_end = kDefaultDataWeightEnd;
   if (o.constraint_weight <= 0) o.constraint_weight = 1e12;
   if (o.stop_displacement < 0) o.stop_displacement = kDefaultRegistrationStopDisplacement;
+  if (o.coarse_stages < 0) o.coarse_stages = kDefaultCoarseStages;
+  o.coarse_stages = std::min(o.coarse_stages, o.stages - 1);
+  if (o.coarse_rings <= 0) o.coarse_rings = kDefaultCoarseRings;
+  if (o.freeze_iterations < 0) o.freeze_iterations = kDefaultFreezeIterations;
+  if (o.freeze_displacement <= 0) o.freeze_displacement = kDefaultFreezeDisplacement;
   o.fold_repair.parallel = o.parallel;
   return o;
 }
@@ -65,45 +71,92 @@ void validate(const Mesh& source, const Mesh& target, const std::vector<MeshPoin
     }
 }
 
-// Greedy independent sets in the k-ring graph of W (index order), k = 0, 1, 2, ... until at most
-// `limit` vertices are taken (limit <= 0: all referenced vertices). Every connected component
-// keeps at least one vertex, and the taken ones are spread evenly over the surface.
-std::vector<std::uint8_t> data_vertices(const SparseMatrix& W,
-                                        const std::vector<std::uint8_t>& referenced, Index limit) {
+// A greedy independent set of the k-ring graph of W among the `candidates` (index order): each
+// taken vertex excludes every vertex within k edges of it. Every connected component keeps at
+// least one candidate, and the taken ones are spread evenly over the surface.
+std::vector<std::uint8_t> independent_set(const SparseMatrix& W,
+                                          const std::vector<std::uint8_t>& candidates, int k) {
   const Index n = static_cast<Index>(W.rows());
-  std::vector<std::uint8_t> taken(referenced);
-  Index count = 0;
-  for (std::uint8_t r : referenced) count += r;
-  std::vector<int> mark(static_cast<std::size_t>(n), -1);
+  std::vector<std::uint8_t> taken(static_cast<std::size_t>(n), 0);
+  std::vector<std::uint8_t> excluded(static_cast<std::size_t>(n), 0);
   std::vector<Index> front, next;
-  for (int k = 1; limit > 0 && count > limit; ++k) {
-    std::fill(taken.begin(), taken.end(), 0);
-    std::fill(mark.begin(), mark.end(), -1);
-    count = 0;
-    for (Index i = 0; i < n; ++i) {
-      if (!referenced[static_cast<std::size_t>(i)] || mark[static_cast<std::size_t>(i)] >= 0)
-        continue;
-      taken[static_cast<std::size_t>(i)] = 1;
-      ++count;
-      // Exclude the k-ring of i.
-      mark[static_cast<std::size_t>(i)] = k;
-      front.assign(1, i);
-      for (int r = 0; r < k; ++r) {
-        next.clear();
-        for (Index v : front)
-          for (SparseMatrix::InnerIterator it(W, v); it; ++it)
-            if (mark[static_cast<std::size_t>(it.row())] < 0) {
-              mark[static_cast<std::size_t>(it.row())] = k;
-              next.push_back(it.row());
-            }
-        front.swap(next);
-      }
+  for (Index i = 0; i < n; ++i) {
+    if (!candidates[static_cast<std::size_t>(i)] || excluded[static_cast<std::size_t>(i)]) continue;
+    taken[static_cast<std::size_t>(i)] = 1;
+    excluded[static_cast<std::size_t>(i)] = 1;
+    front.assign(1, i);
+    for (int r = 0; r < k; ++r) {
+      next.clear();
+      for (Index v : front)
+        for (SparseMatrix::InnerIterator it(W, v); it; ++it)
+          if (!excluded[static_cast<std::size_t>(it.row())]) {
+            excluded[static_cast<std::size_t>(it.row())] = 1;
+            next.push_back(it.row());
+          }
+      front.swap(next);
     }
   }
   return taken;
 }
 
+Index count_of(const std::vector<std::uint8_t>& mask) {
+  Index count = 0;
+  for (std::uint8_t m : mask) count += m;
+  return count;
+}
+
+// The data vertices: the referenced ones, or, when there are more than `limit` (> 0), the
+// independent set of the k-ring graph for k = 1, 2, ... until at most `limit` are taken. `rings`
+// is set to that k (0: all referenced vertices).
+std::vector<std::uint8_t> data_vertices(const SparseMatrix& W,
+                                        const std::vector<std::uint8_t>& referenced, Index limit,
+                                        int& rings) {
+  std::vector<std::uint8_t> taken(referenced);
+  rings = 0;
+  while (limit > 0 && count_of(taken) > limit) taken = independent_set(W, referenced, ++rings);
+  return taken;
+}
+
+// The data weights of a stage: the source's vertex areas on the stage's data vertices, as
+// shares of their total.
+Vector stage_shares(const Vector& areas, const std::vector<std::uint8_t>& data) {
+  Vector share = areas;
+  for (Index i = 0; i < share.size(); ++i)
+    if (!data[static_cast<std::size_t>(i)]) share[i] = 0;
+  return share / std::max(share.sum(), 1e-300);
+}
+
 }  // namespace
+
+std::vector<std::uint8_t> frozen_vertices(const SparseMatrix& graph,
+                                          const std::vector<std::uint8_t>& flags,
+                                          const std::vector<SurfacePoint>& last_hits,
+                                          const std::vector<int>& steady, const Points& positions,
+                                          const Points& anchors, Scalar length,
+                                          int steady_queries) {
+  const Index n = static_cast<Index>(graph.rows());
+  const std::size_t un = static_cast<std::size_t>(n);
+  if (graph.cols() != n || flags.size() != un || last_hits.size() != un || steady.size() != un ||
+      positions.rows() != n || anchors.rows() != n || positions.cols() != 3 || anchors.cols() != 3)
+    throw_input_error("frozen_vertices", "",
+                      "expected one flag, hit, steady count, position and anchor per vertex (" +
+                          std::to_string(n) + ")");
+  std::vector<std::uint8_t> moved(un, 0), frozen(un, 0);
+  for (Index i = 0; i < n; ++i)
+    moved[static_cast<std::size_t>(i)] =
+        !((positions.row(i) - anchors.row(i)).squaredNorm() < length * length);
+  for (Index i = 0; i < n; ++i) {
+    const std::size_t si = static_cast<std::size_t>(i);
+    if ((flags[si] & kSkipVertex) || steady[si] < steady_queries || moved[si] ||
+        !last_hits[si].found())
+      continue;
+    bool still = true;
+    for (SparseMatrix::InnerIterator it(graph, i); it && still; ++it)
+      still = !moved[static_cast<std::size_t>(it.row())];
+    frozen[si] = still;
+  }
+  return frozen;
+}
 
 RegistrationStats register_surface(const Mesh& source, const Mesh& target,
                                    const SurfaceIndex& target_index,
@@ -165,7 +218,9 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
   }
   // Data vertices: all of them, or a spatially even subsample on large meshes (closest points
   // are most of an iteration's cost, and 50k points describe a surface well enough).
-  const std::vector<std::uint8_t> data = data_vertices(model.W, referenced, o.max_data_vertices);
+  int data_rings = 0;
+  const std::vector<std::uint8_t> data =
+      data_vertices(model.W, referenced, o.max_data_vertices, data_rings);
   Index data_count = 0;
   for (Index i = 0; i < n; ++i) {
     if (!data[static_cast<std::size_t>(i)]) share[i] = 0;
@@ -173,6 +228,14 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
   }
   share /= std::max(share.sum(), 1e-300);
   stats.data_vertices = data_count;
+  // Coarse-to-fine: the first coarse_stages stages on a sparser independent set of the data
+  // vertices (their closest points are most of a stiff stage's cost, and a stiff stage moves
+  // the mesh as a whole), with their shares renormalised.
+  const std::vector<std::uint8_t> coarse =
+      o.coarse_stages > 0 ? independent_set(model.W, data, data_rings + o.coarse_rings) : data;
+  const Vector coarse_share = o.coarse_stages > 0 ? stage_shares(share, coarse) : share;
+  stats.coarse_data_vertices = count_of(coarse);
+  stats.coarse_stages = o.coarse_stages;
 
   SparseMatrix hard(n, n);
   hard.setFromTriplets(t.begin(), t.end());
@@ -188,13 +251,21 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
   // land on the target's boundary.
   const EdgeTopology topo = edges(source);
   std::vector<std::uint8_t> flags(static_cast<std::size_t>(n), 0);
-  for (Index i = 0; i < n; ++i)
-    if (locked[static_cast<std::size_t>(i)] || !data[static_cast<std::size_t>(i)])
-      flags[static_cast<std::size_t>(i)] = kSkipVertex;
   for (Index e = 0; e < topo.num_edges(); ++e)
     if (topo.face_count[e] != 2)
       for (int c = 0; c < 2; ++c)
         flags[static_cast<std::size_t>(topo.endpoints(e, c))] |= kMayHitBoundary;
+  // ... and per stage, the vertices without a data term in it are skipped.
+  auto stage_flags = [&](const std::vector<std::uint8_t>& members) {
+    std::vector<std::uint8_t> f = flags;
+    for (Index i = 0; i < n; ++i)
+      if (locked[static_cast<std::size_t>(i)] || !members[static_cast<std::size_t>(i)])
+        f[static_cast<std::size_t>(i)] |= kSkipVertex;
+    return f;
+  };
+  const std::vector<std::uint8_t> fine_flags = stage_flags(data);
+  const std::vector<std::uint8_t> coarse_flags =
+      o.coarse_stages > 0 ? stage_flags(coarse) : fine_flags;
 
   // Coverage term: target vertices, every k-th one above max_data_vertices.
   std::vector<Index> target_samples;
@@ -235,6 +306,15 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
   mean_edge /= std::max<Index>(1, topo.num_edges());
   const Scalar stop_length = o.stop_displacement * mean_edge;
 
+  // The freeze (off with the coverage term, whose goals are not a pair to reuse): anchor_i is
+  // where vertex i was when its pair was last computed (every iteration for a vertex without a
+  // data term), steady_i the queries in a row that found the same face within freeze_length.
+  const bool freezing = o.freeze_iterations > 0 && o.coverage_weight <= 0;
+  const Scalar freeze_length = o.freeze_displacement * mean_edge;
+  Points anchor = positions;
+  std::vector<int> steady(static_cast<std::size_t>(n), 0);
+  std::vector<std::uint8_t> frozen;
+
   const int per_stage = o.iterations / o.stages, extra = o.iterations % o.stages;
   Matrix rhs(n, 3), x(n, 3);
   Vector d(n);
@@ -242,10 +322,12 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
   Correspondences corr;
   for (int stage = 0; stage < o.stages; ++stage) {
     Timer ft;
+    const bool coarse_stage = stage < o.coarse_stages;
+    const std::vector<std::uint8_t>& members = coarse_stage ? coarse_flags : fine_flags;
     const Scalar ratio = o.stages > 1 ? static_cast<Scalar>(stage) / (o.stages - 1) : 1;
     const Scalar lambda =
         o.data_weight_start * std::pow(o.data_weight_end / o.data_weight_start, ratio);
-    d = lambda * share;
+    d = lambda * (coarse_stage ? coarse_share : share);
     SparseMatrix A = base;
     for (Index i = 0; i < n; ++i) A.valuePtr()[diag_at[static_cast<std::size_t>(i)]] += d[i];
     solver.factorize(A);
@@ -255,8 +337,43 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
     for (int k = 0; k < count; ++k) {
       Timer it, part;
       const Points normals = vertex_normals(positions, F);
-      corr = find_correspondences(surface, positions, normals, o.correspondences, flags, o.parallel,
-                                  done > 0 ? &corr : nullptr);
+      // Frozen: steady, and neither it nor a neighbour has moved since its pair was computed.
+      const bool freeze_now = freezing && done > 0;
+      if (freeze_now)
+        frozen = frozen_vertices(model.W, members, corr.hits, steady, positions, anchor,
+                                 freeze_length, o.freeze_iterations);
+      std::vector<std::uint8_t> query_flags = members;
+      if (freeze_now)
+        for (Index i = 0; i < n; ++i)
+          if (frozen[static_cast<std::size_t>(i)])
+            query_flags[static_cast<std::size_t>(i)] |= kSkipVertex;
+      Correspondences next =
+          find_correspondences(surface, positions, normals, o.correspondences, query_flags,
+                               o.parallel, done > 0 ? &corr : nullptr);
+      for (Index i = 0; i < n; ++i) {
+        const std::size_t si = static_cast<std::size_t>(i);
+        if (freeze_now && frozen[si]) {  // the last pair, as it was
+          next.hits[si] = corr.hits[si];
+          next.accepted[si] = corr.accepted[si];
+          next.targets.row(i) = corr.targets.row(i);
+          ++stats.frozen_pairs;
+          continue;
+        }
+        if (members[si] & kSkipVertex) {
+          anchor.row(i) = positions.row(i);
+          continue;
+        }
+        ++stats.queries;
+        if (freezing) {
+          const bool same =
+              done > 0 && corr.hits[si].found() && next.hits[si].found() &&
+              corr.hits[si].face == next.hits[si].face &&
+              (positions.row(i) - anchor.row(i)).squaredNorm() < freeze_length * freeze_length;
+          steady[si] = same ? steady[si] + 1 : 0;
+          anchor.row(i) = positions.row(i);
+        }
+      }
+      corr = std::move(next);
       if (o.coverage_weight > 0) {
         const Mesh current = source.with_vertices(positions);
         const SurfaceIndex current_index(current);
@@ -265,7 +382,7 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
         const Scalar beta = std::min<Scalar>(o.coverage_weight, 1);
         for (Index i = 0; i < n; ++i) {
           const std::size_t si = static_cast<std::size_t>(i);
-          if (pulls.count[si] == 0 || (flags[si] & kSkipVertex)) continue;
+          if (pulls.count[si] == 0 || (members[si] & kSkipVertex)) continue;
           const Vec3 pulled = (positions.row(i) + pulls.displacement.row(i)).transpose();
           const Vec3 c = corr.targets.row(i).transpose();
           const Vec3 goal = corr.accepted[si] ? Vec3((1 - beta) * c + beta * pulled) : pulled;
@@ -300,9 +417,13 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
     }
   }
   stats.iterations = done;
-  stats.mean_distance = corr.mean_accepted_distance;
+  // Over the last iteration's pairs, frozen ones included.
   Index accepted = 0;
-  for (std::uint8_t a : corr.accepted) accepted += a;
+  Scalar accepted_distance = 0;
+  for (std::size_t i = 0; i < corr.accepted.size(); ++i)
+    if (corr.accepted[i]) ++accepted, accepted_distance += corr.hits[i].distance;
+  stats.mean_distance =
+      freezing && accepted > 0 ? accepted_distance / accepted : corr.mean_accepted_distance;
   stats.accepted_share = static_cast<Scalar>(accepted) / std::max<Index>(1, data_count);
   stats.rejected_normal = corr.rejected_normal;
   stats.rejected_distance = corr.rejected_distance;

@@ -63,6 +63,25 @@ struct RegistrationOptions {
   /// stage are skipped, not carried over). 0: every iteration runs; negative: the default
   /// (kDefaultRegistrationStopDisplacement).
   Scalar stop_displacement = -1;
+  /// Coarse-to-fine data term: the first `coarse_stages` stages (the stiff ones) query closest
+  /// points only on an even subsample of the data vertices, a greedy independent set of the
+  /// `coarse_rings`-ring graph (with their area shares renormalised, so lambda keeps its
+  /// meaning); the later stages on all of them. Capped at stages - 1, so the last stage always
+  /// sees every data vertex. 0: off; negative: the default (kDefaultCoarseStages).
+  int coarse_stages = -1;
+  /// Rings of the coarse subsample (k of the k-ring independent set, added to the rings of the
+  /// large-mesh subsample of max_data_vertices). 1 keeps about a quarter of a triangle mesh's
+  /// vertices, 2 about a tenth. 0: the default (kDefaultCoarseRings).
+  int coarse_rings = 0;
+  /// Per-vertex freeze: a data vertex whose closest face stayed the same and which moved less
+  /// than freeze_displacement over `freeze_iterations` consecutive queries is not queried
+  /// again (its last pair, accepted or not, is reused) until it or one of its neighbours moves
+  /// farther than freeze_displacement from where its own pair was last computed. 0: off;
+  /// negative: the default (kDefaultFreezeIterations).
+  int freeze_iterations = -1;
+  /// The freeze's length, as a fraction of the start's mean edge length (0: the default,
+  /// kDefaultFreezeDisplacement).
+  Scalar freeze_displacement = 0;
   CorrespondenceOptions correspondences;
   ArapWeightOptions weights;
   FoldRepairOptions fold_repair;
@@ -85,6 +104,11 @@ inline constexpr Scalar kDefaultDataWeightStart = 1;
 inline constexpr Scalar kDefaultDataWeightEnd = 3000;
 /// Off: on the real pairs the largest displacement does not settle (docs/registration.md).
 inline constexpr Scalar kDefaultRegistrationStopDisplacement = 0;
+/// Coarse-to-fine data term and per-vertex freeze (docs/registration.md, "Cheaper iterations").
+inline constexpr int kDefaultCoarseStages = 0;
+inline constexpr int kDefaultCoarseRings = 1;
+inline constexpr int kDefaultFreezeIterations = 0;
+inline constexpr Scalar kDefaultFreezeDisplacement = 1e-3;
 
 /// What a registration did and how long it took.
 struct RegistrationStats {
@@ -110,6 +134,13 @@ struct RegistrationStats {
   double closest_seconds = 0, rotation_seconds = 0, rhs_seconds = 0, solve_seconds = 0;
   /// Iterations of the budget that the stop rule skipped (RegistrationOptions::stop_displacement).
   int stopped_early = 0;
+  /// Data vertices of the coarse stages (RegistrationOptions::coarse_stages; equal to
+  /// data_vertices when there are none), and how many coarse stages ran.
+  Index coarse_data_vertices = 0;
+  int coarse_stages = 0;
+  /// Closest-point queries over all iterations (one per data vertex of the iteration's stage
+  /// that was not frozen), and pairs reused from a frozen vertex instead of a query.
+  Index queries = 0, frozen_pairs = 0;
 };
 
 /// Moves `positions` (one row per vertex of `source`: the current M', source's connectivity) onto
@@ -126,5 +157,18 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
                                    const SurfaceIndex& target_index,
                                    const std::vector<MeshPoint>& fixed, const Points& fixed_targets,
                                    Points& positions, const RegistrationOptions& options = {});
+
+/// The freeze rule of register_surface() (RegistrationOptions::freeze_iterations), one
+/// iteration: vertex i is frozen (its last pair is reused, no query) when it has a data term
+/// (no kSkipVertex in `flags`), its last hit was found, `steady[i]` (queries in a row that found
+/// the same face within `length`) is at least `steady_queries`, and neither i nor any neighbour
+/// in `graph` (a symmetric pattern, e.g. the ARAP matrix W) lies `length` or farther from its
+/// anchor, the position at which its own pair was last computed.
+/// @throws InputError if the sizes disagree (one entry / row per vertex of `graph`).
+std::vector<std::uint8_t> frozen_vertices(const SparseMatrix& graph,
+                                          const std::vector<std::uint8_t>& flags,
+                                          const std::vector<SurfacePoint>& last_hits,
+                                          const std::vector<int>& steady, const Points& positions,
+                                          const Points& anchors, Scalar length, int steady_queries);
 
 }  // namespace lsmap
