@@ -86,9 +86,22 @@ CLI::App* add_register_eval(CLI::App& app, RegisterEvalOptions& o, std::string& 
   sub->add_option("--presmooth", o.presmooth, "Presmoothing sweeps (list)")->delimiter(',');
   sub->add_option("--local-search", o.local_search, "Local re-projection limit, edges (list)")
       ->delimiter(',');
+  sub->add_option("--coarse-stages", o.coarse_stages,
+                  "Stages with the coarse data term (list; -1 = default, 0 = off)")
+      ->delimiter(',');
+  sub->add_option("--coarse-rings", o.coarse_rings,
+                  "Rings of the coarse subsample (list; 0 = default)")
+      ->delimiter(',');
+  sub->add_option("--freeze", o.freeze,
+                  "Steady queries before a vertex freezes (list; -1 = default, 0 = off)")
+      ->delimiter(',');
+  sub->add_option("--freeze-displacement", o.freeze_displacement,
+                  "Freeze length, start's mean edges (list; 0 = default)")
+      ->delimiter(',');
   sub->add_option("--repair", o.repair, "Fold repair 1/0")->capture_default_str();
   sub->add_option("--threads", o.threads, "Threads")->capture_default_str();
-  sub->add_option("--repeat", o.repeat, "Runs per setting")->capture_default_str();
+  sub->add_option("--repeat", o.repeat, "Runs per setting (alternating the settings)")
+      ->capture_default_str();
   sub->add_option("--both-sides", o.both_sides, "Also register M2' onto M1 (1/0)")
       ->capture_default_str();
   sub->add_option("--out", o.out, "JSON lines file to append to");
@@ -160,66 +173,84 @@ void run_register_eval(const RegisterEvalOptions& o) {
   }
   std::cout << "start it st l0 l1 angle outl | GT mean median | flip1 flip2 | folds1 b>a folds2 "
                "b>a | reg1 s (per it) reg2 s\n";
+  // Every combination of the listed settings.
+  std::vector<RegistrationOptions> settings;
+  for (int it : o.iterations)
+    for (int st : o.stages)
+      for (Scalar l0 : o.lambda_start)
+        for (Scalar l1 : o.lambda_end)
+          for (Scalar angle : o.angle)
+            for (Scalar outlier : o.outlier)
+              for (Scalar coverage : o.coverage)
+                for (int presmooth : o.presmooth)
+                  for (Scalar local : o.local_search)
+                    for (int cs : o.coarse_stages)
+                      for (int cr : o.coarse_rings)
+                        for (int fz : o.freeze)
+                          for (Scalar fd : o.freeze_displacement) {
+                            RegistrationOptions ro;
+                            ro.iterations = it;
+                            ro.stages = st;
+                            ro.data_weight_start = l0;
+                            ro.data_weight_end = l1;
+                            ro.correspondences.max_normal_angle_degrees = angle;
+                            ro.correspondences.outlier_factor = outlier;
+                            ro.repair_folds = o.repair != 0;
+                            ro.coverage_weight = coverage;
+                            ro.presmooth_iterations = presmooth;
+                            ro.correspondences.local_search_edges = local;
+                            ro.coarse_stages = cs;
+                            ro.coarse_rings = cr;
+                            ro.freeze_iterations = fz;
+                            ro.freeze_displacement = fd;
+                            settings.push_back(ro);
+                          }
+  // Repeats outermost, so that the settings alternate in time (the machine is shared).
   for (const Start& s : starts)
-    for (int it : o.iterations)
-      for (int st : o.stages)
-        for (Scalar l0 : o.lambda_start)
-          for (Scalar l1 : o.lambda_end)
-            for (Scalar angle : o.angle)
-              for (Scalar outlier : o.outlier)
-                for (Scalar coverage : o.coverage)
-                  for (int presmooth : o.presmooth)
-                    for (Scalar local : o.local_search)
-                      for (int rep = 0; rep < o.repeat; ++rep) {
-                        RegistrationOptions ro;
-                        ro.iterations = it;
-                        ro.stages = st;
-                        ro.data_weight_start = l0;
-                        ro.data_weight_end = l1;
-                        ro.correspondences.max_normal_angle_degrees = angle;
-                        ro.correspondences.outlier_factor = outlier;
-                        ro.repair_folds = o.repair != 0;
-                        ro.coverage_weight = coverage;
-                        ro.presmooth_iterations = presmooth;
-                        ro.correspondences.local_search_edges = local;
-                        const RegistrationOptions shown = ro.resolved(m1.num_vertices());
-                        SideResult a, b;
-                        a.positions = s.m1_as_m2;
-                        a.stats =
-                            register_surface(m1, m2, index2, fixed1, targets1, a.positions, ro);
-                        a.flipped = flipped_share(m1.with_vertices(a.positions), m2);
-                        if (o.both_sides) {
-                          b.positions = s.m2_as_m1;
-                          b.stats =
-                              register_surface(m2, m1, index1, fixed2, targets2, b.positions, ro);
-                          b.flipped = flipped_share(m2.with_vertices(b.positions), m1);
-                        }
-                        const MapError e = gt_error(a.positions);
-                        double per_it = 0;
-                        for (double x : a.stats.iteration_seconds) per_it += x;
-                        per_it /= std::max<std::size_t>(1, a.stats.iteration_seconds.size());
-                        std::cout << std::fixed << s.name << " " << shown.iterations << " "
-                                  << shown.stages << " " << std::setprecision(0)
-                                  << shown.data_weight_start << " " << shown.data_weight_end << " "
-                                  << shown.correspondences.max_normal_angle_degrees << " "
-                                  << std::setprecision(1) << shown.correspondences.outlier_factor
-                                  << " cov " << coverage << " ps " << presmooth << " ls " << local
-                                  << " | " << std::setprecision(4) << e.mean << " " << e.median
-                                  << " | " << a.flipped << " " << b.flipped << " | "
-                                  << a.stats.folds_before << ">" << a.stats.folds_after << " "
-                                  << b.stats.folds_before << ">" << b.stats.folds_after << " | "
-                                  << std::setprecision(2) << a.stats.seconds << " ("
-                                  << std::setprecision(3) << per_it << ", setup "
-                                  << a.stats.setup_seconds << ", repair "
-                                  << a.stats.fold_repair_seconds << "; cp "
-                                  << a.stats.closest_seconds << " rot " << a.stats.rotation_seconds
-                                  << " rhs " << a.stats.rhs_seconds << " sol "
-                                  << a.stats.solve_seconds << ") " << std::setprecision(2)
-                                  << b.stats.seconds << "\n"
-                                  << std::flush;
-                        if (!o.out.empty()) {
-                          nlohmann::json j = {
-                              {"pair", name},
+    for (int rep = 0; rep < o.repeat; ++rep)
+      for (const RegistrationOptions& ro : settings) {
+        const Scalar coverage = ro.coverage_weight;
+        const int presmooth = ro.presmooth_iterations;
+        const Scalar local = ro.correspondences.local_search_edges;
+        const Scalar angle = ro.correspondences.max_normal_angle_degrees;
+        const Scalar outlier = ro.correspondences.outlier_factor;
+        const RegistrationOptions shown = ro.resolved(m1.num_vertices());
+        SideResult a, b;
+        a.positions = s.m1_as_m2;
+        a.stats = register_surface(m1, m2, index2, fixed1, targets1, a.positions, ro);
+        a.flipped = flipped_share(m1.with_vertices(a.positions), m2);
+        if (o.both_sides) {
+          b.positions = s.m2_as_m1;
+          b.stats = register_surface(m2, m1, index1, fixed2, targets2, b.positions, ro);
+          b.flipped = flipped_share(m2.with_vertices(b.positions), m1);
+        }
+        const MapError e = gt_error(a.positions);
+        double per_it = 0;
+        for (double x : a.stats.iteration_seconds) per_it += x;
+        per_it /= std::max<std::size_t>(1, a.stats.iteration_seconds.size());
+        std::cout << std::fixed << s.name << " " << shown.iterations << " " << shown.stages << " "
+                  << std::setprecision(0) << shown.data_weight_start << " " << shown.data_weight_end
+                  << " " << shown.correspondences.max_normal_angle_degrees << " "
+                  << std::setprecision(1) << shown.correspondences.outlier_factor << " cov "
+                  << coverage << " ps " << presmooth << " ls " << local << " cs "
+                  << shown.coarse_stages << "/" << shown.coarse_rings << " fz "
+                  << shown.freeze_iterations << "/" << std::setprecision(4)
+                  << shown.freeze_displacement << " | " << std::setprecision(4) << e.mean << " "
+                  << e.median << " | " << a.flipped << " " << b.flipped << " | "
+                  << a.stats.folds_before << ">" << a.stats.folds_after << " "
+                  << b.stats.folds_before << ">" << b.stats.folds_after << " | "
+                  << std::setprecision(2) << a.stats.seconds << " (" << std::setprecision(3)
+                  << per_it << ", setup " << a.stats.setup_seconds << ", repair "
+                  << a.stats.fold_repair_seconds << "; cp " << a.stats.closest_seconds << " rot "
+                  << a.stats.rotation_seconds << " rhs " << a.stats.rhs_seconds << " sol "
+                  << a.stats.solve_seconds << "; data " << a.stats.data_vertices << "/"
+                  << a.stats.coarse_data_vertices << " q " << a.stats.queries << " fr "
+                  << a.stats.frozen_pairs << ") " << std::setprecision(2) << b.stats.seconds
+                  << " (cp " << b.stats.closest_seconds << ") both "
+                  << a.stats.seconds + b.stats.seconds << "\n"
+                  << std::flush;
+        if (!o.out.empty()) {
+          nlohmann::json j = {{"pair", name},
                               {"start", s.name},
                               {"start_seconds", s.seconds},
                               {"iterations", shown.iterations},
@@ -248,10 +279,18 @@ void run_register_eval(const RegisterEvalOptions& o) {
                               {"rotations1", a.stats.rotation_seconds},
                               {"rhs1", a.stats.rhs_seconds},
                               {"solve1", a.stats.solve_seconds},
-                              {"accepted1", a.stats.accepted_share}};
-                          std::ofstream(o.out, std::ios::app) << j.dump() << "\n";
-                        }
-                      }
+                              {"accepted1", a.stats.accepted_share},
+                              {"coarse_stages", shown.coarse_stages},
+                              {"coarse_rings", shown.coarse_rings},
+                              {"freeze", shown.freeze_iterations},
+                              {"freeze_displacement", shown.freeze_displacement},
+                              {"queries1", a.stats.queries},
+                              {"frozen1", a.stats.frozen_pairs},
+                              {"closest2", b.stats.closest_seconds},
+                              {"iterations2", b.stats.iterations}};
+          std::ofstream(o.out, std::ios::app) << j.dump() << "\n";
+        }
+      }
 }
 
 }  // namespace lsmap::experiments

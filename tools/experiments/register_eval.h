@@ -31,6 +31,10 @@ struct RegisterEvalOptions {
   std::vector<Scalar> lambda_start{0}, lambda_end{0}, angle{60}, outlier{3}, coverage{0};
   std::vector<int> presmooth{0};
   std::vector<Scalar> local_search{0.5};
+  /// RegistrationOptions::coarse_stages / coarse_rings / freeze_iterations /
+  /// freeze_displacement (negative or 0: the default, as there).
+  std::vector<int> coarse_stages{-1}, coarse_rings{0}, freeze{-1};
+  std::vector<Scalar> freeze_displacement{0};
   int repair = 1;  ///< fold repair on (1) or off (0)
   int threads = 2;
   int repeat = 1;           ///< run each setting this many times (timing noise)
