@@ -67,7 +67,8 @@ struct RegistrationOptions {
   /// points only on an even subsample of the data vertices, a greedy independent set of the
   /// `coarse_rings`-ring graph (with their area shares renormalised, so lambda keeps its
   /// meaning); the later stages on all of them. Capped at stages - 1, so the last stage always
-  /// sees every data vertex. 0: off; negative: the default (kDefaultCoarseStages).
+  /// sees every data vertex. 0: off; negative: the default (kDefaultCoarseStages: every stage
+  /// but the last).
   int coarse_stages = -1;
   /// Rings of the coarse subsample (k of the k-ring independent set, added to the rings of the
   /// large-mesh subsample of max_data_vertices). 1 keeps about a quarter of a triangle mesh's
@@ -104,8 +105,11 @@ inline constexpr Scalar kDefaultDataWeightStart = 1;
 inline constexpr Scalar kDefaultDataWeightEnd = 3000;
 /// Off: on the real pairs the largest displacement does not settle (docs/registration.md).
 inline constexpr Scalar kDefaultRegistrationStopDisplacement = 0;
-/// Coarse-to-fine data term and per-vertex freeze (docs/registration.md, "Cheaper iterations").
-inline constexpr int kDefaultCoarseStages = 0;
+/// Coarse-to-fine data term and per-vertex freeze (docs/registration.md, "Cheaper iterations"):
+/// the coarse data term on every stage but the last (a negative count: stages - 1) on the 1-ring
+/// independent set, measured to keep the ground-truth error at less time; the freeze off (it
+/// saved little at lengths that keep the maps).
+inline constexpr int kDefaultCoarseStages = -1;
 inline constexpr int kDefaultCoarseRings = 1;
 inline constexpr int kDefaultFreezeIterations = 0;
 inline constexpr Scalar kDefaultFreezeDisplacement = 1e-3;
