@@ -48,10 +48,9 @@ TEST(Registration, RecoversAnIsometricBendFromASmoothStart) {
             << max << ", folds " << stats.folds_before << " -> " << stats.folds_after << ", "
             << stats.seconds << " s\n";
   EXPECT_GT(start_mean, 0.03);  // the start is far off (a third of a grid spacing)
-  EXPECT_LT(mean, 0.002);       // 2 % of the grid spacing (measured 0.00091; 0.00085 without the
-                                // default coarse stages)
+  EXPECT_LT(mean, 0.002);       // 2 % of the grid spacing (measured 0.00085)
   EXPECT_LT(mean, start_mean / 10);
-  EXPECT_LT(max, 0.01);  // measured 0.0023
+  EXPECT_LT(max, 0.01);  // measured 0.0022
   EXPECT_EQ(stats.iterations, kDefaultRegistrationIterations);
   EXPECT_EQ(static_cast<int>(stats.iteration_seconds.size()), stats.iterations);
   EXPECT_EQ(stats.folds_after, 0);
@@ -94,7 +93,7 @@ TEST(Registration, SerialAndParallelGiveTheSameResult) {
 TEST(Registration, StopRuleEndsAConvergedStageEarlyWithTheFullBudgetsResult) {
   // The default four stages with 50 iterations each converge on the bent strip: with the stop
   // rule at 1e-3 mean edge lengths each stage ends once an iteration moves no vertex farther
-  // (measured: 91 of 200 iterations), and the result is the full budget's to 1 % of an edge
+  // (measured: 97 of 200 iterations), and the result is the full budget's to 1 % of an edge
   // (measured 0.3 %).
   const BentStrip s;
   const SurfaceIndex index(s.target);
@@ -155,13 +154,12 @@ TEST(Registration, CoarseEarlyStagesQueryASubsampleAndStillRecoverTheBend) {
   EXPECT_LT(s.mean_error(coarse), 0.002);
   EXPECT_LT(s.max_error(coarse), 0.01);
   EXPECT_EQ(b.folds_after, 0);
-  // The last stage always has every data vertex; the default is every stage but the last.
+  // The last stage always has every data vertex; both are off by default.
   o.stages = 2;
   o.coarse_stages = 5;
   EXPECT_EQ(o.resolved().coarse_stages, 1);
   const RegistrationOptions defaults;
-  EXPECT_EQ(defaults.resolved().coarse_stages, kDefaultRegistrationStages - 1);
-  EXPECT_EQ(defaults.resolved(100000).coarse_stages, 1);  // large meshes: 2 stages
+  EXPECT_EQ(defaults.resolved().coarse_stages, kDefaultCoarseStages);
   EXPECT_EQ(defaults.resolved().coarse_rings, kDefaultCoarseRings);
   EXPECT_EQ(defaults.resolved().freeze_iterations, 0);  // off
 }

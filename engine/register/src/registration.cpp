@@ -33,7 +33,6 @@ RegistrationOptions RegistrationOptions::resolved(Index vertices) const {
   if (o.constraint_weight <= 0) o.constraint_weight = 1e12;
   if (o.stop_displacement < 0) o.stop_displacement = kDefaultRegistrationStopDisplacement;
   if (o.coarse_stages < 0) o.coarse_stages = kDefaultCoarseStages;
-  if (o.coarse_stages < 0) o.coarse_stages = o.stages - 1;  // every stage but the last
   o.coarse_stages = std::min(o.coarse_stages, o.stages - 1);
   if (o.coarse_rings <= 0) o.coarse_rings = kDefaultCoarseRings;
   if (o.freeze_iterations < 0) o.freeze_iterations = kDefaultFreezeIterations;

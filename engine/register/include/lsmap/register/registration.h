@@ -67,8 +67,8 @@ struct RegistrationOptions {
   /// points only on an even subsample of the data vertices, a greedy independent set of the
   /// `coarse_rings`-ring graph (with their area shares renormalised, so lambda keeps its
   /// meaning); the later stages on all of them. Capped at stages - 1, so the last stage always
-  /// sees every data vertex. 0: off; negative: the default (kDefaultCoarseStages: every stage
-  /// but the last).
+  /// sees every data vertex (so any count >= stages - 1 means every stage but the last). 0: off;
+  /// negative: the default (kDefaultCoarseStages).
   int coarse_stages = -1;
   /// Rings of the coarse subsample (k of the k-ring independent set, added to the rings of the
   /// large-mesh subsample of max_data_vertices). 1 keeps about a quarter of a triangle mesh's
@@ -106,10 +106,12 @@ inline constexpr Scalar kDefaultDataWeightEnd = 3000;
 /// Off: on the real pairs the largest displacement does not settle (docs/registration.md).
 inline constexpr Scalar kDefaultRegistrationStopDisplacement = 0;
 /// Coarse-to-fine data term and per-vertex freeze (docs/registration.md, "Cheaper iterations"):
-/// the coarse data term on every stage but the last (a negative count: stages - 1) on the 1-ring
-/// independent set, measured to keep the ground-truth error at less time; the freeze off (it
-/// saved little at lengths that keep the maps).
-inline constexpr int kDefaultCoarseStages = -1;
+/// both off. The coarse data term on every stage but the last (coarse_stages = 3) kept the
+/// ground-truth error on the training and held-out pairs with 42-45 % of the queries, but was
+/// slightly worse on the four untouched pairs (one by 5 %, a fold repair that left more folds),
+/// so by the held-out protocol it is an option; the freeze saved little at lengths that keep
+/// the maps.
+inline constexpr int kDefaultCoarseStages = 0;
 inline constexpr int kDefaultCoarseRings = 1;
 inline constexpr int kDefaultFreezeIterations = 0;
 inline constexpr Scalar kDefaultFreezeDisplacement = 1e-3;
