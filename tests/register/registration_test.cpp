@@ -67,27 +67,49 @@ TEST(Registration, ReproducesHardLandmarksExactlyIncludingPointsOnFaces) {
   s.fixed_targets.conservativeResize(s.fixed_targets.rows() + 1, 3);
   s.fixed_targets.row(s.fixed_targets.rows() - 1) = on.position(s.truth).transpose();
   const SurfaceIndex index(s.target);
-  Points P = s.ls_start();
-  RegistrationOptions o;
-  o.iterations = 8;
-  register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, P, o);
-  for (std::size_t k = 0; k < s.fixed.size(); ++k)
-    EXPECT_LT(
-        (s.fixed[k].position(P) - s.fixed_targets.row(static_cast<Index>(k)).transpose()).norm(),
-        1e-13)
-        << "landmark " << k;
+  // The defaults, and the coarse stages with the freeze (a landmark's corners have no data term
+  // in either, and the final shift is the same).
+  for (const bool cheap : {false, true}) {
+    Points P = s.ls_start();
+    RegistrationOptions o;
+    o.iterations = 8;
+    if (cheap) {
+      o.coarse_stages = 3;
+      o.freeze_iterations = 1;
+      o.freeze_displacement = 0.5;
+    }
+    register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, P, o);
+    for (std::size_t k = 0; k < s.fixed.size(); ++k)
+      EXPECT_LT(
+          (s.fixed[k].position(P) - s.fixed_targets.row(static_cast<Index>(k)).transpose()).norm(),
+          1e-13)
+          << "landmark " << k << (cheap ? ", coarse stages and freeze" : "");
+  }
 }
 
 TEST(Registration, SerialAndParallelGiveTheSameResult) {
   const BentStrip s;
   const SurfaceIndex index(s.target);
-  Points a = s.ls_start(), b = a;
-  RegistrationOptions o;
-  o.iterations = 6;
-  register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, a, o);
-  o.parallel = false;
-  register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, b, o);
-  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-12);
+  for (const bool cheap : {false, true}) {  // the defaults; the coarse stages with the freeze
+    Points a = s.ls_start(), b = a;
+    RegistrationOptions o;
+    o.iterations = cheap ? 24 : 6;
+    if (cheap) {
+      o.coarse_stages = 3;
+      o.freeze_iterations = 1;
+      o.freeze_displacement = 0.05;
+    }
+    const RegistrationStats sa =
+        register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, a, o);
+    o.parallel = false;
+    const RegistrationStats sb =
+        register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, b, o);
+    EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_EQ(sa.frozen_pairs, sb.frozen_pairs);
+    if (cheap) {
+      EXPECT_GT(sa.frozen_pairs, 0);
+    }
+  }
 }
 
 TEST(Registration, StopRuleEndsAConvergedStageEarlyWithTheFullBudgetsResult) {
