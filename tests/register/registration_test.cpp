@@ -259,6 +259,37 @@ TEST(Registration, FreezeReusesSettledPairsAndKeepsTheResult) {
   EXPECT_EQ(b.folds_after, 0);
 }
 
+TEST(Registration, ClosedFormRotationsGiveTheSvdsResult) {
+  // The closed-form polar factors are the SVD's rotations up to round-off, so the registration
+  // (40 iterations, fold repair) ends where the SVD's does; a wrong sign or a missed reflection
+  // would move it by a grid spacing.
+  const BentStrip s;
+  const SurfaceIndex index(s.target);
+  Points svd = s.ls_start(), closed = svd;
+  RegistrationOptions o;
+  register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, svd, o);
+  o.closed_form_rotations = true;
+  const RegistrationStats b =
+      register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, closed, o);
+  const Scalar diff = (svd - closed).rowwise().norm().maxCoeff();
+  std::cout << "closed-form rotations: max difference " << diff << ", rotations "
+            << b.rotation_seconds << " s\n";
+  EXPECT_LT(diff, 1e-9);
+  EXPECT_LT(s.mean_error(closed), 0.002);
+  // A start folded over itself (every other column mirrored through the strip's plane) has
+  // one-ring frames with det S < 0, where both must flip the weakest direction alike.
+  Points folded = s.ls_start();
+  for (Index i = 0; i < folded.rows(); i += 2) folded(i, 2) = -folded(i, 2) + 0.05;
+  Points fa = folded, fb = folded;
+  o.iterations = 4;
+  o.repair_folds = false;
+  o.closed_form_rotations = false;
+  register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, fa, o);
+  o.closed_form_rotations = true;
+  register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, fb, o);
+  EXPECT_LT((fa - fb).rowwise().norm().maxCoeff(), 1e-9);
+}
+
 TEST(Registration, RejectsBadInput) {
   const BentStrip s;
   const SurfaceIndex index(s.target);

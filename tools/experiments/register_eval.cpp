@@ -98,6 +98,9 @@ CLI::App* add_register_eval(CLI::App& app, RegisterEvalOptions& o, std::string& 
   sub->add_option("--freeze-displacement", o.freeze_displacement,
                   "Freeze length, start's mean edges (list; 0 = default)")
       ->delimiter(',');
+  sub->add_option("--closed-form-rotations", o.closed_form_rotations,
+                  "Closed-form polar factors in the local step (list of 1/0)")
+      ->delimiter(',');
   sub->add_option("--repair", o.repair, "Fold repair 1/0")->capture_default_str();
   sub->add_option("--threads", o.threads, "Threads")->capture_default_str();
   sub->add_option("--repeat", o.repeat, "Runs per setting (alternating the settings)")
@@ -187,24 +190,26 @@ void run_register_eval(const RegisterEvalOptions& o) {
                     for (int cs : o.coarse_stages)
                       for (int cr : o.coarse_rings)
                         for (int fz : o.freeze)
-                          for (Scalar fd : o.freeze_displacement) {
-                            RegistrationOptions ro;
-                            ro.iterations = it;
-                            ro.stages = st;
-                            ro.data_weight_start = l0;
-                            ro.data_weight_end = l1;
-                            ro.correspondences.max_normal_angle_degrees = angle;
-                            ro.correspondences.outlier_factor = outlier;
-                            ro.repair_folds = o.repair != 0;
-                            ro.coverage_weight = coverage;
-                            ro.presmooth_iterations = presmooth;
-                            ro.correspondences.local_search_edges = local;
-                            ro.coarse_stages = cs;
-                            ro.coarse_rings = cr;
-                            ro.freeze_iterations = fz;
-                            ro.freeze_displacement = fd;
-                            settings.push_back(ro);
-                          }
+                          for (Scalar fd : o.freeze_displacement)
+                            for (int cf : o.closed_form_rotations) {
+                              RegistrationOptions ro;
+                              ro.iterations = it;
+                              ro.stages = st;
+                              ro.data_weight_start = l0;
+                              ro.data_weight_end = l1;
+                              ro.correspondences.max_normal_angle_degrees = angle;
+                              ro.correspondences.outlier_factor = outlier;
+                              ro.repair_folds = o.repair != 0;
+                              ro.coverage_weight = coverage;
+                              ro.presmooth_iterations = presmooth;
+                              ro.correspondences.local_search_edges = local;
+                              ro.coarse_stages = cs;
+                              ro.coarse_rings = cr;
+                              ro.freeze_iterations = fz;
+                              ro.freeze_displacement = fd;
+                              ro.closed_form_rotations = cf != 0;
+                              settings.push_back(ro);
+                            }
   // Repeats outermost, so that the settings alternate in time (the machine is shared).
   for (const Start& s : starts)
     for (int rep = 0; rep < o.repeat; ++rep)
@@ -284,6 +289,7 @@ void run_register_eval(const RegisterEvalOptions& o) {
                               {"coarse_rings", shown.coarse_rings},
                               {"freeze", shown.freeze_iterations},
                               {"freeze_displacement", shown.freeze_displacement},
+                              {"closed_form_rotations", shown.closed_form_rotations},
                               {"queries1", a.stats.queries},
                               {"frozen1", a.stats.frozen_pairs},
                               {"closest2", b.stats.closest_seconds},

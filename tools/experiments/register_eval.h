@@ -35,7 +35,8 @@ struct RegisterEvalOptions {
   /// freeze_displacement (negative or 0: the default, as there).
   std::vector<int> coarse_stages{-1}, coarse_rings{0}, freeze{-1};
   std::vector<Scalar> freeze_displacement{0};
-  int repair = 1;  ///< fold repair on (1) or off (0)
+  std::vector<int> closed_form_rotations{0};  ///< RegistrationOptions::closed_form_rotations (1/0)
+  int repair = 1;                             ///< fold repair on (1) or off (0)
   int threads = 2;
   int repeat = 1;           ///< run each setting this many times (timing noise)
   bool both_sides = true;   ///< also register M2' onto M1

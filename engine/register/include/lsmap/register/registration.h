@@ -83,6 +83,10 @@ struct RegistrationOptions {
   /// The freeze's length, as a fraction of the start's mean edge length (0: the default,
   /// kDefaultFreezeDisplacement).
   Scalar freeze_displacement = 0;
+  /// Local step: the polar factors from a closed-form 3x3 eigensolver of S^T S instead of
+  /// fit_rotations()' Jacobi SVD (the same rotations up to round-off; vertices whose second
+  /// singular value is below 1e-3 of the first still take the SVD). false: the SVD everywhere.
+  bool closed_form_rotations = false;
   CorrespondenceOptions correspondences;
   ArapWeightOptions weights;
   FoldRepairOptions fold_repair;
