@@ -410,7 +410,7 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
           continue;
         }
         if (members[si] & kSkipVertex) {
-          anchor.row(i) = positions.row(i);
+          if (freezing) anchor.row(i) = positions.row(i);
           continue;
         }
         ++stats.queries;
