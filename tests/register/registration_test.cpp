@@ -67,15 +67,24 @@ TEST(Registration, ReproducesHardLandmarksExactlyIncludingPointsOnFaces) {
   s.fixed_targets.conservativeResize(s.fixed_targets.rows() + 1, 3);
   s.fixed_targets.row(s.fixed_targets.rows() - 1) = on.position(s.truth).transpose();
   const SurfaceIndex index(s.target);
-  Points P = s.ls_start();
-  RegistrationOptions o;
-  o.iterations = 8;
-  register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, P, o);
-  for (std::size_t k = 0; k < s.fixed.size(); ++k)
-    EXPECT_LT(
-        (s.fixed[k].position(P) - s.fixed_targets.row(static_cast<Index>(k)).transpose()).norm(),
-        1e-13)
-        << "landmark " << k;
+  // The defaults, and the coarse stages with the freeze (a landmark's corners have no data term
+  // in either, and the final shift is the same).
+  for (const bool cheap : {false, true}) {
+    Points P = s.ls_start();
+    RegistrationOptions o;
+    o.iterations = 8;
+    if (cheap) {
+      o.coarse_stages = 3;
+      o.freeze_iterations = 1;
+      o.freeze_displacement = 0.5;
+    }
+    register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, P, o);
+    for (std::size_t k = 0; k < s.fixed.size(); ++k)
+      EXPECT_LT(
+          (s.fixed[k].position(P) - s.fixed_targets.row(static_cast<Index>(k)).transpose()).norm(),
+          1e-13)
+          << "landmark " << k << (cheap ? ", coarse stages and freeze" : "");
+  }
 }
 
 TEST(Registration, WarmupBendsTheSourceOntoTheLandmarksAsRigidlyAsPossible) {
@@ -153,13 +162,26 @@ TEST(Registration, OnSheetPassPutsTheFreeVerticesOnTheTargetAndKeepsTheLandmarks
 TEST(Registration, SerialAndParallelGiveTheSameResult) {
   const BentStrip s;
   const SurfaceIndex index(s.target);
-  Points a = s.ls_start(), b = a;
-  RegistrationOptions o;
-  o.iterations = 6;
-  register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, a, o);
-  o.parallel = false;
-  register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, b, o);
-  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-12);
+  for (const bool cheap : {false, true}) {  // the defaults; the coarse stages with the freeze
+    Points a = s.ls_start(), b = a;
+    RegistrationOptions o;
+    o.iterations = cheap ? 24 : 6;
+    if (cheap) {
+      o.coarse_stages = 3;
+      o.freeze_iterations = 1;
+      o.freeze_displacement = 0.05;
+    }
+    const RegistrationStats sa =
+        register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, a, o);
+    o.parallel = false;
+    const RegistrationStats sb =
+        register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, b, o);
+    EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_EQ(sa.frozen_pairs, sb.frozen_pairs);
+    if (cheap) {
+      EXPECT_GT(sa.frozen_pairs, 0);
+    }
+  }
 }
 
 TEST(Registration, StopRuleEndsAConvergedStageEarlyWithTheFullBudgetsResult) {
@@ -191,6 +213,154 @@ TEST(Registration, StopRuleEndsAConvergedStageEarlyWithTheFullBudgetsResult) {
   EXPECT_LT(diff, 1e-2 * edge);
   EXPECT_LT(std::abs(s.mean_error(stopped) - s.mean_error(full)),
             2e-3 * edge);  // measured 1.1e-3
+}
+
+TEST(Registration, CoarseEarlyStagesQueryASubsampleAndStillRecoverTheBend) {
+  // The three stiff stages on the 1-ring independent set (about a quarter of the vertices), the
+  // last one on all: fewer queries, and the bend is recovered within the bounds of the full
+  // data term (RecoversAnIsometricBendFromASmoothStart).
+  const BentStrip s;
+  const SurfaceIndex index(s.target);
+  RegistrationOptions o;
+  o.coarse_stages = 0;
+  o.freeze_iterations = 0;
+  Points full = s.ls_start(), coarse = full;
+  const RegistrationStats a =
+      register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, full, o);
+  o.coarse_stages = 3;
+  const RegistrationStats b =
+      register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, coarse, o);
+  std::cout << "coarse stages: " << b.coarse_data_vertices << " of " << b.data_vertices
+            << " data vertices, queries " << b.queries << " vs " << a.queries << ", mean error "
+            << s.mean_error(coarse) << " vs " << s.mean_error(full) << ", max "
+            << s.max_error(coarse) << "\n";
+  EXPECT_EQ(a.coarse_stages, 0);
+  EXPECT_EQ(a.coarse_data_vertices, a.data_vertices);
+  EXPECT_EQ(b.coarse_stages, 3);
+  EXPECT_GT(b.coarse_data_vertices, b.data_vertices / 6);
+  EXPECT_LT(b.coarse_data_vertices, b.data_vertices / 2);
+  // 10 iterations per stage: a queries every unlocked data vertex 40 times, b 10 times, plus
+  // its unlocked coarse vertices 30 times.
+  ASSERT_EQ(a.queries % 40, 0);
+  const Index fine = a.queries / 40;
+  EXPECT_EQ((b.queries - 10 * fine) % 30, 0);
+  EXPECT_LT(b.queries, a.queries / 2);
+  EXPECT_EQ(b.frozen_pairs, 0);
+  EXPECT_LT(s.mean_error(coarse), 0.002);
+  EXPECT_LT(s.max_error(coarse), 0.01);
+  EXPECT_EQ(b.folds_after, 0);
+  // The last stage always has every data vertex; both are off by default.
+  o.stages = 2;
+  o.coarse_stages = 5;
+  EXPECT_EQ(o.resolved().coarse_stages, 1);
+  const RegistrationOptions defaults;
+  EXPECT_EQ(defaults.resolved().coarse_stages, kDefaultCoarseStages);
+  EXPECT_EQ(defaults.resolved().coarse_rings, kDefaultCoarseRings);
+  EXPECT_EQ(defaults.resolved().freeze_iterations, 0);  // off
+}
+
+TEST(Registration, AFrozenVertexIsQueriedAgainWhenItOrANeighbourMoves) {
+  const Mesh g = test::grid(5, 5, 1, 1);
+  const ArapModel m = make_arap_model(g);
+  const Index n = g.num_vertices();
+  std::vector<std::uint8_t> flags(static_cast<std::size_t>(n), 0);
+  std::vector<SurfacePoint> hits(static_cast<std::size_t>(n));
+  for (SurfacePoint& h : hits) h.face = 0;
+  std::vector<int> steady(static_cast<std::size_t>(n), 3);
+  const Points anchors = g.vertices();
+  Points P = anchors;
+  const Scalar length = 0.01;  // a 40th of the grid spacing
+  auto frozen = [&] { return frozen_vertices(m.W, flags, hits, steady, P, anchors, length, 3); };
+  for (std::uint8_t f : frozen()) EXPECT_EQ(f, 1);
+  // The centre (12) moves by more than the length: it and its neighbours are queried again.
+  P(12, 2) += 2 * length;
+  std::vector<std::uint8_t> near(static_cast<std::size_t>(n), 0);
+  near[12] = 1;
+  for (Index f = 0; f < g.num_faces(); ++f)
+    for (int c = 0; c < 3; ++c)
+      if (g.faces()(f, c) == 12)
+        for (int e = 0; e < 3; ++e) near[static_cast<std::size_t>(g.faces()(f, e))] = 1;
+  const std::vector<std::uint8_t> after = frozen();
+  Index thawed = 0;
+  for (Index i = 0; i < n; ++i) {
+    EXPECT_EQ(after[static_cast<std::size_t>(i)], near[static_cast<std::size_t>(i)] ? 0 : 1)
+        << "vertex " << i;
+    thawed += near[static_cast<std::size_t>(i)];
+  }
+  EXPECT_GE(thawed, 7);  // the centre and its (at least six) neighbours
+  // Less than the length: still frozen.
+  P(12, 2) = anchors(12, 2) + 0.5 * length;
+  for (std::uint8_t f : frozen()) EXPECT_EQ(f, 1);
+  // Not steady long enough, no data term, no last hit: never frozen.
+  steady[0] = 2;
+  flags[1] |= kSkipVertex;
+  hits[2].face = -1;
+  const std::vector<std::uint8_t> rules = frozen();
+  EXPECT_EQ(rules[0], 0);
+  EXPECT_EQ(rules[1], 0);
+  EXPECT_EQ(rules[2], 0);
+  EXPECT_EQ(rules[3], 1);
+  EXPECT_THROW(frozen_vertices(m.W, flags, hits, steady, P.topRows(3), anchors, length, 3),
+               InputError);
+}
+
+TEST(Registration, FreezeReusesSettledPairsAndKeepsTheResult) {
+  // 200 iterations: the strip settles within each stage, so most later queries are frozen; the
+  // result stays that of the unfrozen run to a small fraction of an edge.
+  const BentStrip s;
+  const SurfaceIndex index(s.target);
+  RegistrationOptions o;
+  o.iterations = 200;
+  o.coarse_stages = 0;
+  o.freeze_iterations = 0;
+  Points full = s.ls_start(), frozen = full;
+  const RegistrationStats a =
+      register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, full, o);
+  o.freeze_iterations = 3;
+  const RegistrationStats b =
+      register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, frozen, o);
+  const Scalar edge = 0.1;
+  const Scalar diff = (full - frozen).rowwise().norm().maxCoeff();
+  std::cout << "freeze: " << b.queries << " queries + " << b.frozen_pairs << " frozen pairs ("
+            << a.queries << " without), max difference " << diff / edge << " edges, errors "
+            << s.mean_error(full) << " / " << s.mean_error(frozen) << "\n";
+  EXPECT_EQ(a.frozen_pairs, 0);
+  EXPECT_EQ(b.queries + b.frozen_pairs, a.queries);
+  EXPECT_GT(b.frozen_pairs, a.queries / 4);
+  EXPECT_LT(diff, 1e-2 * edge);
+  EXPECT_LT(s.mean_error(frozen), 0.002);
+  EXPECT_EQ(b.folds_after, 0);
+}
+
+TEST(Registration, ClosedFormRotationsGiveTheSvdsResult) {
+  // The closed-form polar factors are the SVD's rotations up to round-off, so the registration
+  // (40 iterations, fold repair) ends where the SVD's does; a wrong sign or a missed reflection
+  // would move it by a grid spacing.
+  const BentStrip s;
+  const SurfaceIndex index(s.target);
+  Points svd = s.ls_start(), closed = svd;
+  RegistrationOptions o;
+  register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, svd, o);
+  o.closed_form_rotations = true;
+  const RegistrationStats b =
+      register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, closed, o);
+  const Scalar diff = (svd - closed).rowwise().norm().maxCoeff();
+  std::cout << "closed-form rotations: max difference " << diff << ", rotations "
+            << b.rotation_seconds << " s\n";
+  EXPECT_LT(diff, 1e-9);
+  EXPECT_LT(s.mean_error(closed), 0.002);
+  // A start folded over itself (every other column mirrored through the strip's plane) has
+  // one-ring frames with det S < 0, where both must flip the weakest direction alike.
+  Points folded = s.ls_start();
+  for (Index i = 0; i < folded.rows(); i += 2) folded(i, 2) = -folded(i, 2) + 0.05;
+  Points fa = folded, fb = folded;
+  o.iterations = 4;
+  o.repair_folds = false;
+  o.closed_form_rotations = false;
+  register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, fa, o);
+  o.closed_form_rotations = true;
+  register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, fb, o);
+  EXPECT_LT((fa - fb).rowwise().norm().maxCoeff(), 1e-9);
 }
 
 TEST(Registration, RejectsBadInput) {

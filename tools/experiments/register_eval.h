@@ -32,7 +32,13 @@ struct RegisterEvalOptions {
   std::vector<int> presmooth{0};
   int warmup = 0;  ///< RegistrationOptions::warmup_iterations
   std::vector<Scalar> local_search{0.5};
-  std::vector<int> on_sheet{0};             ///< the on-sheet pass off (0) / on (1) (list)
+  /// RegistrationOptions::coarse_stages / coarse_rings / freeze_iterations /
+  /// freeze_displacement (negative or 0: the default, as there).
+  std::vector<int> coarse_stages{-1}, coarse_rings{0}, freeze{-1};
+  std::vector<Scalar> freeze_displacement{0};
+  /// RegistrationOptions::closed_form_rotations (1/0; -1: the default)
+  std::vector<int> closed_form_rotations{-1};
+  std::vector<int> on_sheet{-1};            ///< the on-sheet pass off (0) / on (1) (-1: default)
   int on_sheet_rounds = 0;                  ///< its rounds (0: OnSheetOptions' default)
   int on_sheet_solve = -1;                  ///< its solve_iterations (-1: default)
   Scalar on_sheet_weight = 0;               ///< its data_weight (0: default)
