@@ -65,7 +65,8 @@ nlohmann::json registration_json(const SideRegistration& side) {
                      {"accepted", t.accepted},
                      {"error_mean_after", t.error_after},
                      {"flipped_after", t.flipped_after},
-                     {"seconds", t.seconds}});
+                     {"seconds", t.seconds},
+                     {"round_trip", t.round_trip}});
   return {{"accepted", side.accepted},
           {"tries", tries},
           {"skipped", side.skipped},

@@ -356,7 +356,7 @@ TEST(RegistrationStage, RegisterStartChoosesTheLeastSquaresMapItRegisters) {
   EXPECT_GT((registered[0] - registered[1]).cwiseAbs().maxCoeff(), 1e-6 * b.bbox_diagonal());
 }
 
-TEST(RegistrationStage, BestStartKeepsTheTryThatFoldsLess) {
+TEST(RegistrationStage, BestStartTakesTheAlignedStartOnlyWhereThePairFoldsLessAndRoundTripsBetter) {
   const ThreadLimit one(1);  // identical enrichment in every run below
   const Strip strip;
   const Mesh &a = strip.flat, &b = strip.bent;
@@ -370,47 +370,48 @@ TEST(RegistrationStage, BestStartKeepsTheTryThatFoldsLess) {
       map_surfaces(a, b, lm, options(MapMode::fast, 2, RegisterMode::arap, RegisterStart::aligned));
   const MapResult best =
       map_surfaces(a, b, lm, options(MapMode::fast, 2, RegisterMode::arap, RegisterStart::best));
-  const Points* lo_maps[] = {&lo.m1_as_m2, &lo.m2_as_m1};
-  const Points* al_maps[] = {&al.m1_as_m2, &al.m2_as_m1};
-  const Points* best_maps[] = {&best.m1_as_m2, &best.m2_as_m1};
+  // The pair's figures of each start: the sum of both sides' flipped shares of the M' each
+  // keeps (registered if accepted, else enriched), and the round trip both tries record.
+  Scalar folds[2] = {0, 0}, round_trip[2] = {-1, -1};
   for (int s = 0; s < 2; ++s) {
-    const SideRegistration &l = lo.registration[static_cast<size_t>(s)],
-                           &g = al.registration[static_cast<size_t>(s)],
-                           &x = best.registration[static_cast<size_t>(s)];
+    const SideRegistration& x = best.registration[static_cast<size_t>(s)];
     if (x.skipped) {  // M2' of the strip is already on the surface, unfolded: nothing tried
       EXPECT_TRUE(x.tries.empty());
-      EXPECT_TRUE(g.skipped && l.skipped);
+      EXPECT_TRUE(al.registration[static_cast<size_t>(s)].skipped);
+      EXPECT_TRUE(lo.registration[static_cast<size_t>(s)].skipped);
       continue;
     }
     ASSERT_GE(x.tries.size(), 2u);
     EXPECT_EQ(x.tries[0].start, RegisterStart::landmarks);
     EXPECT_EQ(x.tries[1].start, RegisterStart::aligned);
-    ASSERT_GE(g.tries.size(), 1u);
-    EXPECT_EQ(g.tries[0].start, RegisterStart::aligned);
     // Each try is the registration its own start gives.
+    const SideRegistration &l = lo.registration[static_cast<size_t>(s)],
+                           &g = al.registration[static_cast<size_t>(s)];
     EXPECT_EQ(x.tries[0].flipped_after, l.tries[0].flipped_after);
     EXPECT_EQ(x.tries[1].flipped_after, g.tries[0].flipped_after);
     EXPECT_NEAR(x.tries[1].error_after, g.tries[0].error_after, 1e-15);
-    std::printf(
-        "side %d: landmarks accepted %d flipped %.4f error %.5f; aligned accepted %d "
-        "flipped %.4f error %.5f; best kept %s\n",
-        s + 1, x.tries[0].accepted, x.tries[0].flipped_after, x.tries[0].error_after,
-        x.tries[1].accepted, x.tries[1].flipped_after, x.tries[1].error_after,
-        to_string(x.start).c_str());
-    // The winner: a kept try over a rejected one, then fewer flips, then the smaller error.
-    const RegistrationTry &t0 = x.tries[0], &t1 = x.tries[1];
-    const bool aligned_wins =
-        t1.accepted != t0.accepted
-            ? t1.accepted
-            : (t1.flipped_after != t0.flipped_after ? t1.flipped_after < t0.flipped_after
-                                                    : t1.error_after < t0.error_after);
-    if (x.tries.size() == 2) {
-      EXPECT_EQ(x.start, aligned_wins ? RegisterStart::aligned : RegisterStart::landmarks);
-      EXPECT_EQ(*best_maps[s], aligned_wins ? *al_maps[s] : *lo_maps[s]);
+    for (int k = 0; k < 2; ++k) {
+      const RegistrationTry& t = x.tries[static_cast<size_t>(k)];
+      folds[k] += t.accepted ? t.flipped_after : x.flipped_before;
+      EXPECT_GT(t.round_trip, 0);
+      if (round_trip[k] >= 0) {
+        EXPECT_EQ(t.round_trip, round_trip[k]);  // one figure per pair
+      }
+      round_trip[k] = t.round_trip;
     }
-    EXPECT_EQ(x.accepted, t0.accepted || t1.accepted || x.retried);
   }
-  // On this isometric bend the aligned start is kept on M1' (the strip unbends exactly).
+  const bool aligned_wins = round_trip[1] < round_trip[0] && folds[1] < folds[0];
+  std::printf("best: round trip landmarks %.6f aligned %.6f, flipped %.4f / %.4f -> %s\n",
+              round_trip[0], round_trip[1], folds[0], folds[1],
+              aligned_wins ? "aligned" : "landmarks");
+  const MapResult& expected = aligned_wins ? al : lo;
+  EXPECT_EQ(best.m1_as_m2, expected.m1_as_m2);
+  EXPECT_EQ(best.m2_as_m1, expected.m2_as_m1);
+  if (!best.registration[0].retried) {
+    EXPECT_EQ(best.registration[0].start,
+              aligned_wins ? RegisterStart::aligned : RegisterStart::landmarks);
+  }
+  // On this isometric bend the aligned start is kept on M1' and no worse than the other.
   EXPECT_TRUE(al.registration[0].accepted);
   EXPECT_LT(gt_mean(a, b, al), gt_mean(a, b, lo) + 1e-3);
 }

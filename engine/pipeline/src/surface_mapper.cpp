@@ -12,6 +12,7 @@
 #include "lsmap/enrich/voronoi.h"
 #include "lsmap/mesh/topology.h"
 #include "lsmap/metrics/approximation.h"
+#include "lsmap/metrics/map_metrics.h"
 #include "lsmap/metrics/quality.h"
 #include "lsmap/pairing/mapping_side.h"
 #include "lsmap/pairing/pair_guard.h"
@@ -321,24 +322,71 @@ void SurfaceMapper::register_sides() {
   ro.memory_limit_bytes = s.options.memory_limit_bytes;
   ro.progress = s.options.progress;
   const ScopedBlasThreads blas(blas_share(s.parallel()));
+  const RegisterStart start = s.options.register_start;
   Timer t;
-  for_both_sides(s.parallel(), [&](Side i) {
+
+  // One registration of one side from one start, as the keep rule judged it.
+  struct Outcome {
+    RegisterStart start = RegisterStart::landmarks;
+    RegistrationStats stats;
+    Points moved;
+    Scalar error = 0, flipped = 0;
+    bool accepted = false;
+  };
+  // Per side: what a try needs, and the tries so far.
+  struct SideWork {
+    std::vector<MeshPoint> fixed;
+    Points fixed_targets;
+    Scalar flipped_bound = 0, error_bound = 0;
+    bool can_align = false;
+    RegisterStart first = RegisterStart::landmarks;
+    std::vector<Outcome> tries;
+  };
+  Sides<SideWork> work;
+  auto measure = [&](Side i, const Points& p, Scalar& error, Scalar& flipped) {
+    const MappingSide& x = s.sides[i];
+    const MappingSide& there = s.sides[other(i)];
+    const Mesh m = x.mesh->with_vertices(p);
+    error = approximation_error(m, *there.mesh, *there.surface).mean;
+    flipped = flipped_share(m, *there.mesh, *there.surface);
+  };
+  auto attempt = [&](Side i, RegisterStart from) {
     MappingSide& x = s.sides[i];
     const MappingSide& there = s.sides[other(i)];
+    SideWork& w = work[i];
+    Outcome r;
+    r.start = from;
+    RegistrationOptions rs = ro;
+    if (from == RegisterStart::aligned) {
+      r.moved = aligned_start(*x.mesh, w.fixed, w.fixed_targets);
+      rs.warmup_iterations = kAlignedStartWarmup;
+    } else {
+      r.moved = from == RegisterStart::landmarks ? s.landmarks_only[i] : x.mapped;
+    }
+    r.stats = naming_numerical_errors(x.mesh->source(), [&] {
+      return register_surface(*x.mesh, *there.mesh, *there.surface, w.fixed, w.fixed_targets,
+                              r.moved, rs);
+    });
+    measure(i, r.moved, r.error, r.flipped);
+    r.accepted = r.flipped <= w.flipped_bound &&
+                 r.error <= std::max(w.error_bound, kMaxRegisteredApproximationError);
+    s.registration[i].tries.push_back({from, r.accepted, r.error, r.flipped, r.stats.seconds, 0});
+    w.tries.push_back(std::move(r));
+  };
+
+  // The planned tries: the start, and for `best` the aligned start too.
+  for_both_sides(s.parallel(), [&](Side i) {
+    MappingSide& x = s.sides[i];
+    SideWork& w = work[i];
     const Index hard = s.hard_constraints[i];
     const std::vector<MeshPoint>& all = x.system->constraints();
-    const std::vector<MeshPoint> fixed(all.begin(), all.begin() + hard);
-    const Points fixed_targets = x.targets.topRows(hard);
+    w.fixed.assign(all.begin(), all.begin() + hard);
+    w.fixed_targets = x.targets.topRows(hard);
     SideRegistration& out = s.registration[i];
-    out.start = s.options.register_start;
-    // Both least-squares maps are measured: the keep rule below compares the
+    out.start = start;
+    // Both least-squares maps are measured: the keep rule compares the
     // registered M' with the better of the two, whichever it started from.
-    auto measure = [&](const Points& p, Scalar& error, Scalar& flipped) {
-      const Mesh m = x.mesh->with_vertices(p);
-      error = approximation_error(m, *there.mesh, *there.surface).mean;
-      flipped = flipped_share(m, *there.mesh, *there.surface);
-    };
-    measure(x.mapped, out.error_before, out.flipped_before);
+    measure(i, x.mapped, out.error_before, out.flipped_before);
     // Early-out: nothing to unfold and already on the surface (kSkipRegistrationError).
     if (out.error_before <= kSkipRegistrationError &&
         out.flipped_before <= kSkipRegistrationFlippedShare) {
@@ -348,76 +396,90 @@ void SurfaceMapper::register_sides() {
       return;
     }
     if (s.iterations > 0) {
-      measure(s.landmarks_only[i], out.error_landmarks_only, out.flipped_landmarks_only);
+      measure(i, s.landmarks_only[i], out.error_landmarks_only, out.flipped_landmarks_only);
     } else {  // no enrichment ran: the two are the same map
       out.error_landmarks_only = out.error_before;
       out.flipped_landmarks_only = out.flipped_before;
     }
     // Keep the registered M' only if it still lies on the other surface and
     // folds no more than either least-squares map (SideRegistration).
-    const Scalar flipped_bound = std::min(out.flipped_before, out.flipped_landmarks_only);
-    const Scalar error_bound = std::min(out.error_before, out.error_landmarks_only);
-    struct Outcome {
-      RegisterStart start = RegisterStart::landmarks;
-      RegistrationStats stats;
-      Points moved;
-      Scalar error = 0, flipped = 0;
-      bool accepted = false;
-    };
-    auto attempt = [&](RegisterStart start) {
-      Outcome r;
-      r.start = start;
-      RegistrationOptions rs = ro;
-      if (start == RegisterStart::aligned) {
-        r.moved = aligned_start(*x.mesh, fixed, fixed_targets);
-        rs.warmup_iterations = kAlignedStartWarmup;
-      } else {
-        r.moved = start == RegisterStart::landmarks ? s.landmarks_only[i] : x.mapped;
-      }
-      r.stats = naming_numerical_errors(x.mesh->source(), [&] {
-        return register_surface(*x.mesh, *there.mesh, *there.surface, fixed, fixed_targets, r.moved,
-                                rs);
-      });
-      measure(r.moved, r.error, r.flipped);
-      r.accepted = r.flipped <= flipped_bound &&
-                   r.error <= std::max(error_bound, kMaxRegisteredApproximationError);
-      out.tries.push_back({start, r.accepted, r.error, r.flipped, r.stats.seconds});
-      return r;
-    };
-    // A kept try beats a rejected one; then fewer flipped faces, then the smaller error.
-    auto better = [](const Outcome& a, const Outcome& b) {
-      if (a.accepted != b.accepted) return a.accepted;
-      if (a.flipped != b.flipped) return a.flipped < b.flipped;
-      return a.error < b.error;
-    };
+    w.flipped_bound = std::min(out.flipped_before, out.flipped_landmarks_only);
+    w.error_bound = std::min(out.error_before, out.error_landmarks_only);
     // The aligned start needs a similarity from the landmarks (3 or more, not collinear).
-    const bool can_align = aligned_start_possible(*x.mesh, fixed, fixed_targets);
-    RegisterStart first = s.options.register_start;
-    if (first == RegisterStart::best || (first == RegisterStart::aligned && !can_align))
-      first = RegisterStart::landmarks;
-    Outcome chosen = attempt(first);
-    if (s.options.register_start == RegisterStart::best && can_align) {
-      Outcome aligned = attempt(RegisterStart::aligned);
-      if (better(aligned, chosen)) chosen = std::move(aligned);
+    w.can_align = aligned_start_possible(*x.mesh, w.fixed, w.fixed_targets);
+    w.first = start;
+    if (start == RegisterStart::best || (start == RegisterStart::aligned && !w.can_align))
+      w.first = RegisterStart::landmarks;
+    attempt(i, w.first);
+    if (start == RegisterStart::best && w.can_align) attempt(i, RegisterStart::aligned);
+  });
+
+  // `best`: one start for the pair. Registered from the mesh itself, a pair of different
+  // shapes can slide into a map that is unfolded, on the surface and wrong (SHREC'19), so the
+  // aligned start is taken only if both sides together fold less *and* agree better with each
+  // other (round trip) than from the landmarks-only maps; else the landmarks start.
+  Sides<int> chosen{{0, 0}};
+  const bool compared = start == RegisterStart::best &&
+                        work[Side::m1].tries.size() + work[Side::m2].tries.size() > 0 &&
+                        (s.registration[Side::m1].skipped || work[Side::m1].tries.size() == 2) &&
+                        (s.registration[Side::m2].skipped || work[Side::m2].tries.size() == 2);
+  if (compared) {
+    // The M' each side ends with from try k: the registered one if kept, else the enriched one.
+    auto kept = [&](Side i, int k) -> const Points& {
+      const SideWork& w = work[i];
+      if (w.tries.empty() || !w.tries[static_cast<size_t>(k)].accepted) return s.sides[i].mapped;
+      return w.tries[static_cast<size_t>(k)].moved;
+    };
+    auto flipped = [&](Side i, int k) {
+      const SideWork& w = work[i];
+      if (w.tries.empty() || !w.tries[static_cast<size_t>(k)].accepted)
+        return s.registration[i].flipped_before;
+      return w.tries[static_cast<size_t>(k)].flipped;
+    };
+    Scalar round_trip[2] = {0, 0}, folds[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      Sides<Scalar> rt{{0, 0}};
+      for_both_sides(s.parallel(), [&](Side i) {
+        const MappingSide& x = s.sides[i];
+        const MappingSide& there = s.sides[other(i)];
+        if (x.mesh->area() <= 0) return;
+        rt[i] = round_trip_error(*x.mesh, *there.mesh, dense_map(kept(i, k), *there.surface),
+                                 kept(other(i), k));
+      });
+      round_trip[k] = 0.5 * (rt[Side::m1] + rt[Side::m2]);
+      folds[k] = flipped(Side::m1, k) + flipped(Side::m2, k);
+      for (Side i : kSides)
+        if (!work[i].tries.empty())
+          s.registration[i].tries[static_cast<size_t>(k)].round_trip = round_trip[k];
     }
-    // All rejected: the other least-squares map may register well where these did
-    // not (cow -> bull's M1' from the landmarks-only start is held 1.4 % off the
-    // bull, from the enriched one 1.1 %), so it gets one try.
-    if (!chosen.accepted) {
-      const RegisterStart other =
-          first == RegisterStart::enriched ? RegisterStart::landmarks : RegisterStart::enriched;
-      if (s.iterations > 0 || first == RegisterStart::aligned) {
+    if (round_trip[1] < round_trip[0] && folds[1] < folds[0]) chosen = {{1, 1}};
+  }
+
+  // The choice, and a retry where it was rejected: the other least-squares map may register
+  // well where these did not (cow -> bull's M1' from the landmarks-only start is held 1.4 %
+  // off the bull, from the enriched one 1.1 %), so it gets one try.
+  for_both_sides(s.parallel(), [&](Side i) {
+    SideWork& w = work[i];
+    SideRegistration& out = s.registration[i];
+    if (out.skipped) return;
+    int k = compared ? chosen[i] : 0;
+    if (!w.tries[static_cast<size_t>(k)].accepted) {
+      const bool from_aligned = w.first == RegisterStart::aligned;
+      if (s.iterations > 0 || from_aligned) {
         out.retried = true;
-        Outcome again = attempt(first == RegisterStart::aligned ? RegisterStart::landmarks : other);
-        if (better(again, chosen)) chosen = std::move(again);
+        attempt(i, from_aligned                         ? RegisterStart::landmarks
+                   : w.first == RegisterStart::enriched ? RegisterStart::landmarks
+                                                        : RegisterStart::enriched);
+        if (w.tries.back().accepted) k = static_cast<int>(w.tries.size()) - 1;
       }
     }
-    out.start = chosen.start;
-    out.stats = std::move(chosen.stats);
-    out.error_after = chosen.error;
-    out.flipped_after = chosen.flipped;
-    out.accepted = chosen.accepted;
-    if (out.accepted) x.mapped = std::move(chosen.moved);
+    Outcome& c = w.tries[static_cast<size_t>(k)];
+    out.start = c.start;
+    out.error_after = c.error;
+    out.flipped_after = c.flipped;
+    out.accepted = c.accepted;
+    out.stats = std::move(c.stats);
+    if (out.accepted) s.sides[i].mapped = std::move(c.moved);
   });
   s.times.registration += t.seconds();
   s.registered = true;

@@ -40,8 +40,9 @@ std::string to_string(RegisterMode mode);
 /// `enriched` = M' after the enrichment iterations, `aligned` = the mesh itself,
 /// similarity-fitted to the other mesh's landmark positions and bent onto them
 /// as rigidly as possible (kAlignedStartWarmup ARAP iterations, no data term),
-/// `best` = registered from `landmarks` and from `aligned`, the kept one that
-/// folds less wins (SideRegistration). `by_mode`: the measured default
+/// `best` = both sides registered from `landmarks` and from `aligned`; the pair
+/// takes `aligned` only where it folds less and round-trips better
+/// (SideRegistration). `by_mode`: the measured default
 /// kDefaultRegisterStart (docs/registration.md, "Start").
 enum class RegisterStart { by_mode, landmarks, enriched, aligned, best };
 

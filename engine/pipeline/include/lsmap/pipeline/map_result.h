@@ -43,10 +43,12 @@ struct MappedMetrics {
 /// enriched M' (what fast mode without registration gives). A side rejected
 /// from its start (and enriched, so the two maps differ) is registered once
 /// more from the other least-squares map (`retried`; `start`, `stats` and the
-/// `*_after` fields are then the second try's). With the `best` start a side is
-/// registered from the landmarks-only M' and from the aligned mesh; of the
-/// tries the rule keeps, the one with the smaller flipped share wins (then the
-/// smaller error), and `start`, `stats` and `*_after` are its. A side whose
+/// `*_after` fields are then the second try's). With the `best` start both
+/// sides are registered from the landmarks-only M' and from the aligned mesh,
+/// and the pair takes the aligned start only if, with each side's kept M'
+/// (registered if the rule keeps it, else enriched), it has both the smaller
+/// sum of flipped shares and the smaller round-trip error; `start`, `stats`
+/// and `*_after` are then the chosen try's. A side whose
 /// enriched M' already lies on the other surface and is not folded (see
 /// kSkipRegistrationError) is not registered at all (`skipped`).
 /// One registration of a side from one start, as the keep rule judged it.
@@ -55,6 +57,9 @@ struct RegistrationTry {
   bool accepted = false;                           ///< it passed the keep rule
   Scalar error_after = 0, flipped_after = 0;       ///< of the registered M'
   double seconds = 0;                              ///< register_surface's wall time
+  /// `best` only: the pair's round-trip error (mean of both directions, MappedMetrics::
+  /// round_trip) with both sides from this try's start; 0 where not compared.
+  Scalar round_trip = 0;
 };
 
 struct SideRegistration {
