@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "generated_meshes.h"
@@ -107,10 +108,12 @@ TEST(Normalization, ExtremeScalesRegisterAsWellAsScaleOne) {
     for (int k = 0; k < 2; ++k) {
       EXPECT_EQ(r.registration[k].accepted, base.registration[k].accepted) << k;
     }
+    // Within 1 % of scale 1's error, or of round-off: with the on-sheet pass every free vertex
+    // lies on the other surface, and the mean error is ~1e-17 of the diagonal at every scale.
     EXPECT_NEAR(r.m1_as_m2_metrics.error.mean, base.m1_as_m2_metrics.error.mean,
-                0.01 * base.m1_as_m2_metrics.error.mean);
+                std::max(0.01 * base.m1_as_m2_metrics.error.mean, 1e-12));
     EXPECT_NEAR(r.m2_as_m1_metrics.error.mean, base.m2_as_m1_metrics.error.mean,
-                0.01 * base.m2_as_m1_metrics.error.mean);
+                std::max(0.01 * base.m2_as_m1_metrics.error.mean, 1e-12));
     EXPECT_NEAR(r.m1_as_m2_metrics.flipped_share, base.m1_as_m2_metrics.flipped_share, 0.01);
   }
 }

@@ -70,7 +70,9 @@ struct RegistrationOptions {
   Scalar stop_displacement = -1;
   /// The on-sheet pass (on_sheet.h) after the fold repair: each free vertex with an accepted
   /// pair on its own sheet is put on it, undone where a face would turn over or a fold appear.
-  bool on_sheet_pass = false;
+  /// On by default: it lowered the GT error and M1''s flipped share on all ten shared GT pairs
+  /// (docs/registration.md, "Flips: the on-sheet pass").
+  bool on_sheet_pass = true;
   /// Coarse-to-fine data term: the first `coarse_stages` stages (the stiff ones) query closest
   /// points only on an even subsample of the data vertices, a greedy independent set of the
   /// `coarse_rings`-ring graph (with their area shares renormalised, so lambda keeps its
@@ -94,7 +96,9 @@ struct RegistrationOptions {
   /// Local step: the polar factors from a closed-form 3x3 eigensolver of S^T S instead of
   /// fit_rotations()' Jacobi SVD (the same rotations up to round-off; vertices whose second
   /// singular value is below 1e-3 of the first still take the SVD). false: the SVD everywhere.
-  bool closed_form_rotations = false;
+  /// On by default: 3-4x cheaper rotations, the same maps but for round-off
+  /// (docs/registration.md, "Cheaper iterations").
+  bool closed_form_rotations = true;
   CorrespondenceOptions correspondences;
   ArapWeightOptions weights;
   FoldRepairOptions fold_repair;
