@@ -1,6 +1,11 @@
 // The mapping pipeline (§5.3) end to end on generated tori (the thesis' E2 setup).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <utility>
+#include <vector>
+
 #include "generated_meshes.h"
 #include "lsmap/core/error.h"
 #include "lsmap/pipeline/surface_mapper.h"
@@ -57,6 +62,48 @@ TEST(MapSurfaces, TorusPairMeetsTheThesisErrorBoundsInBothModes) {
   // Quality guard of the design: fast within 10% of paper (plus round-off slack).
   EXPECT_LE(fast.m1_as_m2_metrics.error.mean, 1.1 * paper.m1_as_m2_metrics.error.mean + 1e-4);
   EXPECT_LE(fast.m2_as_m1_metrics.error.mean, 1.1 * paper.m2_as_m1_metrics.error.mean + 1e-4);
+}
+
+// PhaseTimes::side: each side's elapsed time in a phase lies within that
+// phase's wall time; in paper mode the sides run in turn, so the two add up to
+// at most the wall time; in fast mode they overlap, so each is at most it.
+TEST(MapSurfaces, PerSideTimesLieWithinTheirPhases) {
+  const Mesh a = test::torus(kNu, kNv, 1.0, 0.5), b = test::torus(kNu, kNv, 1.0, 0.2, 0.15);
+  for (MapMode mode : {MapMode::paper, MapMode::fast}) {
+    MapOptions o = options(mode);
+    o.register_mode = RegisterMode::arap;
+    const MapResult r = map_surfaces(a, b, grid_landmarks(), o);
+    const PhaseTimes& t = r.timings;
+    const SideTimes& s = t.side;
+    const double slack = 1e-3;  // the phase timers start before and stop after the sides'
+    double pair_solve = 0;
+    for (const SortingStats& st : r.sorting) pair_solve += st.solve_seconds;
+    const std::vector<std::pair<const std::array<double, 2>*, double>> phases{
+        {&s.setup, t.setup},    {&s.solve, t.solve},   {&s.refactorize, t.refactorize},
+        {&s.enrich, t.enrich},  {&s.pair, pair_solve}, {&s.registration, t.registration},
+        {&s.metrics, t.metrics}};
+    for (const auto& [side, wall] : phases) {
+      for (double x : *side) EXPECT_GE(x, 0);
+      if (mode == MapMode::paper) {
+        EXPECT_LE((*side)[0] + (*side)[1], wall + slack) << to_string(mode);
+      } else {
+        EXPECT_LE(std::max((*side)[0], (*side)[1]), wall + slack) << to_string(mode);
+      }
+    }
+    for (std::size_t k = 0; k < 2; ++k) {
+      EXPECT_GE(s.constrain[k], t.factorize[k]);  // the factorization is part of it
+      EXPECT_GT(s.setup[k], 0);
+      EXPECT_GT(s.solve[k], 0);
+      EXPECT_GT(s.enrich[k], 0);
+      EXPECT_GT(s.pair[k], 0);
+      EXPECT_GT(s.registration[k], 0);
+      EXPECT_GT(s.metrics[k], 0);
+      double rounds = 0;
+      for (const SortingStats& st : r.sorting) rounds += st.side_solve_seconds[k];
+      EXPECT_EQ(s.pair[k], rounds);
+    }
+    EXPECT_EQ(s.refactorize[0] > 0, mode == MapMode::fast);  // fast mode only, from iteration 2
+  }
 }
 
 TEST(MapSurfaces, EnrichmentReducesTheApproximationError) {

@@ -139,9 +139,11 @@ SortingStats symmetric_sorting(MappingSides& sides, const Sides<std::vector<Inde
     }
     for (Side s : kSides) append_rows(sides[s].targets, new_targets[s]);
     for_both_sides(options.parallel, [&](Side s) {
+      Timer t;
       MappingSide& x = sides[s];
       x.system->add_constraints(points[s]);
       x.mapped = x.system->solve(x.targets, options.refine_steps);
+      stats.side_solve_seconds[side_index(s)] += t.seconds();
     });
     stats.solve_seconds += ts.seconds();
     stats.added += static_cast<Index>(chosen.size());

@@ -92,6 +92,16 @@ int blas_share(bool parallel) {
   return parallel ? std::max(1, cores / 2) : cores;
 }
 
+// for_both_sides that adds each side's elapsed seconds to busy[side].
+template <class F>
+void timed_both_sides(bool parallel, std::array<double, 2>& busy, F&& work) {
+  for_both_sides(parallel, [&](Side i) {
+    Timer t;
+    work(i);
+    busy[side_index(i)] += t.seconds();
+  });
+}
+
 // The landmark's point on side `s`'s mesh (src on M1, dst on M2).
 const MeshPoint& point_on(const LandmarkPair& p, Side s) { return s == Side::m1 ? p.src : p.dst; }
 
@@ -166,7 +176,8 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
 
   Timer t;
   report_progress(s.options.progress, "setup", 0, 2);
-  for_both_sides(s.parallel(), [&](Side i) { s.sides[i] = make_mapping_side(*meshes[i], ls); });
+  timed_both_sides(s.parallel(), s.times.side.setup,
+                   [&](Side i) { s.sides[i] = make_mapping_side(*meshes[i], ls); });
   s.times.setup += t.seconds();
   if (s.options.guard_tolerance > 0 && s.options.iterations > 0) {
     Timer tg;
@@ -216,10 +227,12 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
     s.times.factorize[side_index(i)] = tf.seconds();
   };
   report_progress(s.options.progress, "factorize", 0, 2);
-  for_both_sides(s.parallel(), constrain);
+  t.reset();
+  timed_both_sides(s.parallel(), s.times.side.constrain, constrain);
+  s.times.constrain = t.seconds();
 
   t.reset();
-  for_both_sides(s.parallel(), [&](Side i) {
+  timed_both_sides(s.parallel(), s.times.side.solve, [&](Side i) {
     MappingSide& x = s.sides[i];
     x.mapped = x.system->solve(x.targets);
     s.landmarks_only[i] = x.mapped;
@@ -243,13 +256,14 @@ void SurfaceMapper::iterate() {
   if (s.parallel() && s.iterations > 0) {
     // The updates of the last iteration left simplicial factors; the field
     // solves below are much faster on fresh supernodal ones.
-    for_both_sides(true, [&](Side i) { s.sides[i].system->refactorize(); });
+    timed_both_sides(true, s.times.side.refactorize,
+                     [&](Side i) { s.sides[i].system->refactorize(); });
     s.times.refactorize += t.seconds();
     t.reset();
   }
   report_progress(s.options.progress, "enrich", s.iterations, s.options.iterations);
   Sides<std::vector<Index>> candidates;
-  for_both_sides(s.parallel(), [&](Side i) {
+  timed_both_sides(s.parallel(), s.times.side.enrich, [&](Side i) {
     const MappingSide& x = s.sides[i];
     const VoronoiDiagram d = voronoi_diagram(*x.system, vo);
     candidates[i] = enrichment_candidates(d, x.system->constraints(), x.mesh->num_vertices());
@@ -267,11 +281,13 @@ void SurfaceMapper::iterate() {
   so.progress = s.options.progress;
   s.sorting.push_back(symmetric_sorting(s.sides, candidates, s.added, so));
   s.times.pair += t.seconds();
+  for (std::size_t k = 0; k < 2; ++k)
+    s.times.side.pair[k] += s.sorting.back().side_solve_seconds[k];
 
   // Final solve of the iteration, refined against the true matrices (updates drift).
   if (s.options.refine_steps > 0) {
     t.reset();
-    for_both_sides(s.parallel(), [&](Side i) {
+    timed_both_sides(s.parallel(), s.times.side.solve, [&](Side i) {
       MappingSide& x = s.sides[i];
       x.mapped = x.system->solve(x.targets, s.options.refine_steps);
     });
@@ -290,7 +306,7 @@ void SurfaceMapper::register_sides() {
   ro.progress = s.options.progress;
   const ScopedBlasThreads blas(blas_share(s.parallel()));
   Timer t;
-  for_both_sides(s.parallel(), [&](Side i) {
+  timed_both_sides(s.parallel(), s.times.side.registration, [&](Side i) {
     MappingSide& x = s.sides[i];
     const MappingSide& there = s.sides[other(i)];
     const Index hard = s.hard_constraints[i];
@@ -385,7 +401,7 @@ MapResult SurfaceMapper::result(bool with_metrics) const {
     Timer t;
     Sides<std::vector<MeshPoint>> dense;
     Sides<MappedMetrics> m;
-    for_both_sides(s.parallel(), [&](Side i) {
+    timed_both_sides(s.parallel(), r.timings.side.metrics, [&](Side i) {
       dense[i] = side_dense_map(s.sides, i);
       if (with_metrics) m[i] = mapped_metrics(s.sides, i, dense[i]);
     });

@@ -27,6 +27,7 @@
 /// round; a candidate that is itself constrained by then (as the partner of an
 /// earlier pair) is dropped. So a vertex is never constrained twice.
 
+#include <array>
 #include <vector>
 
 #include "lsmap/core/progress.h"
@@ -71,6 +72,9 @@ struct SortingStats {
   Index rounds = 0;          ///< update + re-solve rounds
   double solve_seconds = 0;  ///< time in updates and re-solves
   double query_seconds = 0;  ///< time in nearest-vertex queries and selection
+  /// Per side (Side order): elapsed seconds of that side's own updates and
+  /// re-solves, summed over the rounds (each round's wall is their max in fast mode).
+  std::array<double, 2> side_solve_seconds{0, 0};
 };
 
 /// Sorts `candidates` (per side: vertices of that side's mesh) into both

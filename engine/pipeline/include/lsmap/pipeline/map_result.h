@@ -78,11 +78,29 @@ inline constexpr Scalar kWarnFlippedShare = 0.05;
 inline constexpr Scalar kWarnCoverage = 0.90;
 inline constexpr Scalar kWarnCollapse = 0.01;
 
+/// Per side (Side order: [M1, M2]), the seconds from the start to the end of
+/// that side's own work in each phase that runs the two sides side by side
+/// (fast mode) or in turn (paper mode): the measure of how unequal the two
+/// sides are, for the task-graph question of issue 16 (item 4). In fast mode a
+/// side's inner parallel loops may run partly on the other side's thread, so
+/// this is the side's elapsed time, not its CPU time.
+struct SideTimes {
+  std::array<double, 2> setup{0, 0};         ///< make_mapping_side
+  std::array<double, 2> constrain{0, 0};     ///< constraints + analyze + factorize (⊇ factorize)
+  std::array<double, 2> solve{0, 0};         ///< initial and final solves of M1', M2'
+  std::array<double, 2> refactorize{0, 0};   ///< fast mode: fresh factors at iteration starts
+  std::array<double, 2> enrich{0, 0};        ///< Voronoi diagram + candidates
+  std::array<double, 2> pair{0, 0};          ///< the rounds' updates + re-solves (SortingStats)
+  std::array<double, 2> registration{0, 0};  ///< the registration stage
+  std::array<double, 2> metrics{0, 0};       ///< dense map + metrics
+};
+
 /// Wall seconds per phase.
 struct PhaseTimes {
   std::array<double, 2> factorize{0, 0};  ///< analyze + factorize of M1's and M2's system
   double setup = 0;                       ///< Laplacians, LᵀL, spatial indices
-  double refactorize = 0;                 ///< fast mode: fresh factors at each iteration's start
+  double constrain = 0;     ///< landmark constraints + the factorizations, both sides (wall)
+  double refactorize = 0;   ///< fast mode: fresh factors at each iteration's start
   double enrich = 0;        ///< Voronoi diagrams (field solves, classification, nodes)
   double pair = 0;          ///< symmetric sorting: queries, updates, re-solves
   double solve = 0;         ///< initial and final solves of M1', M2'
@@ -90,6 +108,8 @@ struct PhaseTimes {
   double metrics = 0;       ///< metrics and dense maps
   double guard = 0;         ///< the enrichment guard's landmark distances (in the constructor)
   double total = 0;
+  /// Per side: the elapsed time of each side's work inside the phases above.
+  SideTimes side;
 };
 
 /// Everything a mapping produces. Per-side arrays are in Side order: [M1, M2].
