@@ -7,3 +7,11 @@ add_executable(bench_kernels kernels.cpp)
 target_link_libraries(bench_kernels PRIVATE lsmap::engine benchmark::benchmark lsmap_build_flags)
 target_compile_definitions(bench_kernels PRIVATE
   LSMAP_BENCH_CGAL_DIR="${LSMAP_BENCH_CGAL_DIR}" LSMAP_BENCH_SHARED_DIR="${LSMAP_BENCH_SHARED_DIR}")
+
+# Issue 16 item 4: fast mode's map of a real pair with per-side stage times
+# (bench/task_graph.sh runs it at 1 and 2 threads, alternating).
+add_executable(bench_stages stages.cpp)
+target_link_libraries(bench_stages PRIVATE lsmap::engine benchmark::benchmark lsmap_build_flags)
+target_compile_definitions(bench_stages PRIVATE
+  LSMAP_BENCH_CGAL_DIR="${LSMAP_BENCH_CGAL_DIR}" LSMAP_BENCH_SHARED_DIR="${LSMAP_BENCH_SHARED_DIR}"
+  LSMAP_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
