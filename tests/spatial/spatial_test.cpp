@@ -2,8 +2,10 @@
 // generated meshes (the exhaustive loop is the independent reference here).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include "generated_meshes.h"
 #include "lsmap/spatial/closest_point_triangle.h"
@@ -29,6 +31,42 @@ TEST(ClosestPointTriangle, InsideEdgeAndVertexRegions) {
   r = closest_point_on_triangle(Vec3(-1, -1, 1), a, b, c);  // vertex a region
   EXPECT_NEAR((r.point - a).norm(), 0, 1e-15);
   EXPECT_NEAR(r.weights[0], 1, 1e-15);
+}
+
+// Outside a triangle only the edges whose opposite corner's weight is negative
+// are measured: the result equals the closest of all three edges (an
+// independent brute force here) on random, obtuse and sliver triangles, for
+// points in every region around them.
+TEST(ClosestPointTriangle, OutsidePointsMatchTheClosestOfAllThreeEdges) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-2, 2);
+  auto on_segment = [](const Vec3& p, const Vec3& a, const Vec3& b) {
+    const Scalar t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+    return Vec3((1 - t) * a + t * b);
+  };
+  int outside = 0;
+  for (int k = 0; k < 20000; ++k) {
+    Vec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng)), c(u(rng), u(rng), u(rng));
+    if (k % 3 == 1) c = a + 0.5 * (b - a) + 0.01 * Vec3(u(rng), u(rng), u(rng));  // obtuse sliver
+    const Vec3 p(u(rng), u(rng), u(rng));
+    const TrianglePoint r = closest_point_on_triangle(p, a, b, c);
+    const Vec3 n = (b - a).cross(c - a);
+    const Vec3 pp = p - (p - a).dot(n) / n.squaredNorm() * n;  // projection on the plane
+    const Scalar wb = (pp - a).cross(c - a).dot(n) / n.squaredNorm();
+    const Scalar wc = (b - a).cross(pp - a).dot(n) / n.squaredNorm();
+    if (wb >= 0 && wc >= 0 && wb + wc <= 1) continue;  // inside: not the edges' case
+    ++outside;
+    Scalar best = INFINITY;
+    for (const auto& [x, y] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
+      best = std::min(best, (p - on_segment(p, x, y)).squaredNorm());
+    }
+    ASSERT_NEAR(r.squared_distance, best, 1e-12 * (1 + best)) << k;
+    EXPECT_NEAR((r.point - (r.weights[0] * a + r.weights[1] * b + r.weights[2] * c)).norm(), 0,
+                1e-12);
+    EXPECT_NEAR(r.weights.sum(), 1, 1e-15);
+    EXPECT_GE(r.weights.minCoeff(), 0);
+  }
+  EXPECT_GT(outside, 10000);
 }
 
 TEST(ClosestPointTriangle, DegenerateTriangleUsesEdges) {
