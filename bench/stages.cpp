@@ -112,8 +112,9 @@ void BM_FastMapStages(benchmark::State& state) {
         {"pairsolve", {s.pair, pair_solve}},
         {"register", {s.registration, t.registration}},
         {"metrics", {s.metrics, t.metrics}}};
-    // The guard adds to the wall time unless it ran beside the factorizations.
-    const double guard_alone = t.guard_overlapped ? 0.0 : t.guard;
+    // The guard runs alone, in sequence (see perf-reports/issue-16-task-graph.md
+    // for the overlap that was measured and not kept).
+    const double guard_alone = t.guard;
     double walls = guard_alone + (t.pair - pair_solve), slower_sum = 0;
     std::array<double, 2> chain{0, 0};  // per side: its stages outside the pairing rounds
     for (const auto& [name, v] : phases) {

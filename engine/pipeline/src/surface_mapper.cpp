@@ -1,11 +1,9 @@
 #include "lsmap/pipeline/surface_mapper.h"
 
-#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cstdio>
-#include <exception>
 
 #include "lsmap/core/error.h"
 #include "lsmap/core/parallel.h"
@@ -181,24 +179,14 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
   timed_both_sides(s.parallel(), s.times.side.setup,
                    [&](Side i) { s.sides[i] = make_mapping_side(*meshes[i], ls); });
   s.times.setup += t.seconds();
-  auto build_guard = [&] {
+  if (s.options.guard_tolerance > 0 && s.options.iterations > 0) {
     Timer tg;
     PairGuardOptions guard;
     guard.tolerance = s.options.guard_tolerance;
     guard.parallel = s.parallel();
     s.guard = std::make_unique<PairGuard>(*meshes[Side::m1], *meshes[Side::m2], landmarks, guard);
     s.times.guard = tg.seconds();
-  };
-  const bool with_guard = s.options.guard_tolerance > 0 && s.options.iterations > 0;
-  // Fast mode on up to 3 cores builds the guard beside the two factorizations
-  // below (it needs only the meshes and the landmarks): their BLAS then has one
-  // thread each, the smaller mesh's factorization ends early, and its core has
-  // nothing else to do while the larger one's runs (issue 16 item 4,
-  // perf-reports/issue-16-task-graph.md). With more cores the BLAS threads of
-  // the factorizations use them, and the guard's loop would oversubscribe
-  // them; it is then built here, in sequence, as in paper mode.
-  s.times.guard_overlapped = with_guard && s.parallel() && blas_share(true) == 1;
-  if (with_guard && !s.times.guard_overlapped) build_guard();
+  }
 
   // Meshes with one face array (poses of one mesh) have one matrix pattern:
   // the second side copies the first side's METIS analysis (issue 16, item 3).
@@ -240,30 +228,7 @@ SurfaceMapper::SurfaceMapper(const Mesh& m1, const Mesh& m2, const Landmarks& la
   };
   report_progress(s.options.progress, "factorize", 0, 2);
   t.reset();
-  if (s.times.guard_overlapped) {
-    auto timed = [&](Side i) {
-      Timer ts;
-      constrain(i);
-      s.times.side.constrain[side_index(i)] += ts.seconds();
-    };
-    // parallel_invoke runs its first function on this thread and spawns the
-    // others, the second one first: a free thread takes the other side, and
-    // whichever side ends first takes the guard. An error of a factorization
-    // wins over one of the guard (a zero-area mesh, a landmark out of range),
-    // so which one is reported does not depend on the schedule.
-    std::exception_ptr guard_error;
-    tbb::parallel_invoke([&] { timed(Side::m1); }, [&] { timed(Side::m2); },
-                         [&] {
-                           try {
-                             build_guard();
-                           } catch (...) {
-                             guard_error = std::current_exception();
-                           }
-                         });
-    if (guard_error) std::rethrow_exception(guard_error);
-  } else {
-    timed_both_sides(s.parallel(), s.times.side.constrain, constrain);
-  }
+  timed_both_sides(s.parallel(), s.times.side.constrain, constrain);
   s.times.constrain = t.seconds();
 
   t.reset();

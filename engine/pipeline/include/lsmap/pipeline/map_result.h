@@ -107,10 +107,6 @@ struct PhaseTimes {
   double registration = 0;  ///< the registration stage, both sides (wall)
   double metrics = 0;       ///< metrics and dense maps
   double guard = 0;         ///< the enrichment guard's landmark distances (in the constructor)
-  /// Whether the guard was built beside the factorizations, inside `constrain`
-  /// (then `guard` does not add to the wall time); false when it was built in
-  /// sequence, after `setup`.
-  bool guard_overlapped = false;
   double total = 0;
   /// Per side: the elapsed time of each side's work inside the phases above.
   SideTimes side;
