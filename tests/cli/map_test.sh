@@ -102,7 +102,7 @@ diag = sum((max(x) - min(x)) ** 2 for x in xs) ** 0.5
 limit = rep["metrics"]["m1_as_m2"]["error_max"] * diag
 assert worst <= limit * (1 + 1e-6) + 1e-9, (worst, limit)
 PY
-# Fast mode registers by default, from the landmarks-only map; E2's enriched maps already lie on
+# Fast mode registers by default, from the best of two starts; E2's enriched maps already lie on
 # the other torus, unfolded, so both sides take the early-out (skipped, no iteration). The tori
 # share their grid, so the landmarks' similarity is close to the identity; the warnings are a
 # list of strings.
@@ -110,11 +110,11 @@ python3 - "$out/report.json" <<'PY' || fail "report: registration, alignment or 
 import json, sys
 r = json.load(open(sys.argv[1]))
 assert r["options"]["register"] == "arap", r["options"]["register"]
-assert r["options"]["register_start"] == "landmarks", r["options"]["register_start"]
+assert r["options"]["register_start"] == "best", r["options"]["register_start"]
 for d in ("m1_as_m2", "m2_as_m1"):
     st = r["registration"][d]
     assert st["skipped"] and not st["accepted"] and st["iterations"] == 0, st
-    assert st["iteration_s"] == [] and st["start"] == "landmarks", st
+    assert st["iteration_s"] == [] and st["start"] == "best" and st["tries"] == [], st
 a = r["alignment"]
 assert a["fitted"] and len(a["rotation"]) == 3 and all(len(row) == 3 for row in a["rotation"])
 assert isinstance(r["warnings"], list) and all(isinstance(w, str) for w in r["warnings"])

@@ -276,16 +276,17 @@ bad one_based_file 3 "the file looks 1-based: pass --index-base 1" a.off b.off l
 good one_based_file_with_flag "" a.off b.off lm_1based.csv --index-base 1
 bad zero_based_file_as_one_based 3 "the file looks 0-based: drop --index-base 1" a.off b.off lm.csv \
   --index-base 1
-# Landmarks whose M2 side is shuffled: a warning asks about swapped meshes or columns,
-# and the folded result warns about its flipped faces; both also in report.json.
+# Landmarks whose M2 side is shuffled: a warning asks about swapped meshes or columns, also in
+# report.json; a flipped-faces warning comes exactly when a side's flipped share is over 5 %
+# (since the on-sheet pass the registered maps of these tori sit at 5.0 % and 0-4.4 %).
 paste -d, <(cut -d, -f1 lm.csv) <(cut -d, -f2 lm.csv | awk '{ a[NR] = $0 } END { for (i = 1; i <= NR; i++) print a[(i * 3) % NR + 1] }') >lm_shuffled.csv
 good shuffled_landmarks "are M1 and M2, or the file's two columns, swapped?" a.off b.off lm_shuffled.csv
-grep -qF "flipped faces (more than 5.0 %)" shuffled_landmarks.stderr ||
-  fail "shuffled_landmarks: no flipped-faces warning: $(tail -n 3 shuffled_landmarks.stderr)"
 python3 -c "
-import json, sys; w = json.load(open('out-shuffled_landmarks/report.json'))['warnings']
-assert any('swapped?' in x for x in w) and any('flipped faces' in x for x in w), w
-" || fail "shuffled_landmarks: report.json warnings lack the swap or flip warning"
+import json, sys; r = json.load(open('out-shuffled_landmarks/report.json')); w = r['warnings']
+assert any('swapped?' in x for x in w), w
+folded = any(r['metrics'][d]['flipped_share'] > 0.05 for d in ('m1_as_m2', 'm2_as_m1'))
+assert folded == any('flipped faces' in x for x in w), (folded, w)
+" || fail "shuffled_landmarks: report.json warnings lack the swap warning, or flip warning and flips disagree"
 # data/e2 (the tori of the thesis' E2, 16 landmarks) maps with no warning. (The tiny
 # 160-vertex tori above fold: 44 % flipped faces, which is warned about.)
 good good_landmarks_no_warning "" "$repo/data/e2/m1.off" "$repo/data/e2/m2.off" "$repo/data/e2/landmarks.csv"

@@ -473,7 +473,8 @@ TEST(RegistrationStage, CowBullKeepsBothSidesFromTheLandmarksStart) {
     lm.push_back({"", MeshPoint::at_vertex(i), MeshPoint::at_vertex(j)});
   }
   ASSERT_EQ(lm.size(), 36u);
-  const MapResult r = map_surfaces(cow, bull, lm, options(MapMode::fast, 1, RegisterMode::arap));
+  const MapResult r = map_surfaces(
+      cow, bull, lm, options(MapMode::fast, 1, RegisterMode::arap, RegisterStart::landmarks));
   const SideRegistration& m1 = r.registration[0];
   const SideRegistration& m2 = r.registration[1];
   std::printf("M1': retried %d, start %s, accepted %d, error %.5f / LO %.5f -> %.5f\n", m1.retried,

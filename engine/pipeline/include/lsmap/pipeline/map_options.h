@@ -48,7 +48,7 @@ enum class RegisterStart { by_mode, landmarks, enriched, aligned, best };
 
 /// The start by_mode resolves to (measured on training GT pairs, checked on
 /// held-out ones: docs/registration.md).
-inline constexpr RegisterStart kDefaultRegisterStart = RegisterStart::landmarks;
+inline constexpr RegisterStart kDefaultRegisterStart = RegisterStart::best;
 
 /// ARAP warm-up iterations of the `aligned` start
 /// (RegistrationOptions::warmup_iterations; docs/registration.md, "Start").
