@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <memory>
 
 #include "lsmap/core/error.h"
 #include "lsmap/core/parallel.h"
@@ -349,7 +350,9 @@ void SurfaceMapper::register_sides() {
     Scalar error = 0, flipped = 0;
     bool accepted = false;
   };
-  // Per side: what a try needs, and the tries so far.
+  // Per side: what a try needs, and the tries so far. The tries of a side share one
+  // RegistrationSystem (model, hard rows, analysis and a factorization per stage: none of
+  // them depends on the start), made by the first try and kept for the retry.
   struct SideWork {
     std::vector<MeshPoint> fixed;
     Points fixed_targets;
@@ -357,6 +360,7 @@ void SurfaceMapper::register_sides() {
     bool can_align = false;
     RegisterStart first = RegisterStart::landmarks;
     std::vector<Outcome> tries;
+    std::unique_ptr<RegistrationSystem> system;
   };
   Sides<SideWork> work;
   auto measure = [&](Side i, const Points& p, Scalar& error, Scalar& flipped) {
@@ -366,28 +370,41 @@ void SurfaceMapper::register_sides() {
     error = approximation_error(m, *there.mesh, *there.surface).mean;
     flipped = flipped_share(m, *there.mesh, *there.surface);
   };
-  auto attempt = [&](Side i, RegisterStart from) {
+  // Tries of one side from these starts, registered together (stage by stage on one factor).
+  auto attempt = [&](Side i, const std::vector<RegisterStart>& froms) {
     MappingSide& x = s.sides[i];
     const MappingSide& there = s.sides[other(i)];
     SideWork& w = work[i];
-    Outcome r;
-    r.start = from;
-    RegistrationOptions rs = ro;
-    if (from == RegisterStart::aligned) {
-      r.moved = aligned_start(*x.mesh, w.fixed, w.fixed_targets);
-      rs.warmup_iterations = kAlignedStartWarmup;
-    } else {
-      r.moved = from == RegisterStart::landmarks ? s.landmarks_only[i] : x.mapped;
+    std::vector<Outcome> rs(froms.size());
+    std::vector<RegistrationStart> starts;
+    for (std::size_t k = 0; k < froms.size(); ++k) {
+      Outcome& r = rs[k];
+      r.start = froms[k];
+      int warmup = -1;  // the options'
+      if (r.start == RegisterStart::aligned) {
+        r.moved = aligned_start(*x.mesh, w.fixed, w.fixed_targets);
+        warmup = kAlignedStartWarmup;
+      } else {
+        r.moved = r.start == RegisterStart::landmarks ? s.landmarks_only[i] : x.mapped;
+      }
+      starts.push_back({&r.moved, warmup});
     }
-    r.stats = naming_numerical_errors(x.mesh->source(), [&] {
-      return register_surface(*x.mesh, *there.mesh, *there.surface, w.fixed, w.fixed_targets,
-                              r.moved, rs);
+    std::vector<RegistrationStats> stats = naming_numerical_errors(x.mesh->source(), [&] {
+      if (!w.system)
+        w.system = std::make_unique<RegistrationSystem>(*x.mesh, *there.mesh, *there.surface,
+                                                        w.fixed, w.fixed_targets, ro);
+      return w.system->register_starts(starts);
     });
-    measure(i, r.moved, r.error, r.flipped);
-    r.accepted = r.flipped <= w.flipped_bound &&
-                 r.error <= std::max(w.error_bound, kMaxRegisteredApproximationError);
-    s.registration[i].tries.push_back({from, r.accepted, r.error, r.flipped, r.stats.seconds, 0});
-    w.tries.push_back(std::move(r));
+    for (std::size_t k = 0; k < froms.size(); ++k) {
+      Outcome& r = rs[k];
+      r.stats = std::move(stats[k]);
+      measure(i, r.moved, r.error, r.flipped);
+      r.accepted = r.flipped <= w.flipped_bound &&
+                   r.error <= std::max(w.error_bound, kMaxRegisteredApproximationError);
+      s.registration[i].tries.push_back(
+          {r.start, r.accepted, r.error, r.flipped, r.stats.seconds, 0});
+      w.tries.push_back(std::move(r));
+    }
   };
 
   // The planned tries: the start, and for `best` the aligned start too.
@@ -426,8 +443,10 @@ void SurfaceMapper::register_sides() {
     w.first = start;
     if (start == RegisterStart::best || (start == RegisterStart::aligned && !w.can_align))
       w.first = RegisterStart::landmarks;
-    attempt(i, w.first);
-    if (start == RegisterStart::best && w.can_align) attempt(i, RegisterStart::aligned);
+    if (start == RegisterStart::best && w.can_align)
+      attempt(i, {w.first, RegisterStart::aligned});
+    else
+      attempt(i, {w.first});
   });
 
   // `best`: one start for the pair. Registered from the mesh itself, a pair of different
@@ -483,9 +502,9 @@ void SurfaceMapper::register_sides() {
       const bool from_aligned = w.first == RegisterStart::aligned;
       if (s.iterations > 0 || from_aligned) {
         out.retried = true;
-        attempt(i, from_aligned                         ? RegisterStart::landmarks
-                   : w.first == RegisterStart::enriched ? RegisterStart::landmarks
-                                                        : RegisterStart::enriched);
+        attempt(i, {from_aligned                         ? RegisterStart::landmarks
+                    : w.first == RegisterStart::enriched ? RegisterStart::landmarks
+                                                         : RegisterStart::enriched});
         if (w.tries.back().accepted) k = static_cast<int>(w.tries.size()) - 1;
       }
     }

@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <utility>
 
@@ -47,19 +48,27 @@ RegistrationOptions RegistrationOptions::resolved(Index vertices) const {
 
 namespace {
 
-void validate(const Mesh& source, const Mesh& target, const std::vector<MeshPoint>& fixed,
-              const Points& fixed_targets, const Points& positions) {
+void check_faces(const Mesh& source, const Mesh& target) {
   const std::string where = "register_surface";
   if (source.num_faces() == 0)
     throw_input_error(source.source(), "", where + ": the source mesh has no faces");
   if (target.num_faces() == 0)
     throw_input_error(target.source(), "", where + ": the target mesh has no faces");
+}
+
+void check_positions(const Mesh& source, const Points& positions) {
+  const std::string where = "register_surface";
   if (positions.rows() != source.num_vertices())
     throw_input_error(where, "",
                       "expected one position per source vertex (" +
                           std::to_string(source.num_vertices()) + "), got " +
                           std::to_string(positions.rows()));
   if (!positions.allFinite()) throw_input_error(where, "", "expected finite positions");
+}
+
+void check_fixed(const Mesh& source, const std::vector<MeshPoint>& fixed,
+                 const Points& fixed_targets) {
+  const std::string where = "register_surface";
   if (static_cast<Index>(fixed.size()) != fixed_targets.rows())
     throw_input_error(where, "",
                       "expected one target per fixed point (" + std::to_string(fixed.size()) +
@@ -208,303 +217,291 @@ std::vector<std::uint8_t> frozen_vertices(const SparseMatrix& graph,
   return frozen;
 }
 
-RegistrationStats register_surface(const Mesh& source, const Mesh& target,
-                                   const SurfaceIndex& target_index,
-                                   const std::vector<MeshPoint>& fixed, const Points& fixed_targets,
-                                   Points& positions, const RegistrationOptions& given) {
-  Timer total;
-  validate(source, target, fixed, fixed_targets, positions);
-  const RegistrationOptions o = given.resolved(source.num_vertices());
-  RegistrationStats stats;
-  stats.stages = o.stages;
-  Timer setup;
-  const Index n = source.num_vertices();
-  const Triangles& F = source.faces();
+// What every start of a RegistrationSystem shares: the model, the hard rows, the data weights,
+// the flags and the solver with its analysis (one numeric factor at a time).
+struct RegistrationSystem::Impl {
+  Impl(const Mesh& source_, const Mesh& target_, const SurfaceIndex& target_index,
+       const std::vector<MeshPoint>& fixed_, const Points& fixed_targets_,
+       const RegistrationOptions& given)
+      : source(source_),
+        fixed(fixed_),
+        fixed_targets(fixed_targets_),
+        o(given.resolved(source_.num_vertices())),
+        n(source_.num_vertices()),
+        scale(o.rest_scale > 0 ? o.rest_scale
+                               : std::sqrt(target_.area() / std::max(source_.area(), 1e-300))),
+        model(make_arap_model(source_, std::isfinite(scale) && scale > 0 ? scale : 1, o.weights)),
+        surface(target_, target_index,
+                signed_volume6(source_.vertices(), source_.faces()) *
+                        signed_volume6(target_.vertices(), target_.faces()) <
+                    0),
+        topo(edges(source_)),
+        solver(solver_options(o)) {
+    const Triangles& F = source.faces();
+    // Data weights: the source's vertex areas as shares of the total.
+    share = vertex_areas(source);
+    share /= std::max(share.sum(), 1e-300);
 
-  const Scalar scale =
-      o.rest_scale > 0 ? o.rest_scale : std::sqrt(target.area() / std::max(source.area(), 1e-300));
-  const ArapModel model =
-      make_arap_model(source, std::isfinite(scale) && scale > 0 ? scale : 1, o.weights);
-  const bool flip =
-      signed_volume6(source.vertices(), F) * signed_volume6(target.vertices(), target.faces()) < 0;
-  const TargetSurface surface(target, target_index, flip);
-
-  // Data weights: the source's vertex areas as shares of the total.
-  Vector share = vertex_areas(source);
-  share /= std::max(share.sum(), 1e-300);
-
-  // Hard rows: the fixed points (alpha^2 S^T S) and the unreferenced vertices (pinned).
-  Scalar mean_diag = 0;
-  for (Index i = 0; i < n; ++i) mean_diag += model.W.coeff(i, i);
-  mean_diag = std::max(mean_diag / n, 1e-300);
-  const Scalar alpha2 = o.constraint_weight * mean_diag;
-  std::vector<Triplet> t;
-  t.reserve(static_cast<std::size_t>(n + 9 * fixed.size()));
-  Points hard_rhs = Points::Zero(n, 3);
-  std::vector<std::uint8_t> locked(static_cast<std::size_t>(n), 0);
-  for (std::size_t k = 0; k < fixed.size(); ++k) {
-    const MeshPoint& p = fixed[k];
-    const int corners = p.is_vertex() ? 1 : 3;
-    for (int a = 0; a < corners; ++a) {
-      const Index va = p.vertices[static_cast<std::size_t>(a)];
-      locked[static_cast<std::size_t>(va)] = 1;
-      hard_rhs.row(va) += alpha2 * p.weights[a] * fixed_targets.row(static_cast<Index>(k));
-      for (int b = 0; b < corners; ++b)
-        t.emplace_back(va, p.vertices[static_cast<std::size_t>(b)],
-                       alpha2 * p.weights[a] * p.weights[b]);
-    }
-  }
-  std::vector<std::uint8_t> referenced(static_cast<std::size_t>(n), 0);
-  for (Index f = 0; f < F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) referenced[static_cast<std::size_t>(F(f, c))] = 1;
-  for (Index i = 0; i < n; ++i) {
-    t.emplace_back(i, i, 0.0);  // every diagonal entry in the pattern
-    if (!referenced[static_cast<std::size_t>(i)]) {
-      t.emplace_back(i, i, alpha2);
-      hard_rhs.row(i) += alpha2 * positions.row(i);
-      locked[static_cast<std::size_t>(i)] = 1;
-      share[i] = 0;
-    }
-  }
-  // Data vertices: all of them, or a spatially even subsample on large meshes (closest points
-  // are most of an iteration's cost, and 50k points describe a surface well enough).
-  int data_rings = 0;
-  const std::vector<std::uint8_t> data =
-      data_vertices(model.W, referenced, o.max_data_vertices, data_rings);
-  Index data_count = 0;
-  for (Index i = 0; i < n; ++i) {
-    if (!data[static_cast<std::size_t>(i)]) share[i] = 0;
-    data_count += data[static_cast<std::size_t>(i)];
-  }
-  share /= std::max(share.sum(), 1e-300);
-  stats.data_vertices = data_count;
-  // Coarse-to-fine: the first coarse_stages stages on a sparser independent set of the data
-  // vertices (their closest points are most of a stiff stage's cost, and a stiff stage moves
-  // the mesh as a whole), with their shares renormalised.
-  const std::vector<std::uint8_t> coarse =
-      o.coarse_stages > 0 ? independent_set(model.W, data, data_rings + o.coarse_rings) : data;
-  const Vector coarse_share = o.coarse_stages > 0 ? stage_shares(share, coarse) : share;
-  stats.coarse_data_vertices = count_of(coarse);
-  stats.coarse_stages = o.coarse_stages;
-
-  SparseMatrix hard(n, n);
-  hard.setFromTriplets(t.begin(), t.end());
-  SparseMatrix base = model.W + hard;
-  base.makeCompressed();
-  // Where each diagonal entry sits in base's value array, to add the stage's data weights.
-  std::vector<Index> diag_at(static_cast<std::size_t>(n), -1);
-  for (Index j = 0; j < n; ++j)
-    for (Index k = base.outerIndexPtr()[j]; k < base.outerIndexPtr()[j + 1]; ++k)
-      if (base.innerIndexPtr()[k] == j) diag_at[static_cast<std::size_t>(j)] = k;
-
-  // Correspondence flags: the hard vertices have no data term; source boundary vertices may
-  // land on the target's boundary.
-  const EdgeTopology topo = edges(source);
-  std::vector<std::uint8_t> flags(static_cast<std::size_t>(n), 0);
-  for (Index e = 0; e < topo.num_edges(); ++e)
-    if (topo.face_count[e] != 2)
-      for (int c = 0; c < 2; ++c)
-        flags[static_cast<std::size_t>(topo.endpoints(e, c))] |= kMayHitBoundary;
-  // ... and per stage, the vertices without a data term in it are skipped.
-  auto stage_flags = [&](const std::vector<std::uint8_t>& members) {
-    std::vector<std::uint8_t> f = flags;
-    for (Index i = 0; i < n; ++i)
-      if (locked[static_cast<std::size_t>(i)] || !members[static_cast<std::size_t>(i)])
-        f[static_cast<std::size_t>(i)] |= kSkipVertex;
-    return f;
-  };
-  const std::vector<std::uint8_t> fine_flags = stage_flags(data);
-  const std::vector<std::uint8_t> coarse_flags =
-      o.coarse_stages > 0 ? stage_flags(coarse) : fine_flags;
-
-  // Coverage term: target vertices, every k-th one above max_data_vertices.
-  std::vector<Index> target_samples;
-  if (o.coverage_weight > 0) {
-    const Index nt = target.num_vertices();
-    const Index stride =
-        o.max_data_vertices > 0
-            ? std::max<Index>(1, (nt + o.max_data_vertices - 1) / o.max_data_vertices)
-            : 1;
-    for (Index v = 0; v < nt; v += stride) target_samples.push_back(v);
-  }
-
-  SolverOptions so;
-  so.memory_limit_bytes = o.memory_limit_bytes;
-  CholeskySolver solver(so);
-  solver.analyze(base);
-  stats.setup_seconds += setup.seconds();
-
-  if (o.presmooth_iterations > 0) {
-    Points next = positions;
-    for (int sweep = 0; sweep < o.presmooth_iterations; ++sweep) {
-      for (Index i = 0; i < n; ++i) {
-        if (locked[static_cast<std::size_t>(i)]) continue;
-        Vec3 sum = Vec3::Zero();
-        int count = 0;
-        for (SparseMatrix::InnerIterator it(model.W, i); it; ++it)
-          if (it.row() != i) sum += positions.row(it.row()).transpose(), ++count;
-        if (count > 0) next.row(i) = 0.5 * positions.row(i) + 0.5 * (sum / count).transpose();
+    // Hard rows: the fixed points (alpha^2 S^T S) and the unreferenced vertices (pinned at
+    // their start positions: their right-hand side is added per start).
+    Scalar mean_diag = 0;
+    for (Index i = 0; i < n; ++i) mean_diag += model.W.coeff(i, i);
+    mean_diag = std::max(mean_diag / n, 1e-300);
+    alpha2 = o.constraint_weight * mean_diag;
+    std::vector<Triplet> t;
+    t.reserve(static_cast<std::size_t>(n + 9 * fixed.size()));
+    fixed_rhs = Points::Zero(n, 3);
+    locked.assign(static_cast<std::size_t>(n), 0);
+    for (std::size_t k = 0; k < fixed.size(); ++k) {
+      const MeshPoint& p = fixed[k];
+      const int corners = p.is_vertex() ? 1 : 3;
+      for (int a = 0; a < corners; ++a) {
+        const Index va = p.vertices[static_cast<std::size_t>(a)];
+        locked[static_cast<std::size_t>(va)] = 1;
+        fixed_rhs.row(va) += alpha2 * p.weights[a] * fixed_targets.row(static_cast<Index>(k));
+        for (int b = 0; b < corners; ++b)
+          t.emplace_back(va, p.vertices[static_cast<std::size_t>(b)],
+                         alpha2 * p.weights[a] * p.weights[b]);
       }
-      positions.swap(next);
     }
+    referenced.assign(static_cast<std::size_t>(n), 0);
+    for (Index f = 0; f < F.rows(); ++f)
+      for (int c = 0; c < 3; ++c) referenced[static_cast<std::size_t>(F(f, c))] = 1;
+    for (Index i = 0; i < n; ++i) {
+      t.emplace_back(i, i, 0.0);  // every diagonal entry in the pattern
+      if (!referenced[static_cast<std::size_t>(i)]) {
+        t.emplace_back(i, i, alpha2);
+        locked[static_cast<std::size_t>(i)] = 1;
+        share[i] = 0;
+      }
+    }
+    // Data vertices: all of them, or a spatially even subsample on large meshes (closest points
+    // are most of an iteration's cost, and 50k points describe a surface well enough).
+    int data_rings = 0;
+    data = data_vertices(model.W, referenced, o.max_data_vertices, data_rings);
+    for (Index i = 0; i < n; ++i) {
+      if (!data[static_cast<std::size_t>(i)]) share[i] = 0;
+      data_count += data[static_cast<std::size_t>(i)];
+    }
+    share /= std::max(share.sum(), 1e-300);
+    // Coarse-to-fine: the first coarse_stages stages on a sparser independent set of the data
+    // vertices (their closest points are most of a stiff stage's cost, and a stiff stage moves
+    // the mesh as a whole), with their shares renormalised.
+    coarse =
+        o.coarse_stages > 0 ? independent_set(model.W, data, data_rings + o.coarse_rings) : data;
+    coarse_share = o.coarse_stages > 0 ? stage_shares(share, coarse) : share;
+
+    SparseMatrix hard(n, n);
+    hard.setFromTriplets(t.begin(), t.end());
+    base = model.W + hard;
+    base.makeCompressed();
+    // Where each diagonal entry sits in base's value array, to add the stage's data weights.
+    diag_at.assign(static_cast<std::size_t>(n), -1);
+    for (Index j = 0; j < n; ++j)
+      for (Index k = base.outerIndexPtr()[j]; k < base.outerIndexPtr()[j + 1]; ++k)
+        if (base.innerIndexPtr()[k] == j) diag_at[static_cast<std::size_t>(j)] = k;
+
+    // Correspondence flags: the hard vertices have no data term; source boundary vertices may
+    // land on the target's boundary.
+    std::vector<std::uint8_t> flags(static_cast<std::size_t>(n), 0);
+    for (Index e = 0; e < topo.num_edges(); ++e)
+      if (topo.face_count[e] != 2)
+        for (int c = 0; c < 2; ++c)
+          flags[static_cast<std::size_t>(topo.endpoints(e, c))] |= kMayHitBoundary;
+    // ... and per stage, the vertices without a data term in it are skipped.
+    auto stage_flags = [&](const std::vector<std::uint8_t>& members) {
+      std::vector<std::uint8_t> f = flags;
+      for (Index i = 0; i < n; ++i)
+        if (locked[static_cast<std::size_t>(i)] || !members[static_cast<std::size_t>(i)])
+          f[static_cast<std::size_t>(i)] |= kSkipVertex;
+      return f;
+    };
+    fine_flags = stage_flags(data);
+    coarse_flags = o.coarse_stages > 0 ? stage_flags(coarse) : fine_flags;
+
+    // Coverage term: target vertices, every k-th one above max_data_vertices.
+    if (o.coverage_weight > 0) {
+      const Index nt = target_.num_vertices();
+      const Index stride =
+          o.max_data_vertices > 0
+              ? std::max<Index>(1, (nt + o.max_data_vertices - 1) / o.max_data_vertices)
+              : 1;
+      for (Index v = 0; v < nt; v += stride) target_samples.push_back(v);
+    }
+    solver.analyze(base);
+    ++analyses;
   }
 
-  if (o.warmup_iterations > 0) {  // ARAP with the landmarks alone: W + hard, one factorization
-    Timer wt;
-    solver.factorize(base);
-    stats.factorize_seconds += wt.seconds();
-    Matrix wrhs(n, 3), wx(n, 3);
-    for (int k = 0; k < o.warmup_iterations; ++k) {
-      const std::vector<Eigen::Matrix3d> R =
-          o.closed_form_rotations ? closed_form_rotations(model, positions, o.parallel)
-                                  : fit_rotations(model, positions, o.parallel);
-      wrhs = arap_rhs(model, R, o.parallel);
-      wrhs += hard_rhs;
-      solver.solve(wrhs, wx);
-      positions = wx;
-    }
-    stats.warmup_seconds = wt.seconds();
+  static SolverOptions solver_options(const RegistrationOptions& o) {
+    SolverOptions so;
+    so.memory_limit_bytes = o.memory_limit_bytes;
+    return so;
   }
 
-  // The stop rule's length: the mean edge length of the start.
-  Scalar mean_edge = 0;
-  for (Index e = 0; e < topo.num_edges(); ++e)
-    mean_edge += (positions.row(topo.endpoints(e, 0)) - positions.row(topo.endpoints(e, 1))).norm();
-  mean_edge /= std::max<Index>(1, topo.num_edges());
-  const Scalar stop_length = o.stop_displacement * mean_edge;
-
-  // The freeze (off with the coverage term, whose goals are not a pair to reuse): anchor_i is
-  // where vertex i was when its pair was last computed (every iteration for a vertex without a
-  // data term), steady_i the queries in a row that found the same face within freeze_length.
-  const bool freezing = o.freeze_iterations > 0 && o.coverage_weight <= 0;
-  const Scalar freeze_length = o.freeze_displacement * mean_edge;
-  Points anchor = positions;
-  std::vector<int> steady(static_cast<std::size_t>(n), 0);
-  std::vector<std::uint8_t> frozen;
-
-  const int per_stage = o.iterations / o.stages, extra = o.iterations % o.stages;
-  Matrix rhs(n, 3), x(n, 3);
-  Vector d(n);
-  int done = 0;
-  Correspondences corr;
-  for (int stage = 0; stage < o.stages; ++stage) {
-    Timer ft;
-    const bool coarse_stage = stage < o.coarse_stages;
-    const std::vector<std::uint8_t>& members = coarse_stage ? coarse_flags : fine_flags;
-    const Scalar ratio = o.stages > 1 ? static_cast<Scalar>(stage) / (o.stages - 1) : 1;
-    const Scalar lambda =
-        o.data_weight_start * std::pow(o.data_weight_end / o.data_weight_start, ratio);
-    d = lambda * (coarse_stage ? coarse_share : share);
-    SparseMatrix A = base;
-    for (Index i = 0; i < n; ++i) A.valuePtr()[diag_at[static_cast<std::size_t>(i)]] += d[i];
+  void factorize(const SparseMatrix& A) {
     solver.factorize(A);
-    stats.factorize_seconds += ft.seconds();
-    stats.setup_seconds += ft.seconds();
-    const int count = per_stage + (stage < extra ? 1 : 0);
-    for (int k = 0; k < count; ++k) {
-      Timer it, part;
-      const Points normals = vertex_normals(positions, F);
-      // Frozen: steady, and neither it nor a neighbour has moved since its pair was computed.
-      const bool freeze_now = freezing && done > 0;
-      if (freeze_now)
-        frozen = frozen_vertices(model.W, members, corr.hits, steady, positions, anchor,
-                                 freeze_length, o.freeze_iterations);
-      std::vector<std::uint8_t> query_flags = members;
-      if (freeze_now)
-        for (Index i = 0; i < n; ++i)
-          if (frozen[static_cast<std::size_t>(i)])
-            query_flags[static_cast<std::size_t>(i)] |= kSkipVertex;
-      Correspondences next =
-          find_correspondences(surface, positions, normals, o.correspondences, query_flags,
-                               o.parallel, done > 0 ? &corr : nullptr);
+    ++factorizations;
+  }
+
+  // One start's state through the stages.
+  struct Run {
+    Points* P = nullptr;
+    int warmup = 0;
+    RegistrationStats stats;
+    Points hard_rhs;
+    Scalar stop_length = 0, freeze_length = 0;
+    Points anchor;
+    std::vector<int> steady;
+    std::vector<std::uint8_t> frozen;
+    Correspondences corr;
+    int done = 0;
+  };
+
+  void iterate(Run& r, const std::vector<std::uint8_t>& members, int count);
+  void finish(Run& r);
+  std::vector<RegistrationStats> run(const std::vector<RegistrationStart>& starts,
+                                     double shared_seconds);
+
+  const Mesh& source;
+  const std::vector<MeshPoint> fixed;
+  const Points fixed_targets;
+  const RegistrationOptions o;
+  const Index n;
+  const Scalar scale;
+  const ArapModel model;
+  const TargetSurface surface;
+  const EdgeTopology topo;
+  Vector share, coarse_share, d;
+  Scalar alpha2 = 0;
+  Points fixed_rhs;  ///< alpha^2 S^T f of the fixed points
+  std::vector<std::uint8_t> locked, referenced, data, coarse, fine_flags, coarse_flags;
+  Index data_count = 0;
+  SparseMatrix base;
+  std::vector<Index> diag_at;
+  std::vector<Index> target_samples;
+  CholeskySolver solver;
+  Matrix rhs, x;  // scratch of an iteration
+  int analyses = 0, factorizations = 0;
+};
+
+// `count` iterations of one start in the current stage (whose factor the solver holds).
+void RegistrationSystem::Impl::iterate(Run& r, const std::vector<std::uint8_t>& members,
+                                       int count) {
+  const Triangles& F = source.faces();
+  RegistrationStats& stats = r.stats;
+  Points& positions = *r.P;
+  const bool freezing = o.freeze_iterations > 0 && o.coverage_weight <= 0;
+  for (int k = 0; k < count; ++k) {
+    Timer it, part;
+    const Points normals = vertex_normals(positions, F);
+    // Frozen: steady, and neither it nor a neighbour has moved since its pair was computed.
+    const bool freeze_now = freezing && r.done > 0;
+    if (freeze_now)
+      r.frozen = frozen_vertices(model.W, members, r.corr.hits, r.steady, positions, r.anchor,
+                                 r.freeze_length, o.freeze_iterations);
+    std::vector<std::uint8_t> query_flags = members;
+    if (freeze_now)
+      for (Index i = 0; i < n; ++i)
+        if (r.frozen[static_cast<std::size_t>(i)])
+          query_flags[static_cast<std::size_t>(i)] |= kSkipVertex;
+    Correspondences next =
+        find_correspondences(surface, positions, normals, o.correspondences, query_flags,
+                             o.parallel, r.done > 0 ? &r.corr : nullptr);
+    for (Index i = 0; i < n; ++i) {
+      const std::size_t si = static_cast<std::size_t>(i);
+      if (freeze_now && r.frozen[si]) {  // the last pair, as it was
+        next.hits[si] = r.corr.hits[si];
+        next.accepted[si] = r.corr.accepted[si];
+        next.targets.row(i) = r.corr.targets.row(i);
+        ++stats.frozen_pairs;
+        continue;
+      }
+      if (members[si] & kSkipVertex) {
+        if (freezing) r.anchor.row(i) = positions.row(i);
+        continue;
+      }
+      ++stats.queries;
+      if (freezing) {
+        const bool same =
+            r.done > 0 && r.corr.hits[si].found() && next.hits[si].found() &&
+            r.corr.hits[si].face == next.hits[si].face &&
+            (positions.row(i) - r.anchor.row(i)).squaredNorm() < r.freeze_length * r.freeze_length;
+        r.steady[si] = same ? r.steady[si] + 1 : 0;
+        r.anchor.row(i) = positions.row(i);
+      }
+    }
+    r.corr = std::move(next);
+    if (o.coverage_weight > 0) {
+      const Mesh current = source.with_vertices(positions);
+      const SurfaceIndex current_index(current);
+      const CoveragePulls pulls = coverage_pulls(surface, target_samples, current_index, normals,
+                                                 o.correspondences, o.parallel);
+      const Scalar beta = std::min<Scalar>(o.coverage_weight, 1);
       for (Index i = 0; i < n; ++i) {
         const std::size_t si = static_cast<std::size_t>(i);
-        if (freeze_now && frozen[si]) {  // the last pair, as it was
-          next.hits[si] = corr.hits[si];
-          next.accepted[si] = corr.accepted[si];
-          next.targets.row(i) = corr.targets.row(i);
-          ++stats.frozen_pairs;
-          continue;
-        }
-        if (members[si] & kSkipVertex) {
-          if (freezing) anchor.row(i) = positions.row(i);
-          continue;
-        }
-        ++stats.queries;
-        if (freezing) {
-          const bool same =
-              done > 0 && corr.hits[si].found() && next.hits[si].found() &&
-              corr.hits[si].face == next.hits[si].face &&
-              (positions.row(i) - anchor.row(i)).squaredNorm() < freeze_length * freeze_length;
-          steady[si] = same ? steady[si] + 1 : 0;
-          anchor.row(i) = positions.row(i);
-        }
-      }
-      corr = std::move(next);
-      if (o.coverage_weight > 0) {
-        const Mesh current = source.with_vertices(positions);
-        const SurfaceIndex current_index(current);
-        const CoveragePulls pulls = coverage_pulls(surface, target_samples, current_index, normals,
-                                                   o.correspondences, o.parallel);
-        const Scalar beta = std::min<Scalar>(o.coverage_weight, 1);
-        for (Index i = 0; i < n; ++i) {
-          const std::size_t si = static_cast<std::size_t>(i);
-          if (pulls.count[si] == 0 || (members[si] & kSkipVertex)) continue;
-          const Vec3 pulled = (positions.row(i) + pulls.displacement.row(i)).transpose();
-          const Vec3 c = corr.targets.row(i).transpose();
-          const Vec3 goal = corr.accepted[si] ? Vec3((1 - beta) * c + beta * pulled) : pulled;
-          corr.targets.row(i) = goal.transpose();
-        }
-      }
-      stats.closest_seconds += part.seconds();
-      part.reset();
-      const std::vector<Eigen::Matrix3d> R =
-          o.closed_form_rotations ? closed_form_rotations(model, positions, o.parallel)
-                                  : fit_rotations(model, positions, o.parallel);
-      stats.rotation_seconds += part.seconds();
-      part.reset();
-      rhs = arap_rhs(model, R, o.parallel);
-      rhs += hard_rhs;
-      rhs += d.asDiagonal() * corr.targets;
-      stats.rhs_seconds += part.seconds();
-      part.reset();
-      solver.solve(rhs, x);
-      Scalar moved = 0;  // the largest displacement of this iteration
-      for (Index i = 0; i < n; ++i)
-        moved = std::max(moved, (x.row(i) - positions.row(i)).squaredNorm());
-      moved = std::sqrt(moved);
-      positions = x;
-      stats.solve_seconds += part.seconds();
-      stats.iteration_seconds.push_back(it.seconds());
-      ++done;
-      report_progress(o.progress, "register", done, o.iterations);
-      // Converged within this stage: the remaining iterations would move nothing that matters.
-      if (o.stop_displacement > 0 && moved <= stop_length) {
-        stats.stopped_early += count - 1 - k;
-        break;
+        if (pulls.count[si] == 0 || (members[si] & kSkipVertex)) continue;
+        const Vec3 pulled = (positions.row(i) + pulls.displacement.row(i)).transpose();
+        const Vec3 c = r.corr.targets.row(i).transpose();
+        const Vec3 goal = r.corr.accepted[si] ? Vec3((1 - beta) * c + beta * pulled) : pulled;
+        r.corr.targets.row(i) = goal.transpose();
       }
     }
+    stats.closest_seconds += part.seconds();
+    part.reset();
+    const std::vector<Eigen::Matrix3d> R = o.closed_form_rotations
+                                               ? closed_form_rotations(model, positions, o.parallel)
+                                               : fit_rotations(model, positions, o.parallel);
+    stats.rotation_seconds += part.seconds();
+    part.reset();
+    rhs = arap_rhs(model, R, o.parallel);
+    rhs += r.hard_rhs;
+    rhs += d.asDiagonal() * r.corr.targets;
+    stats.rhs_seconds += part.seconds();
+    part.reset();
+    solver.solve(rhs, x);
+    Scalar moved = 0;  // the largest displacement of this iteration
+    for (Index i = 0; i < n; ++i)
+      moved = std::max(moved, (x.row(i) - positions.row(i)).squaredNorm());
+    moved = std::sqrt(moved);
+    positions = x;
+    stats.solve_seconds += part.seconds();
+    stats.iteration_seconds.push_back(it.seconds());
+    ++r.done;
+    report_progress(o.progress, "register", r.done, o.iterations);
+    // Converged within this stage: the remaining iterations would move nothing that matters.
+    if (o.stop_displacement > 0 && moved <= r.stop_length) {
+      stats.stopped_early += count - 1 - k;
+      break;
+    }
   }
-  stats.iterations = done;
+}
+
+// After the stages: the last pairs' figures, the fold repair, the on-sheet pass and the exact
+// fixed points of one start.
+void RegistrationSystem::Impl::finish(Run& r) {
+  RegistrationStats& stats = r.stats;
+  Points& positions = *r.P;
+  const bool freezing = o.freeze_iterations > 0 && o.coverage_weight <= 0;
+  stats.iterations = r.done;
   // Over the last iteration's pairs, frozen ones included.
   Index accepted = 0;
   Scalar accepted_distance = 0;
-  for (std::size_t i = 0; i < corr.accepted.size(); ++i)
-    if (corr.accepted[i]) ++accepted, accepted_distance += corr.hits[i].distance;
+  for (std::size_t i = 0; i < r.corr.accepted.size(); ++i)
+    if (r.corr.accepted[i]) ++accepted, accepted_distance += r.corr.hits[i].distance;
   stats.mean_distance =
-      freezing && accepted > 0 ? accepted_distance / accepted : corr.mean_accepted_distance;
+      freezing && accepted > 0 ? accepted_distance / accepted : r.corr.mean_accepted_distance;
   stats.accepted_share = static_cast<Scalar>(accepted) / std::max<Index>(1, data_count);
-  stats.rejected_normal = corr.rejected_normal;
-  stats.rejected_distance = corr.rejected_distance;
-  stats.rejected_boundary = corr.rejected_boundary;
+  stats.rejected_normal = r.corr.rejected_normal;
+  stats.rejected_distance = r.corr.rejected_distance;
+  stats.rejected_boundary = r.corr.rejected_boundary;
 
   if (o.repair_folds) {
     Timer fr;
-    const FoldRepairResult r = repair_folds(source, topo, model, positions, locked, o.fold_repair);
-    stats.folds_before = r.folds_before;
-    stats.folds_after = r.folds_after;
-    stats.fold_repair_rounds = r.rounds;
-    stats.fold_repair_vertices = r.vertices_moved;
+    const FoldRepairResult f = repair_folds(source, topo, model, positions, locked, o.fold_repair);
+    stats.folds_before = f.folds_before;
+    stats.folds_after = f.folds_after;
+    stats.fold_repair_rounds = f.rounds;
+    stats.fold_repair_vertices = f.vertices_moved;
     stats.fold_repair_seconds = fr.seconds();
   } else {
     stats.folds_before = stats.folds_after =
@@ -513,13 +510,13 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
 
   if (o.on_sheet_pass) {
     Timer os;
-    const OnSheetResult r = move_onto_own_sheet(source, topo, surface, positions, &model, locked,
+    const OnSheetResult s = move_onto_own_sheet(source, topo, surface, positions, &model, locked,
                                                 o.correspondences, o.on_sheet, o.parallel);
-    stats.on_sheet_candidates = r.candidates;
-    stats.on_sheet_moved = r.moved;
-    stats.on_sheet_undone = r.undone;
-    stats.on_sheet_mean_move = r.mean_move;
-    stats.on_sheet_max_move = r.max_move;
+    stats.on_sheet_candidates = s.candidates;
+    stats.on_sheet_moved = s.moved;
+    stats.on_sheet_undone = s.undone;
+    stats.on_sheet_mean_move = s.mean_move;
+    stats.on_sheet_max_move = s.max_move;
     stats.on_sheet_folds =
         static_cast<Index>(find_folds(source, topo, positions).folded_faces.size());
     stats.on_sheet_seconds = os.seconds();
@@ -535,6 +532,185 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
   }
   if (!positions.allFinite())
     throw NumericalError("register_surface: the registered positions are not finite");
+}
+
+std::vector<RegistrationStats> RegistrationSystem::Impl::run(
+    const std::vector<RegistrationStart>& starts, double shared_seconds) {
+  for (const RegistrationStart& s : starts) {
+    if (s.positions == nullptr)
+      throw_input_error("RegistrationSystem::register_starts", "", "a start without positions");
+    check_positions(source, *s.positions);
+  }
+  std::vector<Run> runs(starts.size());
+  // Shared work (setup, factorizations) is counted in the first start's stats, each start's own
+  // work in its own; `own[s]` is start s's wall time outside the shared parts.
+  std::vector<double> own(starts.size(), 0);
+  const int stages = o.stages;
+  for (std::size_t s = 0; s < starts.size(); ++s) {
+    Timer own_t;
+    Run& r = runs[s];
+    r.P = starts[s].positions;
+    r.warmup = starts[s].warmup_iterations >= 0 ? starts[s].warmup_iterations : o.warmup_iterations;
+    r.stats.stages = stages;
+    r.stats.data_vertices = data_count;
+    r.stats.coarse_data_vertices = count_of(coarse);
+    r.stats.coarse_stages = o.coarse_stages;
+    Points& positions = *r.P;
+    // The unreferenced vertices stay at their start positions.
+    r.hard_rhs = fixed_rhs;
+    for (Index i = 0; i < n; ++i)
+      if (!referenced[static_cast<std::size_t>(i)]) r.hard_rhs.row(i) += alpha2 * positions.row(i);
+    if (o.presmooth_iterations > 0) {
+      Points next = positions;
+      for (int sweep = 0; sweep < o.presmooth_iterations; ++sweep) {
+        for (Index i = 0; i < n; ++i) {
+          if (locked[static_cast<std::size_t>(i)]) continue;
+          Vec3 sum = Vec3::Zero();
+          int count = 0;
+          for (SparseMatrix::InnerIterator it(model.W, i); it; ++it)
+            if (it.row() != i) sum += positions.row(it.row()).transpose(), ++count;
+          if (count > 0) next.row(i) = 0.5 * positions.row(i) + 0.5 * (sum / count).transpose();
+        }
+        positions.swap(next);
+      }
+    }
+    own[s] += own_t.seconds();
+  }
+  rhs.resize(n, 3);
+  x.resize(n, 3);
+
+  // The warm-ups (ARAP with the landmarks alone): W + hard, one factorization for all of them.
+  bool warm_factor = false;
+  for (Run& r : runs) {
+    if (r.warmup <= 0) continue;
+    Timer wt;
+    if (!warm_factor) {
+      factorize(base);
+      warm_factor = true;
+      r.stats.factorize_seconds += wt.seconds();
+    }
+    Points& positions = *r.P;
+    for (int k = 0; k < r.warmup; ++k) {
+      const std::vector<Eigen::Matrix3d> R =
+          o.closed_form_rotations ? closed_form_rotations(model, positions, o.parallel)
+                                  : fit_rotations(model, positions, o.parallel);
+      rhs = arap_rhs(model, R, o.parallel);
+      rhs += r.hard_rhs;
+      solver.solve(rhs, x);
+      positions = x;
+    }
+    r.stats.warmup_seconds = wt.seconds();
+    own[static_cast<std::size_t>(&r - runs.data())] += r.stats.warmup_seconds;
+  }
+
+  for (std::size_t s = 0; s < runs.size(); ++s) {
+    Timer own_t;
+    Run& r = runs[s];
+    const Points& positions = *r.P;
+    // The stop rule's length: the mean edge length of the start.
+    Scalar mean_edge = 0;
+    for (Index e = 0; e < topo.num_edges(); ++e)
+      mean_edge +=
+          (positions.row(topo.endpoints(e, 0)) - positions.row(topo.endpoints(e, 1))).norm();
+    mean_edge /= std::max<Index>(1, topo.num_edges());
+    r.stop_length = o.stop_displacement * mean_edge;
+    // The freeze (off with the coverage term, whose goals are not a pair to reuse): anchor_i is
+    // where vertex i was when its pair was last computed (every iteration for a vertex without a
+    // data term), steady_i the queries in a row that found the same face within freeze_length.
+    r.freeze_length = o.freeze_displacement * mean_edge;
+    r.anchor = positions;
+    r.steady.assign(static_cast<std::size_t>(n), 0);
+    own[s] += own_t.seconds();
+  }
+
+  // Stage by stage: one numeric factorization, then every start's iterations of that stage.
+  const int per_stage = o.iterations / stages, extra = o.iterations % stages;
+  d.resize(n);
+  double factorize_seconds = 0;
+  for (int stage = 0; stage < stages; ++stage) {
+    Timer ft;
+    const bool coarse_stage = stage < o.coarse_stages;
+    const std::vector<std::uint8_t>& members = coarse_stage ? coarse_flags : fine_flags;
+    const Scalar ratio = stages > 1 ? static_cast<Scalar>(stage) / (stages - 1) : 1;
+    const Scalar lambda =
+        o.data_weight_start * std::pow(o.data_weight_end / o.data_weight_start, ratio);
+    d = lambda * (coarse_stage ? coarse_share : share);
+    SparseMatrix A = base;
+    for (Index i = 0; i < n; ++i) A.valuePtr()[diag_at[static_cast<std::size_t>(i)]] += d[i];
+    factorize(A);
+    factorize_seconds += ft.seconds();
+    const int count = per_stage + (stage < extra ? 1 : 0);
+    for (std::size_t s = 0; s < runs.size(); ++s) {
+      Timer own_t;
+      iterate(runs[s], members, count);
+      own[s] += own_t.seconds();
+    }
+  }
+  for (std::size_t s = 0; s < runs.size(); ++s) {
+    Timer own_t;
+    finish(runs[s]);
+    own[s] += own_t.seconds();
+  }
+
+  std::vector<RegistrationStats> stats;
+  stats.reserve(runs.size());
+  for (std::size_t s = 0; s < runs.size(); ++s) {
+    RegistrationStats& st = runs[s].stats;
+    if (s == 0) {
+      st.setup_seconds = shared_seconds + factorize_seconds;
+      st.factorize_seconds += factorize_seconds;
+    }
+    st.seconds = own[s] + (s == 0 ? shared_seconds + factorize_seconds : 0);
+    stats.push_back(std::move(st));
+  }
+  return stats;
+}
+
+RegistrationSystem::RegistrationSystem(const Mesh& source, const Mesh& target,
+                                       const SurfaceIndex& target_index,
+                                       const std::vector<MeshPoint>& fixed,
+                                       const Points& fixed_targets,
+                                       const RegistrationOptions& options) {
+  Timer setup;
+  check_faces(source, target);
+  check_fixed(source, fixed, fixed_targets);
+  impl_ = std::make_unique<Impl>(source, target, target_index, fixed, fixed_targets, options);
+  setup_seconds_ = setup.seconds();
+}
+
+RegistrationSystem::~RegistrationSystem() = default;
+RegistrationSystem::RegistrationSystem(RegistrationSystem&&) noexcept = default;
+RegistrationSystem& RegistrationSystem::operator=(RegistrationSystem&&) noexcept = default;
+
+std::vector<RegistrationStats> RegistrationSystem::register_starts(
+    const std::vector<RegistrationStart>& starts) {
+  if (!impl_) throw UsageError("RegistrationSystem: used after a move");
+  std::vector<RegistrationStats> stats = impl_->run(starts, setup_seconds_);
+  if (!starts.empty()) setup_seconds_ = 0;  // counted once, in the first start's stats
+  return stats;
+}
+
+RegistrationStats RegistrationSystem::register_start(Points& positions) {
+  return std::move(register_starts({{&positions, -1}}).front());
+}
+
+int RegistrationSystem::analyses() const { return impl_ ? impl_->analyses : 0; }
+int RegistrationSystem::factorizations() const { return impl_ ? impl_->factorizations : 0; }
+const RegistrationOptions& RegistrationSystem::options() const {
+  if (!impl_) throw UsageError("RegistrationSystem: used after a move");
+  return impl_->o;
+}
+
+RegistrationStats register_surface(const Mesh& source, const Mesh& target,
+                                   const SurfaceIndex& target_index,
+                                   const std::vector<MeshPoint>& fixed, const Points& fixed_targets,
+                                   Points& positions, const RegistrationOptions& options) {
+  Timer total;
+  check_faces(source, target);
+  check_positions(source, positions);
+  check_fixed(source, fixed, fixed_targets);
+  RegistrationSystem system(source, target, target_index, fixed, fixed_targets, options);
+  RegistrationStats stats = system.register_start(positions);
   stats.seconds = total.seconds();
   return stats;
 }

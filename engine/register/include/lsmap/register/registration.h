@@ -16,6 +16,7 @@
 /// matrix W + lambda diag(A_i / A) + alpha^2 S^T S stays fixed within a stage.
 
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "lsmap/core/progress.h"
@@ -174,6 +175,8 @@ struct RegistrationStats {
   Index queries = 0, frozen_pairs = 0;
 };
 
+/// The one-off registration (RegistrationSystem with one start).
+///
 /// Moves `positions` (one row per vertex of `source`: the current M', source's connectivity) onto
 /// the surface of `target` while keeping source's local shape; the points `fixed` (on source)
 /// stay at `fixed_targets` (one row each; hard constraints: the user's landmarks).
@@ -188,6 +191,68 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
                                    const SurfaceIndex& target_index,
                                    const std::vector<MeshPoint>& fixed, const Points& fixed_targets,
                                    Points& positions, const RegistrationOptions& options = {});
+
+/// One start of RegistrationSystem::register_starts(): the positions it moves (one row per
+/// source vertex; the registered M' on return) and its ARAP warm-up.
+struct RegistrationStart {
+  Points* positions = nullptr;
+  /// Pure ARAP iterations before the first stage (RegistrationOptions::warmup_iterations);
+  /// negative: the system's options'.
+  int warmup_iterations = -1;
+};
+
+/// register_surface() split into a precomputation and any number of starts (libigl's
+/// min_quad_with_fixed precompute/solve split; geometry-central's HeatMethodDistanceSolver
+/// beside its one-off function): the ARAP model, the hard rows, the data weights, the target's
+/// surface data and the symbolic analysis of W + lambda diag(A_i / A) + alpha^2 S^T S depend on
+/// the source, the target, the fixed points and the options, not on the start, so they are
+/// computed once, by the constructor. register_starts() then runs its starts stage by stage:
+/// one numeric factorization per stage (and one of W + the hard rows for the warm-ups), every
+/// start's iterations of that stage on it, then each start's fold repair and on-sheet pass.
+/// Each start ends exactly (bit for bit) where register_surface() from that start would.
+///
+/// Memory: the model and one numeric factor (the current stage's) at a time, plus one n x 3
+/// state per start of the call; the factor is not kept per stage, so a later
+/// register_starts() call refactorizes its stages (but does not analyze again).
+///
+/// `source`, `target` and `target_index` must outlive the system; `fixed` and
+/// `fixed_targets` are copied. Not safe for concurrent calls on one object.
+class RegistrationSystem {
+ public:
+  /// The precomputation (no factorization yet).
+  /// @throws InputError if the source or target has no faces, fixed and fixed_targets differ
+  ///         in length or a fixed point is out of range (as register_surface()).
+  /// @throws ResourceError / NumericalError as register_surface().
+  RegistrationSystem(const Mesh& source, const Mesh& target, const SurfaceIndex& target_index,
+                     const std::vector<MeshPoint>& fixed, const Points& fixed_targets,
+                     const RegistrationOptions& options = {});
+  ~RegistrationSystem();
+  RegistrationSystem(RegistrationSystem&&) noexcept;
+  RegistrationSystem& operator=(RegistrationSystem&&) noexcept;
+  RegistrationSystem(const RegistrationSystem&) = delete;
+  RegistrationSystem& operator=(const RegistrationSystem&) = delete;
+
+  /// Registers every start (see the class comment); one RegistrationStats per start, in their
+  /// order. The shared work (the constructor's setup, the first time; the factorizations of
+  /// this call) is counted in the first start's setup_seconds, factorize_seconds and seconds,
+  /// each start's own work in its own.
+  /// @throws InputError if a start has no positions, not one row per source vertex or
+  ///         non-finite ones; ResourceError / NumericalError as register_surface().
+  std::vector<RegistrationStats> register_starts(const std::vector<RegistrationStart>& starts);
+  /// register_starts() with one start and the options' warm-up.
+  RegistrationStats register_start(Points& positions);
+
+  /// Symbolic analyses done (1 after construction) and numeric factorizations so far.
+  int analyses() const;
+  int factorizations() const;
+  /// The options, resolved for the source's size.
+  const RegistrationOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  double setup_seconds_ = 0;  ///< the constructor's, until a start has been charged with it
+};
 
 /// The freeze rule of register_surface() (RegistrationOptions::freeze_iterations), one
 /// iteration: vertex i is frozen (its last pair is reused, no query) when it has a data term
