@@ -381,5 +381,79 @@ TEST(Registration, RejectsBadInput) {
                InputError);
 }
 
+// Bit for bit: every coordinate the same double.
+bool same_bits(const Points& a, const Points& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() && (a.array() == b.array()).all();
+}
+
+TEST(RegistrationSystem, StartsTogetherGiveExactlyWhatSeparateRegistrationsGive) {
+  // The pipeline's `best` start: one side registered from a least-squares map and from the mesh
+  // itself with a warm-up, then a retry from a third start. Through one system the analysis is
+  // done once and each stage factorized once for the two starts together; the maps must be
+  // those of separate register_surface() calls to the last bit. The source has a vertex no face
+  // references, at a different place in each start: it stays where its start put it (its hard
+  // row's right-hand side is the start's, not shared).
+  const BentStrip s;
+  Points V = s.source.vertices();
+  V.conservativeResize(V.rows() + 1, 3);
+  V.row(V.rows() - 1) = Vec3(9, 9, 9).transpose();
+  const Mesh source(V, s.source.faces());
+  const SurfaceIndex index(s.target);
+  RegistrationOptions o;
+  o.iterations = 10;  // 4 stages of 3, 3, 2, 2: the stages' split is per start too
+  const int warmup = 12;
+  auto with_loose = [&](Points P, Scalar at) {
+    P.conservativeResize(P.rows() + 1, 3);
+    P.row(P.rows() - 1) = Vec3(at, -at, 2 * at).transpose();
+    return P;
+  };
+  const Points ls = with_loose(s.ls_start(), 5), flat = with_loose(s.source.vertices(), 7);
+  const Points third = with_loose(0.5 * (s.ls_start() + s.source.vertices()), 3);
+
+  Points ref_ls = ls, ref_flat = flat, ref_third = third;
+  const RegistrationStats st_ls =
+      register_surface(source, s.target, index, s.fixed, s.fixed_targets, ref_ls, o);
+  RegistrationOptions ow = o;
+  ow.warmup_iterations = warmup;
+  const RegistrationStats st_flat =
+      register_surface(source, s.target, index, s.fixed, s.fixed_targets, ref_flat, ow);
+  register_surface(source, s.target, index, s.fixed, s.fixed_targets, ref_third, o);
+
+  RegistrationSystem system(source, s.target, index, s.fixed, s.fixed_targets, o);
+  EXPECT_EQ(system.analyses(), 1);
+  EXPECT_EQ(system.factorizations(), 0);
+  Points a = ls, b = flat, c = third;
+  const std::vector<RegistrationStats> st = system.register_starts({{&a, -1}, {&b, warmup}});
+  ASSERT_EQ(st.size(), 2u);
+  EXPECT_EQ(system.analyses(), 1);
+  EXPECT_EQ(system.factorizations(), 4 + 1);  // the stages once, W + hard rows for the warm-up
+  EXPECT_TRUE(same_bits(a, ref_ls));
+  EXPECT_TRUE(same_bits(b, ref_flat));
+  EXPECT_FALSE(same_bits(a, b));
+  EXPECT_NEAR(a(a.rows() - 1, 0), 5, 1e-9);  // the loose vertex stays at its own start
+  EXPECT_NEAR(b(b.rows() - 1, 0), 7, 1e-9);
+  EXPECT_EQ(st[0].iterations, st_ls.iterations);
+  EXPECT_EQ(st[1].iterations, st_flat.iterations);
+  EXPECT_EQ(st[0].queries, st_ls.queries);
+  EXPECT_EQ(st[1].queries, st_flat.queries);
+  EXPECT_EQ(st[1].folds_after, st_flat.folds_after);
+  EXPECT_GT(st[1].warmup_seconds, 0);
+  EXPECT_EQ(st[0].warmup_seconds, 0);
+  EXPECT_GT(st[0].setup_seconds, 0);  // the shared setup is the first start's
+  EXPECT_EQ(st[1].setup_seconds, 0);
+
+  // The retry: the kept system refactorizes its stages, but does not analyze again.
+  system.register_start(c);
+  EXPECT_TRUE(same_bits(c, ref_third));
+  EXPECT_EQ(system.analyses(), 1);
+  EXPECT_EQ(system.factorizations(), 5 + 4);
+
+  Points wrong = ls.topRows(10);
+  EXPECT_THROW(system.register_start(wrong), InputError);
+  EXPECT_THROW(system.register_starts({{nullptr, -1}}), InputError);
+  EXPECT_THROW(RegistrationSystem(source, s.target, index, s.fixed, s.fixed_targets.topRows(2)),
+               InputError);
+}
+
 }  // namespace
 }  // namespace lsmap
