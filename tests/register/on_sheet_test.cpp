@@ -80,6 +80,31 @@ TEST(OnSheet, VerticesOfAThinPartNearerTheOppositeSheetGoOntoTheirOwn) {
     for (Index f = 0; f < slab.num_faces(); ++f)
       EXPECT_GT(normal_of(Q, slab.faces(), f).dot(normal_of(P, slab.faces(), f)), 0) << f;
   }
+
+  // The stiff stage's factorization through a cache (RegistrationSystem's starts share one):
+  // made once, reused by a pass from another start, and the results are those without it, bit
+  // for bit.
+  OnSheetCache cache;
+  Points Q0 = P, Q1 = P, R1 = P;
+  Q1.col(2).array() *= 0.5;
+  R1.col(2).array() *= 0.5;
+  move_onto_own_sheet(slab, edges(slab), target, Q0, &model, locked, CorrespondenceOptions{}, {},
+                      true, &cache);
+  EXPECT_EQ(cache.factorizations, 1);
+  move_onto_own_sheet(slab, edges(slab), target, Q1, &model, locked, CorrespondenceOptions{}, {},
+                      true, &cache);
+  EXPECT_EQ(cache.factorizations, 1);
+  Points Q = P;
+  move_onto_own_sheet(slab, edges(slab), target, Q, &model, locked, CorrespondenceOptions{});
+  move_onto_own_sheet(slab, edges(slab), target, R1, &model, locked, CorrespondenceOptions{});
+  EXPECT_TRUE((Q0.array() == Q.array()).all());
+  EXPECT_TRUE((Q1.array() == R1.array()).all());
+  EXPECT_FALSE((Q1.array() == Q0.array()).all());
+  std::vector<std::uint8_t> fewer = locked;
+  fewer[static_cast<std::size_t>(pinned)] = 0;  // another set of free vertices
+  EXPECT_THROW(move_onto_own_sheet(slab, edges(slab), target, Q, &model, fewer,
+                                   CorrespondenceOptions{}, {}, true, &cache),
+               UsageError);
 }
 
 TEST(OnSheet, AProjectionThatWouldCollapseAFaceIsTakenBack) {

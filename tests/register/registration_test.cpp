@@ -447,6 +447,7 @@ TEST(RegistrationSystem, StartsTogetherGiveExactlyWhatSeparateRegistrationsGive)
   EXPECT_TRUE(same_bits(c, ref_third));
   EXPECT_EQ(system.analyses(), 1);
   EXPECT_EQ(system.factorizations(), 5 + 4);
+  EXPECT_EQ(system.on_sheet_factorizations(), 1);  // the on-sheet pass's, shared by all three
 
   Points wrong = ls.topRows(10);
   EXPECT_THROW(system.register_start(wrong), InputError);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 
 #include "lsmap/core/error.h"
@@ -10,6 +11,11 @@
 #include "lsmap/solve/cholesky.h"
 
 namespace lsmap {
+
+OnSheetCache::OnSheetCache() = default;
+OnSheetCache::~OnSheetCache() = default;
+OnSheetCache::OnSheetCache(OnSheetCache&&) noexcept = default;
+OnSheetCache& OnSheetCache::operator=(OnSheetCache&&) noexcept = default;
 
 namespace {
 
@@ -28,10 +34,12 @@ Points face_normals(const Points& V, const Triangles& F) {
 // `data_weight` (vertex area shares, as register_surface), pairs found anew each iteration
 // (rejected ones pull to their own position), the kSkipVertex vertices fixed. Returns the
 // positions it reaches (P0 is not changed).
+// `cache` (optional) holds the stage's factorization from an earlier pass over the same source,
+// model, flags and data weight (OnSheetCache), or receives this one's.
 Points solve_stage(const Mesh& source, const ArapModel& model, const TargetSurface& target,
                    const Points& P0, const std::vector<std::uint8_t>& flags,
-                   const CorrespondenceOptions& copts, const OnSheetOptions& options,
-                   bool parallel) {
+                   const CorrespondenceOptions& copts, const OnSheetOptions& options, bool parallel,
+                   OnSheetCache* cache) {
   const Index n = source.num_vertices();
   const SparseMatrix& W = model.W;
   Vector area = vertex_areas(source);
@@ -46,19 +54,29 @@ Points solve_stage(const Mesh& source, const ArapModel& model, const TargetSurfa
   Points P = P0;
   if (m == 0) return P;
   const Scalar tie = 1e-8 * model.mean_weight;  // a free part that touches no fixed vertex
-  std::vector<Triplet> t;
-  for (Index k = 0; k < m; ++k) {
-    const Index i = free[static_cast<std::size_t>(k)];
-    for (SparseMatrix::InnerIterator it(W, i); it; ++it) {
-      const Index j = local[static_cast<std::size_t>(it.row())];
-      if (j >= 0) t.emplace_back(j, k, it.value());
+  std::unique_ptr<CholeskySolver> own;
+  if (cache == nullptr || !cache->solver) {
+    std::vector<Triplet> t;
+    for (Index k = 0; k < m; ++k) {
+      const Index i = free[static_cast<std::size_t>(k)];
+      for (SparseMatrix::InnerIterator it(W, i); it; ++it) {
+        const Index j = local[static_cast<std::size_t>(it.row())];
+        if (j >= 0) t.emplace_back(j, k, it.value());
+      }
+      t.emplace_back(k, k, options.data_weight * area[i] + tie);
     }
-    t.emplace_back(k, k, options.data_weight * area[i] + tie);
+    SparseMatrix A(m, m);
+    A.setFromTriplets(t.begin(), t.end());
+    own = std::make_unique<CholeskySolver>();
+    own->compute(A);
+    if (cache != nullptr) {
+      cache->solver = std::move(own);
+      ++cache->factorizations;
+    }
   }
-  SparseMatrix A(m, m);
-  A.setFromTriplets(t.begin(), t.end());
-  CholeskySolver solver;
-  solver.compute(A);
+  if (cache != nullptr && cache->solver->rows() != m)
+    throw UsageError("move_onto_own_sheet: the cache was made for another set of free vertices");
+  const CholeskySolver& solver = cache != nullptr ? *cache->solver : *own;
   Matrix rhs(m, 3), x(m, 3);
   for (int it = 0; it < options.solve_iterations; ++it) {
     const Points normals = vertex_normals(P, source.faces());
@@ -85,7 +103,7 @@ OnSheetResult move_onto_own_sheet(const Mesh& source, const EdgeTopology& topo,
                                   const TargetSurface& target, Points& P, const ArapModel* model,
                                   const std::vector<std::uint8_t>& locked,
                                   const CorrespondenceOptions& copts, const OnSheetOptions& options,
-                                  bool parallel) {
+                                  bool parallel, OnSheetCache* cache) {
   const Index n = source.num_vertices();
   if (P.rows() != n || (!locked.empty() && static_cast<Index>(locked.size()) != n) ||
       (model != nullptr && model->rest.rows() != n))
@@ -211,7 +229,8 @@ OnSheetResult move_onto_own_sheet(const Mesh& source, const EdgeTopology& topo,
   std::vector<std::uint8_t> go(static_cast<std::size_t>(n), 0);
   if (model != nullptr && options.solve_iterations > 0 && options.data_weight > 0) {
     // A last stiff stage: ARAP with the data term at data_weight, the locked vertices fixed.
-    const Points goal = solve_stage(source, *model, target, P, flags, copts, options, parallel);
+    const Points goal =
+        solve_stage(source, *model, target, P, flags, copts, options, parallel, cache);
     for (Index i = 0; i < n; ++i)
       go[static_cast<std::size_t>(i)] = !(flags[static_cast<std::size_t>(i)] & kSkipVertex);
     result.undone += guarded_move(goal, go);

@@ -380,7 +380,8 @@ struct RegistrationSystem::Impl {
   std::vector<Index> diag_at;
   std::vector<Index> target_samples;
   CholeskySolver solver;
-  Matrix rhs, x;  // scratch of an iteration
+  OnSheetCache on_sheet_cache;  // the on-sheet pass's stiff stage, the same for every start
+  Matrix rhs, x;                // scratch of an iteration
   int analyses = 0, factorizations = 0;
 };
 
@@ -510,8 +511,9 @@ void RegistrationSystem::Impl::finish(Run& r) {
 
   if (o.on_sheet_pass) {
     Timer os;
-    const OnSheetResult s = move_onto_own_sheet(source, topo, surface, positions, &model, locked,
-                                                o.correspondences, o.on_sheet, o.parallel);
+    const OnSheetResult s =
+        move_onto_own_sheet(source, topo, surface, positions, &model, locked, o.correspondences,
+                            o.on_sheet, o.parallel, &on_sheet_cache);
     stats.on_sheet_candidates = s.candidates;
     stats.on_sheet_moved = s.moved;
     stats.on_sheet_undone = s.undone;
@@ -696,6 +698,9 @@ RegistrationStats RegistrationSystem::register_start(Points& positions) {
 
 int RegistrationSystem::analyses() const { return impl_ ? impl_->analyses : 0; }
 int RegistrationSystem::factorizations() const { return impl_ ? impl_->factorizations : 0; }
+int RegistrationSystem::on_sheet_factorizations() const {
+  return impl_ ? impl_->on_sheet_cache.factorizations : 0;
+}
 const RegistrationOptions& RegistrationSystem::options() const {
   if (!impl_) throw UsageError("RegistrationSystem: used after a move");
   return impl_->o;

@@ -17,6 +17,7 @@
 /// vertices) are never moved. Measurements: docs/registration.md, "Flips: the on-sheet pass".
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "lsmap/mesh/topology.h"
@@ -60,16 +61,36 @@ struct OnSheetResult {
   int rounds = 0;        ///< rounds run (a round that moves nothing ends the pass)
 };
 
+class CholeskySolver;
+
+/// The factorization of the pass's stiff stage (the free vertices' ARAP matrix plus the data
+/// term at `data_weight`), which depends on the source, the model, the locked vertices and
+/// options.data_weight but not on the positions: passes over several starts of one
+/// registration (RegistrationSystem) share it. Empty until the first pass given it; only for
+/// passes with the same source, model, locks and options (a different count of free vertices
+/// throws UsageError, anything else is the caller's to keep the same).
+struct OnSheetCache {
+  OnSheetCache();
+  ~OnSheetCache();
+  OnSheetCache(OnSheetCache&&) noexcept;
+  OnSheetCache& operator=(OnSheetCache&&) noexcept;
+  std::unique_ptr<CholeskySolver> solver;
+  int factorizations = 0;  ///< stiff-stage factorizations made into this cache
+};
+
 /// The on-sheet pass (see the file comment) on `positions` (one row per vertex of `source`,
 /// `topology` = edges(source)). Pairs are found with `correspondences` (exact queries, the
 /// normals of the current positions); `locked` (one entry per vertex, or empty) marks the
 /// vertices that never move. Source boundary vertices may land on the target's rim. `model`
 /// (optional: the registration's ARAP model of source) is needed for solve_iterations.
+/// `cache` (optional): the stiff stage's factorization, reused when it holds one, else filled
+/// (OnSheetCache); the result is the same bit for bit either way.
 /// @throws InputError if positions or locked do not have one row per source vertex.
 OnSheetResult move_onto_own_sheet(const Mesh& source, const EdgeTopology& topology,
                                   const TargetSurface& target, Points& positions,
                                   const ArapModel* model, const std::vector<std::uint8_t>& locked,
                                   const CorrespondenceOptions& correspondences,
-                                  const OnSheetOptions& options = {}, bool parallel = true);
+                                  const OnSheetOptions& options = {}, bool parallel = true,
+                                  OnSheetCache* cache = nullptr);
 
 }  // namespace lsmap

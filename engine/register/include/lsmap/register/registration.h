@@ -208,11 +208,13 @@ struct RegistrationStart {
 /// the source, the target, the fixed points and the options, not on the start, so they are
 /// computed once, by the constructor. register_starts() then runs its starts stage by stage:
 /// one numeric factorization per stage (and one of W + the hard rows for the warm-ups), every
-/// start's iterations of that stage on it, then each start's fold repair and on-sheet pass.
+/// start's iterations of that stage on it, then each start's fold repair and on-sheet pass (the
+/// pass's stiff-stage factorization, start-independent too, made once per system).
 /// Each start ends exactly (bit for bit) where register_surface() from that start would.
 ///
-/// Memory: the model and one numeric factor (the current stage's) at a time, plus one n x 3
-/// state per start of the call; the factor is not kept per stage, so a later
+/// Memory: the model, one numeric factor of the n-vertex system (the current stage's) at a time
+/// and the on-sheet pass's factor of the free vertices (about as large), plus one n x 3 state
+/// per start of the call; the factor is not kept per stage, so a later
 /// register_starts() call refactorizes its stages (but does not analyze again).
 ///
 /// `source`, `target` and `target_index` must outlive the system; `fixed` and
@@ -245,6 +247,9 @@ class RegistrationSystem {
   /// Symbolic analyses done (1 after construction) and numeric factorizations so far.
   int analyses() const;
   int factorizations() const;
+  /// Factorizations of the on-sheet pass's stiff stage (on_sheet.h, OnSheetCache): at most one
+  /// per system, shared by all its starts.
+  int on_sheet_factorizations() const;
   /// The options, resolved for the source's size.
   const RegistrationOptions& options() const;
 
