@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
+
 #include "lsmap/core/error.h"
 #include "procedural.h"
 
@@ -53,6 +56,29 @@ TEST(Arap, RigidMotionGivesItsRotationAndZeroEnergy) {
   // Serial and parallel agree exactly.
   const auto Rs = fit_rotations(model, P, false);
   for (std::size_t i = 0; i < R.size(); ++i) EXPECT_EQ(R[i], Rs[i]);
+}
+
+TEST(Arap, ClosedFormRotationsAreTheSvdsOnDeformedAndMirroredRings) {
+  // Random deformations of a curved grid, some rings mirrored (det S < 0): the closed-form
+  // polar factor is the SVD's rotation (det +1, the weakest direction flipped alike).
+  const Mesh m = test::grid(9, 7, 3, 2);
+  const Mesh curved = m.with_vertices(test::bend(m.vertices(), 2.5));
+  const ArapModel model = make_arap_model(curved);
+  std::srand(7);
+  Points P = model.rest + 0.05 * Points::Random(model.rest.rows(), 3);
+  for (Index i = 0; i < P.rows(); i += 5) P(i, 2) = -P(i, 2);  // mirror a few vertices
+  const auto svd = fit_rotations(model, P);
+  const auto closed = closed_form_rotations(model, P);
+  const auto serial = closed_form_rotations(model, P, false);
+  ASSERT_EQ(closed.size(), svd.size());
+  Scalar worst = 0;
+  for (std::size_t i = 0; i < svd.size(); ++i) {
+    worst = std::max(worst, (closed[i] - svd[i]).cwiseAbs().maxCoeff());
+    EXPECT_NEAR(closed[i].determinant(), 1.0, 1e-12);
+    EXPECT_EQ(closed[i], serial[i]);
+  }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_THROW(closed_form_rotations(model, Points::Zero(3, 3)), InputError);
 }
 
 TEST(Arap, RestShapeIsTheGlobalStepsSolutionForIdentityRotations) {

@@ -340,6 +340,7 @@ TEST(Registration, ClosedFormRotationsGiveTheSvdsResult) {
   const SurfaceIndex index(s.target);
   Points svd = s.ls_start(), closed = svd;
   RegistrationOptions o;
+  o.closed_form_rotations = false;  // the default is on
   register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, svd, o);
   o.closed_form_rotations = true;
   const RegistrationStats b =

@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -124,6 +125,47 @@ std::vector<Eigen::Matrix3d> fit_rotations(const ArapModel& model, const Points&
   std::vector<Eigen::Matrix3d> R(static_cast<std::size_t>(n));
   for_each_vertex(n, parallel,
                   [&](Index i) { R[static_cast<std::size_t>(i)] = fit_rotation(model, P, i); });
+  return R;
+}
+
+// S = sum_j w_ij (p_i - p_j)(x_i - x_j)^T as in fit_rotation(), the two leading right singular
+// vectors from the direct 3x3 eigensolver of S^T S, u_k = S v_k / |S v_k| (orthogonalised), and
+// the third pair as the cross products, so det R = +1 and R = U V^T is fit_rotation()'s answer
+// (including its flip of the weakest direction for det S < 0). Falls back to fit_rotation()
+// where the second singular value is below 1e-3 of the first (the eigenvectors of S^T S would
+// lose digits there).
+Eigen::Matrix3d closed_form_rotation(const ArapModel& model, const Points& P, Index i) {
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+  bool any = false;
+  for (SparseMatrix::InnerIterator it(model.W, i); it; ++it) {
+    const Index j = it.row();
+    if (j == i) continue;
+    S.noalias() +=
+        (-it.value()) * (P.row(i) - P.row(j)).transpose() * (model.rest.row(i) - model.rest.row(j));
+    any = true;
+  }
+  if (!any) return Eigen::Matrix3d::Identity();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(S.transpose() * S);  // eigenvalues in increasing order
+  const Vec3 ev = es.eigenvalues();
+  if (!(ev[2] > 0) || !(ev[1] >= 1e-6 * ev[2]) || !es.eigenvectors().allFinite())
+    return fit_rotation(model, P, i);
+  const Vec3 v1 = es.eigenvectors().col(2).normalized();
+  const Vec3 v2 = (es.eigenvectors().col(1) - v1.dot(es.eigenvectors().col(1)) * v1).normalized();
+  const Vec3 u1 = (S * v1).normalized();
+  Vec3 u2 = S * v2;
+  u2 = (u2 - u1.dot(u2) * u1).normalized();
+  return u1 * v1.transpose() + u2 * v2.transpose() + u1.cross(u2) * v1.cross(v2).transpose();
+}
+
+std::vector<Eigen::Matrix3d> closed_form_rotations(const ArapModel& model, const Points& P,
+                                                   bool parallel) {
+  check_rows(model, static_cast<Index>(P.rows()), "position");
+  const Index n = static_cast<Index>(P.rows());
+  std::vector<Eigen::Matrix3d> R(static_cast<std::size_t>(n));
+  for_each_vertex(n, parallel, [&](Index i) {
+    R[static_cast<std::size_t>(i)] = closed_form_rotation(model, P, i);
+  });
   return R;
 }
 

@@ -1,9 +1,5 @@
 #include "lsmap/register/registration.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -137,52 +133,6 @@ Vector stage_shares(const Vector& areas, const std::vector<std::uint8_t>& data) 
   for (Index i = 0; i < share.size(); ++i)
     if (!data[static_cast<std::size_t>(i)]) share[i] = 0;
   return share / std::max(share.sum(), 1e-300);
-}
-
-// The local step at vertex i with a closed-form polar factor: S = sum_j w_ij (p_i - p_j)
-// (x_i - x_j)^T as in fit_rotation(), the two leading right singular vectors from the direct 3x3
-// eigensolver of S^T S, u_k = S v_k / |S v_k| (orthogonalised), and the third pair as the cross
-// products, so det R = +1 and R = U V^T is fit_rotation()'s answer (including its flip of the
-// weakest direction for det S < 0). Falls back to fit_rotation() where the second singular
-// value is below 1e-3 of the first (the eigenvectors of S^T S would lose digits there).
-Eigen::Matrix3d closed_form_rotation(const ArapModel& model, const Points& P, Index i) {
-  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
-  bool any = false;
-  for (SparseMatrix::InnerIterator it(model.W, i); it; ++it) {
-    const Index j = it.row();
-    if (j == i) continue;
-    S.noalias() +=
-        (-it.value()) * (P.row(i) - P.row(j)).transpose() * (model.rest.row(i) - model.rest.row(j));
-    any = true;
-  }
-  if (!any) return Eigen::Matrix3d::Identity();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-  es.computeDirect(S.transpose() * S);  // eigenvalues in increasing order
-  const Vec3 ev = es.eigenvalues();
-  if (!(ev[2] > 0) || !(ev[1] >= 1e-6 * ev[2]) || !es.eigenvectors().allFinite())
-    return fit_rotation(model, P, i);
-  const Vec3 v1 = es.eigenvectors().col(2).normalized();
-  const Vec3 v2 = (es.eigenvectors().col(1) - v1.dot(es.eigenvectors().col(1)) * v1).normalized();
-  const Vec3 u1 = (S * v1).normalized();
-  Vec3 u2 = S * v2;
-  u2 = (u2 - u1.dot(u2) * u1).normalized();
-  return u1 * v1.transpose() + u2 * v2.transpose() + u1.cross(u2) * v1.cross(v2).transpose();
-}
-
-std::vector<Eigen::Matrix3d> closed_form_rotations(const ArapModel& model, const Points& P,
-                                                   bool parallel) {
-  const Index n = static_cast<Index>(P.rows());
-  std::vector<Eigen::Matrix3d> R(static_cast<std::size_t>(n));
-  auto body = [&](Index i) { R[static_cast<std::size_t>(i)] = closed_form_rotation(model, P, i); };
-  if (parallel) {
-    tbb::parallel_for(tbb::blocked_range<Index>(0, n, 1024),
-                      [&](const tbb::blocked_range<Index>& r) {
-                        for (Index i = r.begin(); i < r.end(); ++i) body(i);
-                      });
-  } else {
-    for (Index i = 0; i < n; ++i) body(i);
-  }
-  return R;
 }
 
 }  // namespace

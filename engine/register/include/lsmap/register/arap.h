@@ -49,6 +49,17 @@ Vec3 arap_rhs_at(const ArapModel& model, const std::vector<Eigen::Matrix3d>& rot
 std::vector<Eigen::Matrix3d> fit_rotations(const ArapModel& model, const Points& positions,
                                            bool parallel = true);
 
+/// The local step at one vertex i through a closed-form polar factor (the direct 3x3
+/// eigensolver of S_i^T S_i instead of the SVD): fit_rotation()'s rotation up to round-off,
+/// 3-4x cheaper; vertices whose second singular value is below 1e-3 of the first take
+/// fit_rotation(). No bounds check.
+Eigen::Matrix3d closed_form_rotation(const ArapModel& model, const Points& positions, Index i);
+
+/// fit_rotations() through closed_form_rotation() (RegistrationOptions::closed_form_rotations).
+/// @throws InputError if positions does not have one row per vertex.
+std::vector<Eigen::Matrix3d> closed_form_rotations(const ArapModel& model, const Points& positions,
+                                                   bool parallel = true);
+
 /// Global step's right-hand side: b_i = sum_j w_ij / 2 (R_i + R_j)(x_i - x_j), so that
 /// W p = b minimises E for fixed rotations (with whatever other terms the caller adds).
 /// @throws InputError if there is not one rotation per vertex.
