@@ -169,6 +169,30 @@ std::vector<Eigen::Matrix3d> closed_form_rotations(const ArapModel& model, const
   return R;
 }
 
+SparseMatrix arap_free_matrix(const ArapModel& model, const std::vector<Index>& free,
+                              const std::vector<Index>& local, const Vector& extra_diagonal) {
+  const Index m = static_cast<Index>(free.size());
+  std::vector<Triplet> t;
+  for (Index k = 0; k < m; ++k) {
+    const Index i = free[static_cast<std::size_t>(k)];
+    for (SparseMatrix::InnerIterator it(model.W, i); it; ++it) {
+      const Index j = local[static_cast<std::size_t>(it.row())];
+      if (j >= 0) t.emplace_back(j, k, it.value());
+    }
+    t.emplace_back(k, k, extra_diagonal[k]);
+  }
+  SparseMatrix A(m, m);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+Vec3 minus_held_neighbours(const ArapModel& model, const Points& P, const std::vector<Index>& local,
+                           Index i, Vec3 b) {
+  for (SparseMatrix::InnerIterator e(model.W, i); e; ++e)
+    if (local[static_cast<std::size_t>(e.row())] < 0) b -= e.value() * P.row(e.row()).transpose();
+  return b;
+}
+
 Points arap_rhs(const ArapModel& model, const std::vector<Eigen::Matrix3d>& R, bool parallel) {
   check_rows(model, static_cast<Index>(R.size()), "rotation");
   const Index n = static_cast<Index>(model.rest.rows());

@@ -109,18 +109,9 @@ FoldRepairResult repair_folds(const Mesh& source, const EdgeTopology& topo, cons
 
     // W restricted to the free vertices: symmetric positive definite as long as every free
     // component touches the rim (a whole free component would be singular: add a tiny tie).
-    std::vector<Triplet> t;
-    for (Index i : free)
-      for (SparseMatrix::InnerIterator it(W, i); it; ++it) {
-        const Index j = local[static_cast<std::size_t>(it.row())];
-        if (j >= 0) t.emplace_back(j, local[static_cast<std::size_t>(i)], it.value());
-      }
     const Scalar tie = 1e-8 * model.mean_weight;
-    for (Index k = 0; k < m; ++k) t.emplace_back(k, k, tie);
-    SparseMatrix A(m, m);
-    A.setFromTriplets(t.begin(), t.end());
     CholeskySolver solver;
-    solver.compute(A);
+    solver.compute(arap_free_matrix(model, free, local, Vector::Constant(m, tie)));
 
     if (round > 0) {
       // Restart each connected part of the region from its rest shape, rigidly fitted to its rim.
@@ -179,11 +170,8 @@ FoldRepairResult repair_folds(const Mesh& source, const EdgeTopology& topo, cons
       }
       for (Index k = 0; k < m; ++k) {
         const Index i = free[static_cast<std::size_t>(k)];
-        Vec3 b = arap_rhs_at(model, R, i) + tie * P.row(i).transpose();
-        for (SparseMatrix::InnerIterator e(W, i); e; ++e)
-          if (local[static_cast<std::size_t>(e.row())] < 0)
-            b -= e.value() * P.row(e.row()).transpose();
-        rhs.row(k) = b.transpose();
+        const Vec3 b = arap_rhs_at(model, R, i) + tie * P.row(i).transpose();
+        rhs.row(k) = minus_held_neighbours(model, P, local, i, b).transpose();
       }
       solver.solve(rhs, x);
       for (Index k = 0; k < m; ++k) P.row(free[static_cast<std::size_t>(k)]) = x.row(k);

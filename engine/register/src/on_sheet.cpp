@@ -41,7 +41,6 @@ Points solve_stage(const Mesh& source, const ArapModel& model, const TargetSurfa
                    const CorrespondenceOptions& copts, const OnSheetOptions& options, bool parallel,
                    OnSheetCache* cache) {
   const Index n = source.num_vertices();
-  const SparseMatrix& W = model.W;
   Vector area = vertex_areas(source);
   area /= std::max(area.sum(), 1e-300);
   std::vector<Index> local(static_cast<std::size_t>(n), -1), free;
@@ -56,19 +55,11 @@ Points solve_stage(const Mesh& source, const ArapModel& model, const TargetSurfa
   const Scalar tie = 1e-8 * model.mean_weight;  // a free part that touches no fixed vertex
   std::unique_ptr<CholeskySolver> own;
   if (cache == nullptr || !cache->solver) {
-    std::vector<Triplet> t;
-    for (Index k = 0; k < m; ++k) {
-      const Index i = free[static_cast<std::size_t>(k)];
-      for (SparseMatrix::InnerIterator it(W, i); it; ++it) {
-        const Index j = local[static_cast<std::size_t>(it.row())];
-        if (j >= 0) t.emplace_back(j, k, it.value());
-      }
-      t.emplace_back(k, k, options.data_weight * area[i] + tie);
-    }
-    SparseMatrix A(m, m);
-    A.setFromTriplets(t.begin(), t.end());
+    Vector extra(m);
+    for (Index k = 0; k < m; ++k)
+      extra[k] = options.data_weight * area[free[static_cast<std::size_t>(k)]] + tie;
     own = std::make_unique<CholeskySolver>();
-    own->compute(A);
+    own->compute(arap_free_matrix(model, free, local, extra));
     if (cache != nullptr) {
       cache->solver = std::move(own);
       ++cache->factorizations;
@@ -84,12 +75,9 @@ Points solve_stage(const Mesh& source, const ArapModel& model, const TargetSurfa
     const std::vector<Eigen::Matrix3d> R = fit_rotations(model, P, parallel);
     for (Index k = 0; k < m; ++k) {
       const Index i = free[static_cast<std::size_t>(k)];
-      Vec3 b = arap_rhs_at(model, R, i) + tie * P.row(i).transpose() +
-               options.data_weight * area[i] * corr.targets.row(i).transpose();
-      for (SparseMatrix::InnerIterator e(W, i); e; ++e)
-        if (local[static_cast<std::size_t>(e.row())] < 0)
-          b -= e.value() * P.row(e.row()).transpose();
-      rhs.row(k) = b.transpose();
+      const Vec3 b = arap_rhs_at(model, R, i) + tie * P.row(i).transpose() +
+                     options.data_weight * area[i] * corr.targets.row(i).transpose();
+      rhs.row(k) = minus_held_neighbours(model, P, local, i, b).transpose();
     }
     solver.solve(rhs, x);
     for (Index k = 0; k < m; ++k) P.row(free[static_cast<std::size_t>(k)]) = x.row(k);

@@ -66,6 +66,18 @@ std::vector<Eigen::Matrix3d> closed_form_rotations(const ArapModel& model, const
 Points arap_rhs(const ArapModel& model, const std::vector<Eigen::Matrix3d>& rotations,
                 bool parallel = true);
 
+/// The global step with some vertices held in place (the fold repair's regions, the on-sheet
+/// pass's stiff stage): W restricted to the `free` vertices, `local[i]` being vertex i's row
+/// among them (-1 for a held vertex), plus `extra_diagonal[k]` on row k (a data weight, a tie
+/// that keeps a free part touching no held vertex definite). No bounds check.
+SparseMatrix arap_free_matrix(const ArapModel& model, const std::vector<Index>& free,
+                              const std::vector<Index>& local, const Vector& extra_diagonal);
+
+/// Row i (a free vertex) of that step's right-hand side: `b` (arap_rhs_at() plus the caller's
+/// terms) with the held neighbours moved over, b - sum over held j of w_ij p_j. No bounds check.
+Vec3 minus_held_neighbours(const ArapModel& model, const Points& positions,
+                           const std::vector<Index>& local, Index i, Vec3 b);
+
 /// E(p) for the given rotations (the energy documented above).
 Scalar arap_energy(const ArapModel& model, const Points& positions,
                    const std::vector<Eigen::Matrix3d>& rotations);
