@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "lsmap/core/error.h"
 #include "lsmap/core/parallel.h"
@@ -109,21 +110,16 @@ Points fixed_positions(const Mesh& mesh, const std::vector<MeshPoint>& fixed) {
   return p;
 }
 
-// Whether the fixed points determine a similarity (fit_similarity's conditions).
-bool aligned_start_possible(const Mesh& mesh, const std::vector<MeshPoint>& fixed,
-                            const Points& targets) {
+// The similarity that takes the fixed points of `mesh` closest to their targets, the `aligned`
+// start's (RegisterStart); none when they do not determine one (fewer than 3, or collinear).
+std::optional<Similarity> fixed_points_similarity(const Mesh& mesh,
+                                                  const std::vector<MeshPoint>& fixed,
+                                                  const Points& targets) {
   try {
-    (void)fit_similarity(fixed_positions(mesh, fixed), targets);
-    return true;
+    return fit_similarity(fixed_positions(mesh, fixed), targets);
   } catch (const InputError&) {
-    return false;
+    return std::nullopt;
   }
-}
-
-// The `aligned` start (RegisterStart): the mesh itself under the similarity that takes its
-// fixed points closest to their targets; register_surface's warm-up then bends it onto them.
-Points aligned_start(const Mesh& mesh, const std::vector<MeshPoint>& fixed, const Points& targets) {
-  return fit_similarity(fixed_positions(mesh, fixed), targets).apply(mesh.vertices());
 }
 
 // for_both_sides that adds each side's elapsed seconds to busy[side].
@@ -357,7 +353,7 @@ void SurfaceMapper::register_sides() {
     std::vector<MeshPoint> fixed;
     Points fixed_targets;
     Scalar flipped_bound = 0, error_bound = 0;
-    bool can_align = false;
+    std::optional<Similarity> alignment;  ///< of the aligned start; none: it cannot be made
     RegisterStart first = RegisterStart::landmarks;
     std::vector<Outcome> tries;
     std::unique_ptr<RegistrationSystem> system;
@@ -382,7 +378,8 @@ void SurfaceMapper::register_sides() {
       r.start = froms[k];
       int warmup = -1;  // the options'
       if (r.start == RegisterStart::aligned) {
-        r.moved = aligned_start(*x.mesh, w.fixed, w.fixed_targets);
+        // The mesh itself, similarity-fitted; register_surface's warm-up bends it onto the points.
+        r.moved = w.alignment->apply(x.mesh->vertices());
         warmup = kAlignedStartWarmup;
       } else {
         r.moved = r.start == RegisterStart::landmarks ? s.landmarks_only[i] : x.mapped;
@@ -439,11 +436,11 @@ void SurfaceMapper::register_sides() {
     w.flipped_bound = std::min(out.flipped_before, out.flipped_landmarks_only);
     w.error_bound = std::min(out.error_before, out.error_landmarks_only);
     // The aligned start needs a similarity from the landmarks (3 or more, not collinear).
-    w.can_align = aligned_start_possible(*x.mesh, w.fixed, w.fixed_targets);
+    w.alignment = fixed_points_similarity(*x.mesh, w.fixed, w.fixed_targets);
     w.first = start;
-    if (start == RegisterStart::best || (start == RegisterStart::aligned && !w.can_align))
+    if (start == RegisterStart::best || (start == RegisterStart::aligned && !w.alignment))
       w.first = RegisterStart::landmarks;
-    if (start == RegisterStart::best && w.can_align)
+    if (start == RegisterStart::best && w.alignment)
       attempt(i, {w.first, RegisterStart::aligned});
     else
       attempt(i, {w.first});
@@ -459,17 +456,20 @@ void SurfaceMapper::register_sides() {
                         (s.registration[Side::m1].skipped || work[Side::m1].tries.size() == 2) &&
                         (s.registration[Side::m2].skipped || work[Side::m2].tries.size() == 2);
   if (compared) {
-    // The M' each side ends with from try k: the registered one if kept, else the enriched one.
-    auto kept = [&](Side i, int k) -> const Points& {
+    // The M' each side ends with from try k: the registered one if kept (the try), else the
+    // enriched one (nullptr).
+    auto kept_try = [&](Side i, int k) -> const Outcome* {
       const SideWork& w = work[i];
-      if (w.tries.empty() || !w.tries[static_cast<size_t>(k)].accepted) return s.sides[i].mapped;
-      return w.tries[static_cast<size_t>(k)].moved;
+      if (w.tries.empty() || !w.tries[static_cast<size_t>(k)].accepted) return nullptr;
+      return &w.tries[static_cast<size_t>(k)];
+    };
+    auto kept = [&](Side i, int k) -> const Points& {
+      const Outcome* t = kept_try(i, k);
+      return t ? t->moved : s.sides[i].mapped;
     };
     auto flipped = [&](Side i, int k) {
-      const SideWork& w = work[i];
-      if (w.tries.empty() || !w.tries[static_cast<size_t>(k)].accepted)
-        return s.registration[i].flipped_before;
-      return w.tries[static_cast<size_t>(k)].flipped;
+      const Outcome* t = kept_try(i, k);
+      return t ? t->flipped : s.registration[i].flipped_before;
     };
     Scalar round_trip[2] = {0, 0}, folds[2] = {0, 0};
     for (int k = 0; k < 2; ++k) {
@@ -502,9 +502,8 @@ void SurfaceMapper::register_sides() {
       const bool from_aligned = w.first == RegisterStart::aligned;
       if (s.iterations > 0 || from_aligned) {
         out.retried = true;
-        attempt(i, {from_aligned                         ? RegisterStart::landmarks
-                    : w.first == RegisterStart::enriched ? RegisterStart::landmarks
-                                                         : RegisterStart::enriched});
+        attempt(i, {w.first == RegisterStart::landmarks ? RegisterStart::enriched
+                                                        : RegisterStart::landmarks});
         if (w.tries.back().accepted) k = static_cast<int>(w.tries.size()) - 1;
       }
     }
