@@ -288,6 +288,12 @@ struct RegistrationSystem::Impl {
     return so;
   }
 
+  // The local step, by the options' method.
+  std::vector<Eigen::Matrix3d> rotations(const Points& positions) const {
+    return o.closed_form_rotations ? closed_form_rotations(model, positions, o.parallel)
+                                   : fit_rotations(model, positions, o.parallel);
+  }
+
   void factorize(const SparseMatrix& A) {
     solver.factorize(A);
     ++factorizations;
@@ -399,9 +405,7 @@ void RegistrationSystem::Impl::iterate(Run& r, const std::vector<std::uint8_t>& 
     }
     stats.closest_seconds += part.seconds();
     part.reset();
-    const std::vector<Eigen::Matrix3d> R = o.closed_form_rotations
-                                               ? closed_form_rotations(model, positions, o.parallel)
-                                               : fit_rotations(model, positions, o.parallel);
+    const std::vector<Eigen::Matrix3d> R = rotations(positions);
     stats.rotation_seconds += part.seconds();
     part.reset();
     rhs = arap_rhs(model, R, o.parallel);
@@ -543,9 +547,7 @@ std::vector<RegistrationStats> RegistrationSystem::Impl::run(
     }
     Points& positions = *r.P;
     for (int k = 0; k < r.warmup; ++k) {
-      const std::vector<Eigen::Matrix3d> R =
-          o.closed_form_rotations ? closed_form_rotations(model, positions, o.parallel)
-                                  : fit_rotations(model, positions, o.parallel);
+      const std::vector<Eigen::Matrix3d> R = rotations(positions);
       rhs = arap_rhs(model, R, o.parallel);
       rhs += r.hard_rhs;
       solver.solve(rhs, x);
