@@ -19,7 +19,10 @@
 #   GT_PAIRS (space-separated pair names to run a subset), GT_REPEAT_PAIR
 #   (sumner-horse_ref-horse01: its fast run is repeated to show that the map is
 #   reproducible run to run; empty = none), GT_REPORT (path without extension of
-#   the report pair; default perf-reports/ground-truth).
+#   the report pair; default perf-reports/ground-truth, with GT_SET=fresh
+#   perf-reports/ground-truth-fresh), GT_SET (main: the ten pairs of the report,
+#   default; fresh: seven more pairs kept out of all tuning, run once per choice
+#   of a default to check that it generalises, see docs/registration.md; all).
 # Scratch outputs: .cache/ground-truth/ (git-ignored). A failing run is
 # recorded (exit code, last stderr line) and the script goes on.
 set -uo pipefail
@@ -42,7 +45,7 @@ for exe in "$lsmap" "$experiments"; do
 done
 [[ -d "$gtd" ]] || { echo "ground_truth.sh: no $gtd (set LSMAP_SHARED_DATA)" >&2; exit 2; }
 
-# name | M1 | M2 | gt (identity or file) | gt base | kind (table label)
+# name | M1 | M2 | gt (identity or file) | gt base | kind (table label) [| extra `lsmap map` options]
 pairs=(
   "tosca-cat0-cat1|tosca/cat0.off|tosca/cat1.off|identity|0|TOSCA identity"
   "tosca-dog0-dog1|tosca/dog0.off|tosca/dog1.off|identity|0|TOSCA identity"
@@ -55,6 +58,23 @@ pairs=(
   "shrec19-18_37|shrec19/shapes/18.off|shrec19/shapes/37.off|shrec19/gt/18_37.txt|1|SHREC'19 FARM, different connectivity"
   "shrec19-9_26|shrec19/shapes/9.off|shrec19/shapes/26.off|shrec19/gt/9_26.txt|1|SHREC'19 FARM, genus 1 → genus 0"
 )
+# The fresh set: never used to tune a rule or a default (issue 12: the maps are also
+# judged on pairs we do not have). Run it once after a choice, and report it as is.
+fresh=(
+  "tosca-wolf0-wolf2|tosca/wolf0.off|tosca/wolf2.off|identity|0|TOSCA identity"
+  "tosca-centaur0-centaur1|tosca/centaur0.off|tosca/centaur1.off|identity|0|TOSCA identity"
+  "sumner-horse_ref-horse03|sumner-deftransfer/horse/horse_ref.obj|sumner-deftransfer/horse/horse-03.obj|identity|0|Sumner pose, identity"
+  "sumner-cat_ref-cat03|sumner-deftransfer/cat/cat-reference.obj|sumner-deftransfer/cat/cat-03.obj|identity|0|Sumner pose, identity"
+  "shrec19-14_2|shrec19/shapes/14.off|shrec19/shapes/2.off|shrec19/gt/14_2.txt|1|SHREC'19 FARM, different connectivity"
+  "shrec19-9_2|shrec19/shapes/9.off|shrec19/shapes/2.off|shrec19/gt/9_2.txt|1|SHREC'19 FARM, genus 1 → genus 0"
+  "shrec19-19_1|shrec19/shapes/19.off|shrec19/shapes/1.off|shrec19/gt/19_1.txt|1|SHREC'19 FARM, two components → one|--component-policy pin"
+)
+case "${GT_SET:-main}" in
+  main) ;;
+  fresh) pairs=("${fresh[@]}") ;;
+  all) pairs+=("${fresh[@]}") ;;
+  *) echo "ground_truth.sh: GT_SET is main, fresh or all (got '${GT_SET}')" >&2; exit 2 ;;
+esac
 # Pairs with the same triangulation also get an exact identity evaluation.
 declare -A also_identity=([shrec19-37_39]=1 [shrec19-35_36]=1)
 selected=" ${GT_PAIRS:-} "
@@ -100,7 +120,8 @@ config_args() {
 for c in "${configs[@]}"; do config_args "$c" >/dev/null || exit 2; done
 
 for spec in "${pairs[@]}"; do
-  IFS='|' read -r name r1 r2 rgt base kind <<<"$spec"
+  IFS='|' read -r name r1 r2 rgt base kind extra <<<"$spec"
+  read -r -a extra <<<"${extra:-}"
   [[ "$selected" == "  " || "$selected" == *" $name "* ]] || continue
   m1="$gtd/$r1"
   m2="$gtd/$r2"
@@ -126,7 +147,7 @@ for spec in "${pairs[@]}"; do
     dir="$pdir/$config"
     read -r -a args <<<"$(config_args "$config")"
     t0=$(date +%s.%N)
-    "$lsmap" map "$m1" "$m2" --landmarks "$pdir/landmarks.csv" --out "$dir" "${args[@]}" \
+    "$lsmap" map "$m1" "$m2" --landmarks "$pdir/landmarks.csv" --out "$dir" "${args[@]}" ${extra[@]+"${extra[@]}"} \
       --threads "$threads" --progress none >"$dir.stdout" 2>"$dir.stderr"
     rc=$?
     t1=$(date +%s.%N)
@@ -144,7 +165,7 @@ for spec in "${pairs[@]}"; do
     # The same command as `fast` once more, into another folder: the outputs must be equal.
     dir="$pdir/fast-repeat"
     read -r -a args <<<"$(config_args fast)"
-    "$lsmap" map "$m1" "$m2" --landmarks "$pdir/landmarks.csv" --out "$dir" "${args[@]}" \
+    "$lsmap" map "$m1" "$m2" --landmarks "$pdir/landmarks.csv" --out "$dir" "${args[@]}" ${extra[@]+"${extra[@]}"} \
       --threads "$threads" --progress none >"$dir.stdout" 2>"$dir.stderr"
     rc=$?
     same=0
@@ -247,7 +268,8 @@ report = {"generated_by": "bench/ground_truth.sh", "commit": commit, "worktree_d
           "metric": "geodesic (edge-graph Dijkstra) distance on M2 between phi(v) and the GT image, "
                     "divided by sqrt(area(M2)); phi(v) = closest point on M2 to v's position in M1'",
           "pairs": [pairs[n] for n in order]}
-report = os.environ.get("GT_REPORT") or os.path.join(here, "perf-reports", "ground-truth")
+report = os.environ.get("GT_REPORT") or os.path.join(
+    here, "perf-reports", "ground-truth-fresh" if os.environ.get("GT_SET") == "fresh" else "ground-truth")
 with open(report + ".json", "w") as out:
     json.dump(report, out, indent=1)
     out.write("\n")
