@@ -49,11 +49,12 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
                  "default: the least-squares maps)")
       ->check(CLI::IsMember({"none", "arap"}));
   app.add_option("--register-start", a.register_start,
-                 "Where the registration starts: landmarks (default: the landmarks-only "
-                 "least-squares map, before enrichment), enriched (the map after the "
-                 "iterations), aligned (the mesh itself, similarity-fitted to the landmarks and "
-                 "bent onto them as rigidly as possible) or best (from landmarks and from "
-                 "aligned; the kept one that folds less wins)")
+                 "Where the registration starts: landmarks (the landmarks-only least-squares "
+                 "map, before enrichment), enriched (the map after the iterations), aligned "
+                 "(the mesh itself, similarity-fitted to the landmarks and bent onto them as "
+                 "rigidly as possible) or best (default: both sides from landmarks and from "
+                 "aligned; the pair takes aligned only if it folds less and round-trips "
+                 "better)")
       ->check(CLI::IsMember({"landmarks", "enriched", "aligned", "best"}));
   app.add_option("--component-policy", a.policy,
                  "A component without landmarks: require (error, default) or pin (kept in "
