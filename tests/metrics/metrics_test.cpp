@@ -7,6 +7,7 @@
 #include "generated_meshes.h"
 #include "lsmap/core/error.h"
 #include "lsmap/metrics/approximation.h"
+#include "lsmap/metrics/map_metrics.h"
 #include "lsmap/metrics/quality.h"
 #include "lsmap/metrics/transfer_error.h"
 
@@ -79,6 +80,32 @@ TEST(ApproximationError, SphereShiftedByOnePercentOfItsDiagonal) {
   EXPECT_NEAR(e.mean, 0.005, 0.005 * 0.005);
   EXPECT_NEAR(e.rms, 0.01 / std::sqrt(3.0), 0.01 / std::sqrt(3.0) * 0.005);
   EXPECT_NEAR(e.max, 0.01, 0.01 * 0.005);
+}
+
+TEST(ApproximationError, FromTheIndexsHitsIsTheIndexedOneAndFeedsTheDenseMap) {
+  // The registration measures an M' once: the hits of SurfaceIndex::closest_points() give the
+  // same summary as the indexed overload (the same numbers, not just close) and the same dense
+  // map as dense_map() through the index.
+  const Mesh s = icosphere(3);
+  const Mesh moved = translated(s, Vec3(0.013, -0.007, 0.002));
+  const SurfaceIndex index(s);
+  const std::vector<SurfacePoint> hits = index.closest_points(moved.vertices());
+  const ApproximationError a = approximation_error(moved, s, index, true);
+  const ApproximationError b = approximation_error(moved, s, hits, true);
+  EXPECT_EQ(a.mean, b.mean);
+  EXPECT_EQ(a.max, b.max);
+  EXPECT_EQ(a.rms, b.rms);
+  EXPECT_EQ(a.per_vertex, b.per_vertex);
+  EXPECT_GT(b.mean, 0);
+  const std::vector<MeshPoint> d1 = dense_map(moved.vertices(), index), d2 = dense_map(hits, s);
+  ASSERT_EQ(d1.size(), d2.size());
+  for (std::size_t v = 0; v < d1.size(); ++v) {
+    EXPECT_EQ(d1[v].face, d2[v].face);
+    EXPECT_EQ(d1[v].weights, d2[v].weights);
+  }
+  EXPECT_THROW(
+      approximation_error(moved, s, std::vector<SurfacePoint>(hits.begin(), hits.end() - 1)),
+      InputError);
 }
 
 TEST(ApproximationError, UnreferencedVerticesAreLeftOutOfTheSummary) {

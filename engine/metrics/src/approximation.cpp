@@ -82,7 +82,17 @@ ApproximationError approximation_error(const Mesh& mapped, const Mesh& target,
   check_target(target);
   if (mapped.num_vertices() == 0)
     return summarize(mapped, target, per_vertex, [](Index) { return Scalar(0); });
-  const std::vector<SurfacePoint> closest = index.closest_points(mapped.vertices());
+  return approximation_error(mapped, target, index.closest_points(mapped.vertices()), per_vertex);
+}
+
+ApproximationError approximation_error(const Mesh& mapped, const Mesh& target,
+                                       const std::vector<SurfacePoint>& closest, bool per_vertex) {
+  check_target(target);
+  if (static_cast<Index>(closest.size()) != mapped.num_vertices()) {
+    throw_input_error(target.source(), "closest points",
+                      std::to_string(closest.size()) + " hits, expected one per vertex of " +
+                          mapped.source() + " (" + std::to_string(mapped.num_vertices()) + ")");
+  }
   return summarize(mapped, target, per_vertex,
                    [&](Index v) { return closest[static_cast<std::size_t>(v)].distance; });
 }

@@ -59,7 +59,10 @@ std::vector<MeshPoint> dense_map(const Points& mapped, const SurfaceIndex& targe
   if (target.num_faces() == 0) {
     throw_input_error(target.source(), "", "dense map: the target mesh has no faces");
   }
-  const std::vector<SurfacePoint> closest = target_index.closest_points(mapped);
+  return dense_map(target_index.closest_points(mapped), target);
+}
+
+std::vector<MeshPoint> dense_map(const std::vector<SurfacePoint>& closest, const Mesh& target) {
   std::vector<MeshPoint> out(closest.size());
   for (std::size_t i = 0; i < closest.size(); ++i) {
     if (!closest[i].found()) {

@@ -10,10 +10,9 @@
 
 #include "lsmap/mesh/mesh.h"
 #include "lsmap/mesh/mesh_point.h"
+#include "lsmap/spatial/surface_index.h"
 
 namespace lsmap {
-
-class SurfaceIndex;  // lsmap/spatial/surface_index.h
 
 /// Summary of approximation_error(). All distances are relative to
 /// `normalizer` (the target's bounding box diagonal).
@@ -49,6 +48,16 @@ ApproximationError approximation_error(const Mesh& mapped, const Mesh& target,
 /// @throws InputError as approximation_error().
 ApproximationError approximation_error(const Mesh& mapped, const Mesh& target,
                                        const SurfaceIndex& target_index, bool per_vertex = false);
+
+/// approximation_error() from the index's answers already in hand: `closest` is
+/// SurfaceIndex::closest_points() of mapped's vertices on `target` (the same numbers as the
+/// overload above, which calls this one; the mapper's registration keeps the hits for its
+/// dense maps). Distances are the hits' own.
+/// @throws InputError as approximation_error(), or if `closest` does not have one hit per
+///         vertex of `mapped`.
+ApproximationError approximation_error(const Mesh& mapped, const Mesh& target,
+                                       const std::vector<SurfacePoint>& closest,
+                                       bool per_vertex = false);
 
 /// approximation_error() from closest points already found: `closest[v]` is the
 /// closest point on `target` to vertex v of `mapped` (the dense map that

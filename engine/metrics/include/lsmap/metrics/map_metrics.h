@@ -20,6 +20,11 @@ namespace lsmap {
 /// @throws InputError if the indexed mesh has no faces (no closest point exists).
 std::vector<MeshPoint> dense_map(const Points& mapped, const SurfaceIndex& target_index);
 
+/// dense_map() from the index's answers already in hand: `closest` is
+/// SurfaceIndex::closest_points() of the rows on `target` (the overload above calls this one).
+/// @throws InputError if a row has no closest point (every face of `target` degenerate).
+std::vector<MeshPoint> dense_map(const std::vector<SurfacePoint>& closest, const Mesh& target);
+
 /// Share of target's area hit by the image of `mapped` (M1' with M1's faces) on target.
 ///
 /// Definition: every face f of `mapped` is sampled at the centroids of a
