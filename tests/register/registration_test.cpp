@@ -457,5 +457,108 @@ TEST(RegistrationSystem, StartsTogetherGiveExactlyWhatSeparateRegistrationsGive)
                InputError);
 }
 
+TEST(RegistrationSystem, ADeferredStartIsFinishedExactlyAsWithoutTheDeferral) {
+  // The pipeline's early pair decision: both starts stop after their stages (no fold repair,
+  // on-sheet pass or exact landmarks yet), the caller compares them and finishes one. The
+  // finished one must be the undeferred registration to the last bit, whichever it is and
+  // wherever its positions have moved to meanwhile; the other is dropped.
+  const BentStrip s;
+  const SurfaceIndex index(s.target);
+  RegistrationOptions o;
+  o.iterations = 8;
+  const int warmup = 12;
+  const Points ls = s.ls_start(), flat = s.source.vertices();
+  Points ref_ls = ls, ref_flat = flat;
+  RegistrationSystem full(s.source, s.target, index, s.fixed, s.fixed_targets, o);
+  const std::vector<RegistrationStats> st_full =
+      full.register_starts({{&ref_ls, -1}, {&ref_flat, warmup}});
+
+  for (int which : {0, 1}) {
+    RegistrationSystem system(s.source, s.target, index, s.fixed, s.fixed_targets, o);
+    Points a = ls, b = flat;
+    RegistrationStart sa{&a, -1}, sb{&b, warmup};
+    sa.defer_finish = sb.defer_finish = true;
+    const std::vector<RegistrationStats> st = system.register_starts({sa, sb});
+    EXPECT_EQ(system.deferred(), 2);
+    EXPECT_EQ(system.on_sheet_factorizations(), 0);  // no pass ran yet
+    EXPECT_EQ(st[0].iterations, 0);                  // set by the finish
+    EXPECT_EQ(st[0].on_sheet_seconds, 0);
+    // After the stages, before the finish: not the finished map yet.
+    EXPECT_FALSE(same_bits(which == 0 ? a : b, which == 0 ? ref_ls : ref_flat));
+    Points moved = std::move(which == 0 ? a : b);  // the caller's object moves
+    const RegistrationStats done = system.finish_deferred(which, moved);
+    EXPECT_TRUE(same_bits(moved, which == 0 ? ref_ls : ref_flat));
+    EXPECT_EQ(done.iterations, st_full[static_cast<std::size_t>(which)].iterations);
+    EXPECT_EQ(done.folds_after, st_full[static_cast<std::size_t>(which)].folds_after);
+    EXPECT_EQ(done.on_sheet_moved, st_full[static_cast<std::size_t>(which)].on_sheet_moved);
+    EXPECT_GE(done.seconds, st[static_cast<std::size_t>(which)].seconds);
+    EXPECT_EQ(system.deferred(), 1);
+    EXPECT_EQ(system.on_sheet_factorizations(), 1);
+    EXPECT_THROW(system.finish_deferred(1, moved), UsageError);  // one left: index 0 only
+    Points short_rows = ls.topRows(10);
+    EXPECT_THROW(system.finish_deferred(0, short_rows), InputError);
+    system.discard_deferred();
+    EXPECT_EQ(system.deferred(), 0);
+    EXPECT_THROW(system.finish_deferred(0, moved), UsageError);
+  }
+}
+
+TEST(Registration, WarmupStopRuleEndsTheWarmupOnceItSettles) {
+  // The bent strip from the flat source: the warm-up's largest displacement falls from about the
+  // strip's size to a small fraction of an edge. At 0 every one of the 200 iterations runs; at
+  // 1e-2 mean edges it stops well before. ARAP creeps: a small last move does not mean that
+  // little is left (measured: stopped after 69, 0.009 from the full warm-up, 9 % of the spacing),
+  // which is why the rule is off by default.
+  const BentStrip s;
+  const SurfaceIndex index(s.target);
+  RegistrationOptions o;
+  o.iterations = 1;
+  o.stages = 1;
+  o.data_weight_start = o.data_weight_end = 1e-9;
+  o.repair_folds = false;
+  o.on_sheet_pass = false;
+  o.warmup_iterations = 200;
+  o.warmup_stop_displacement = 0;
+  Points full = s.source.vertices(), stopped = full;
+  const RegistrationStats st_full =
+      register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, full, o);
+  o.warmup_stop_displacement = 1e-2;
+  const RegistrationStats st =
+      register_surface(s.source, s.target, index, s.fixed, s.fixed_targets, stopped, o);
+  std::cout << "warm-up stop rule: " << st.warmup_done << " of 200 iterations (last move "
+            << st.warmup_last_displacement << " edges), mean difference "
+            << (stopped - full).rowwise().norm().mean() << "\n";
+  EXPECT_EQ(st_full.warmup_done, 200);
+  EXPECT_LT(st.warmup_done, 200);
+  EXPECT_GT(st.warmup_done, 1);
+  EXPECT_LE(st.warmup_last_displacement, 1e-2);
+  EXPECT_GT(st_full.warmup_last_displacement, 0);
+  EXPECT_LT((stopped - full).rowwise().norm().mean(), 0.15 * 0.1);  // spacing 0.1
+  EXPECT_LT(s.mean_error(stopped), 0.03);
+}
+
+TEST(Registration, WarmupOnTheFirstStagesFactorSavesAFactorizationAndBendsAlike) {
+  // warmup_shares_stage_factor: the warm-up solves with stage 0's matrix (a proximal ARAP step,
+  // its weight lambda_0 A_i / A), so the system factorizes once less; the result is near the
+  // warm-up on W + hard rows, not the same bits.
+  const BentStrip s;
+  const SurfaceIndex index(s.target);
+  RegistrationOptions o;
+  o.iterations = 8;
+  o.warmup_iterations = 30;
+  Points own = s.source.vertices(), shared = own;
+  RegistrationSystem a(s.source, s.target, index, s.fixed, s.fixed_targets, o);
+  a.register_start(own);
+  o.warmup_shares_stage_factor = true;
+  RegistrationSystem b(s.source, s.target, index, s.fixed, s.fixed_targets, o);
+  const RegistrationStats st = b.register_start(shared);
+  EXPECT_EQ(a.factorizations(), 4 + 1);
+  EXPECT_EQ(b.factorizations(), 4);
+  EXPECT_EQ(st.warmup_done, 30);
+  EXPECT_FALSE(same_bits(own, shared));
+  EXPECT_LT((own - shared).rowwise().norm().mean(), 0.01 * 0.1);
+  EXPECT_LT(s.mean_error(shared), 0.03);
+}
+
 }  // namespace
 }  // namespace lsmap

@@ -37,6 +37,7 @@ RegistrationOptions RegistrationOptions::resolved(Index vertices) const {
   o.coarse_stages = std::min(o.coarse_stages, o.stages - 1);
   if (o.coarse_rings <= 0) o.coarse_rings = kDefaultCoarseRings;
   if (o.freeze_iterations < 0) o.freeze_iterations = kDefaultFreezeIterations;
+  if (o.warmup_stop_displacement < 0) o.warmup_stop_displacement = kDefaultWarmupStopDisplacement;
   if (o.freeze_displacement <= 0) o.freeze_displacement = kDefaultFreezeDisplacement;
   o.fold_repair.parallel = o.parallel;
   return o;
@@ -313,6 +314,8 @@ struct RegistrationSystem::Impl {
     int done = 0;
   };
 
+  void factorize_stage(int stage);
+  void warm_up(Run& r, bool proximal);
   void iterate(Run& r, const std::vector<std::uint8_t>& members, int count);
   void finish(Run& r);
   std::vector<RegistrationStats> run(const std::vector<RegistrationStart>& starts,
@@ -336,6 +339,7 @@ struct RegistrationSystem::Impl {
   std::vector<Index> diag_at;
   std::vector<Index> target_samples;
   CholeskySolver solver;
+  std::vector<Run> deferred;    // starts after their stages, waiting for finish_deferred()
   OnSheetCache on_sheet_cache;  // the on-sheet pass's stiff stage, the same for every start
   Matrix rhs, x;                // scratch of an iteration
   int analyses = 0, factorizations = 0;
@@ -428,6 +432,47 @@ void RegistrationSystem::Impl::iterate(Run& r, const std::vector<std::uint8_t>& 
       stats.stopped_early += count - 1 - k;
       break;
     }
+  }
+}
+
+// The numeric factorization of stage `stage`'s matrix W + hard + lambda_stage diag(share), its
+// data weights in d.
+void RegistrationSystem::Impl::factorize_stage(int stage) {
+  const int stages = o.stages;
+  const bool coarse_stage = stage < o.coarse_stages;
+  const Scalar ratio = stages > 1 ? static_cast<Scalar>(stage) / (stages - 1) : 1;
+  const Scalar lambda =
+      o.data_weight_start * std::pow(o.data_weight_end / o.data_weight_start, ratio);
+  d = lambda * (coarse_stage ? coarse_share : share);
+  SparseMatrix A = base;
+  for (Index i = 0; i < n; ++i) A.valuePtr()[diag_at[static_cast<std::size_t>(i)]] += d[i];
+  factorize(A);
+}
+
+// One start's warm-up: pure ARAP iterations with the landmarks hard on the solver's factor
+// (W + hard; with `proximal`, the first stage's, its data targets the current positions),
+// until warmup_stop_displacement or r.warmup iterations.
+void RegistrationSystem::Impl::warm_up(Run& r, bool proximal) {
+  Points& positions = *r.P;
+  Scalar mean_edge = 0;  // of the start: the stop rule's unit
+  for (Index e = 0; e < topo.num_edges(); ++e)
+    mean_edge += (positions.row(topo.endpoints(e, 0)) - positions.row(topo.endpoints(e, 1))).norm();
+  mean_edge = std::max(mean_edge / std::max<Index>(1, topo.num_edges()), 1e-300);
+  const Scalar stop = o.warmup_stop_displacement * mean_edge;
+  for (int k = 0; k < r.warmup; ++k) {
+    const std::vector<Eigen::Matrix3d> R = rotations(positions);
+    rhs = arap_rhs(model, R, o.parallel);
+    rhs += r.hard_rhs;
+    if (proximal) rhs += d.asDiagonal() * positions;
+    solver.solve(rhs, x);
+    Scalar moved = 0;
+    for (Index i = 0; i < n; ++i)
+      moved = std::max(moved, (x.row(i) - positions.row(i)).squaredNorm());
+    moved = std::sqrt(moved);
+    positions = x;
+    ++r.stats.warmup_done;
+    r.stats.warmup_last_displacement = moved / mean_edge;
+    if (stop > 0 && moved <= stop) break;
   }
 }
 
@@ -535,26 +580,32 @@ std::vector<RegistrationStats> RegistrationSystem::Impl::run(
   rhs.resize(n, 3);
   x.resize(n, 3);
 
-  // The warm-ups (ARAP with the landmarks alone): W + hard, one factorization for all of them.
+  // The warm-ups (ARAP with the landmarks alone), all on one factor: W + hard, or, with
+  // warmup_shares_stage_factor, the first stage's (made here and kept for the first stage).
+  bool warm_on_stage = false;
+  for (const Run& r : runs) warm_on_stage = warm_on_stage || r.warmup > 0;
+  warm_on_stage = warm_on_stage && o.warmup_shares_stage_factor;
+  d.resize(n);
+  double factorize_seconds = 0;
   bool warm_factor = false;
-  for (Run& r : runs) {
+  for (std::size_t s = 0; s < runs.size(); ++s) {
+    Run& r = runs[s];
     if (r.warmup <= 0) continue;
     Timer wt;
     if (!warm_factor) {
-      factorize(base);
+      if (warm_on_stage) {
+        factorize_stage(0);
+        factorize_seconds += wt.seconds();  // the first stage's: shared, as the others
+      } else {
+        factorize(base);
+        r.stats.factorize_seconds += wt.seconds();
+      }
       warm_factor = true;
-      r.stats.factorize_seconds += wt.seconds();
     }
-    Points& positions = *r.P;
-    for (int k = 0; k < r.warmup; ++k) {
-      const std::vector<Eigen::Matrix3d> R = rotations(positions);
-      rhs = arap_rhs(model, R, o.parallel);
-      rhs += r.hard_rhs;
-      solver.solve(rhs, x);
-      positions = x;
-    }
+    Timer own_t;
+    warm_up(r, warm_on_stage);
     r.stats.warmup_seconds = wt.seconds();
-    own[static_cast<std::size_t>(&r - runs.data())] += r.stats.warmup_seconds;
+    own[s] += warm_on_stage ? own_t.seconds() : r.stats.warmup_seconds;
   }
 
   for (std::size_t s = 0; s < runs.size(); ++s) {
@@ -579,20 +630,13 @@ std::vector<RegistrationStats> RegistrationSystem::Impl::run(
 
   // Stage by stage: one numeric factorization, then every start's iterations of that stage.
   const int per_stage = o.iterations / stages, extra = o.iterations % stages;
-  d.resize(n);
-  double factorize_seconds = 0;
   for (int stage = 0; stage < stages; ++stage) {
-    Timer ft;
-    const bool coarse_stage = stage < o.coarse_stages;
-    const std::vector<std::uint8_t>& members = coarse_stage ? coarse_flags : fine_flags;
-    const Scalar ratio = stages > 1 ? static_cast<Scalar>(stage) / (stages - 1) : 1;
-    const Scalar lambda =
-        o.data_weight_start * std::pow(o.data_weight_end / o.data_weight_start, ratio);
-    d = lambda * (coarse_stage ? coarse_share : share);
-    SparseMatrix A = base;
-    for (Index i = 0; i < n; ++i) A.valuePtr()[diag_at[static_cast<std::size_t>(i)]] += d[i];
-    factorize(A);
-    factorize_seconds += ft.seconds();
+    if (stage > 0 || !warm_on_stage) {  // else the warm-ups' factor is this stage's
+      Timer ft;
+      factorize_stage(stage);
+      factorize_seconds += ft.seconds();
+    }
+    const std::vector<std::uint8_t>& members = stage < o.coarse_stages ? coarse_flags : fine_flags;
     const int count = per_stage + (stage < extra ? 1 : 0);
     for (std::size_t s = 0; s < runs.size(); ++s) {
       Timer own_t;
@@ -601,6 +645,7 @@ std::vector<RegistrationStats> RegistrationSystem::Impl::run(
     }
   }
   for (std::size_t s = 0; s < runs.size(); ++s) {
+    if (starts[s].defer_finish) continue;
     Timer own_t;
     finish(runs[s]);
     own[s] += own_t.seconds();
@@ -615,7 +660,11 @@ std::vector<RegistrationStats> RegistrationSystem::Impl::run(
       st.factorize_seconds += factorize_seconds;
     }
     st.seconds = own[s] + (s == 0 ? shared_seconds + factorize_seconds : 0);
-    stats.push_back(std::move(st));
+    stats.push_back(st);
+    if (starts[s].defer_finish) {
+      runs[s].P = nullptr;  // the caller's object may move; finish_deferred() is told where
+      deferred.push_back(std::move(runs[s]));
+    }
   }
   return stats;
 }
@@ -646,6 +695,31 @@ std::vector<RegistrationStats> RegistrationSystem::register_starts(
 
 RegistrationStats RegistrationSystem::register_start(Points& positions) {
   return std::move(register_starts({{&positions, -1}}).front());
+}
+
+RegistrationStats RegistrationSystem::finish_deferred(int index, Points& positions) {
+  if (!impl_) throw UsageError("RegistrationSystem: used after a move");
+  std::vector<Impl::Run>& waiting = impl_->deferred;
+  if (index < 0 || index >= static_cast<int>(waiting.size()))
+    throw UsageError("RegistrationSystem::finish_deferred: no deferred start " +
+                     std::to_string(index) + " (" + std::to_string(waiting.size()) + " waiting)");
+  check_positions(impl_->source, positions);
+  const auto it = waiting.begin() + index;
+  Impl::Run r = std::move(*it);
+  waiting.erase(it);
+  r.P = &positions;
+  Timer t;
+  impl_->finish(r);
+  r.stats.seconds += t.seconds();
+  return std::move(r.stats);
+}
+
+void RegistrationSystem::discard_deferred() {
+  if (impl_) impl_->deferred.clear();
+}
+
+int RegistrationSystem::deferred() const {
+  return impl_ ? static_cast<int>(impl_->deferred.size()) : 0;
 }
 
 int RegistrationSystem::analyses() const { return impl_ ? impl_->analyses : 0; }

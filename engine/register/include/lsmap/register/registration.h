@@ -64,6 +64,16 @@ struct RegistrationOptions {
   /// the start before the first stage: from a start that is the source itself, similarity-fitted
   /// to the landmarks, they bend it onto the landmarks as rigidly as possible. 0: none.
   int warmup_iterations = 0;
+  /// Stop rule of the warm-up: it ends before warmup_iterations once an iteration moves no
+  /// vertex farther than this fraction of the start's mean edge length (pure ARAP with hard
+  /// landmarks descends its energy, so unlike the data stages its displacement settles).
+  /// 0: every warm-up iteration runs; negative: the default (kDefaultWarmupStopDisplacement).
+  Scalar warmup_stop_displacement = -1;
+  /// The warm-up solves with the first stage's factor (W + the hard rows + lambda_0 diag(A_i/A),
+  /// its data targets the current positions: a proximal ARAP step with the same minimum) instead
+  /// of a factorization of its own of W + the hard rows: one numeric factorization less per
+  /// system. Changes the warm-up's path slightly (the proximal weight lambda_0 A_i / A).
+  bool warmup_shares_stage_factor = false;
   /// Stop rule: a stage ends before its iterations are spent once an iteration moves no vertex
   /// farther than this fraction of the start's mean edge length (the remaining ones of that
   /// stage are skipped, not carried over). 0: every iteration runs; negative: the default
@@ -132,6 +142,9 @@ inline constexpr Scalar kDefaultRegistrationStopDisplacement = 0;
 inline constexpr int kDefaultCoarseStages = 0;
 inline constexpr int kDefaultCoarseRings = 1;
 inline constexpr int kDefaultFreezeIterations = 0;
+/// The warm-up's stop rule (RegistrationOptions::warmup_stop_displacement): off
+/// (docs/registration.md, "Cost: cheaper best (engineer Q)").
+inline constexpr Scalar kDefaultWarmupStopDisplacement = 0;
 inline constexpr Scalar kDefaultFreezeDisplacement = 1e-3;
 
 /// What a registration did and how long it took.
@@ -141,6 +154,10 @@ struct RegistrationStats {
   double setup_seconds = 0;               ///< operators + factorizations
   double fold_repair_seconds = 0;
   double warmup_seconds = 0;  ///< the ARAP warm-up (RegistrationOptions::warmup_iterations)
+  /// Warm-up iterations run (fewer than warmup_iterations when its stop rule ended it), and the
+  /// largest vertex displacement of its last iteration, in the start's mean edge lengths.
+  int warmup_done = 0;
+  Scalar warmup_last_displacement = 0;
   /// Folded faces (folds.h: faces with an edge whose two normals turned more than 90 degrees
   /// against each other, relative to the source) before and after the fold repair.
   Index folds_before = 0, folds_after = 0;
@@ -199,6 +216,12 @@ struct RegistrationStart {
   /// Pure ARAP iterations before the first stage (RegistrationOptions::warmup_iterations);
   /// negative: the system's options'.
   int warmup_iterations = -1;
+  /// Stop after the stages: no fold repair, on-sheet pass or exact fixed points yet. The
+  /// positions are then the stages' result, and the start waits in the system until
+  /// finish_deferred() completes it (bit for bit as without the deferral) or
+  /// discard_deferred() drops it; so a caller can compare starts before paying for the finish
+  /// of all of them.
+  bool defer_finish = false;
 };
 
 /// register_surface() split into a precomputation and any number of starts (libigl's
@@ -243,6 +266,19 @@ class RegistrationSystem {
   std::vector<RegistrationStats> register_starts(const std::vector<RegistrationStart>& starts);
   /// register_starts() with one start and the options' warm-up.
   RegistrationStats register_start(Points& positions);
+  /// Completes a start that register_starts() deferred (RegistrationStart::defer_finish): its
+  /// fold repair, on-sheet pass and exact fixed points, so that it ends where it would have
+  /// without the deferral. `index` is its place among the waiting starts (in the order they
+  /// were deferred; a finished one leaves the list), `positions` the positions
+  /// register_starts() left it at (the object may have moved since). Returns its stats with
+  /// the finish added (seconds, folds, the pass's figures).
+  /// @throws UsageError if there is no such deferred start; InputError if positions does not
+  ///         have one row per source vertex; NumericalError as register_surface().
+  RegistrationStats finish_deferred(int index, Points& positions);
+  /// Drops every deferred start that has not been finished.
+  void discard_deferred();
+  /// Deferred starts waiting for finish_deferred().
+  int deferred() const;
 
   /// Symbolic analyses done (1 after construction) and numeric factorizations so far.
   int analyses() const;
