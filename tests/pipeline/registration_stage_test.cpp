@@ -14,6 +14,8 @@
 #include "lsmap/lsmesh/sampling.h"
 #include "lsmap/metrics/approximation.h"
 #include "lsmap/metrics/ground_truth.h"
+#include "lsmap/metrics/map_metrics.h"
+#include "lsmap/metrics/quality.h"
 #include "lsmap/pipeline/surface_mapper.h"
 #include "lsmap/register/registration.h"
 #include "lsmap/spatial/surface_index.h"
@@ -368,8 +370,11 @@ TEST(RegistrationStage, BestStartTakesTheAlignedStartOnlyWhereThePairFoldsLessAn
       a, b, lm, options(MapMode::fast, 2, RegisterMode::arap, RegisterStart::landmarks));
   const MapResult al =
       map_surfaces(a, b, lm, options(MapMode::fast, 2, RegisterMode::arap, RegisterStart::aligned));
-  const MapResult best =
-      map_surfaces(a, b, lm, options(MapMode::fast, 2, RegisterMode::arap, RegisterStart::best));
+  // The full rule: both starts finished (the default decides before the finish, and the other
+  // start's figures are then its own before the fold repair and pass: the next test).
+  MapOptions full = options(MapMode::fast, 2, RegisterMode::arap, RegisterStart::best);
+  full.register_decide_before_finish = false;
+  const MapResult best = map_surfaces(a, b, lm, full);
   // The pair's figures of each start: the sum of both sides' flipped shares of the M' each
   // keeps (registered if accepted, else enriched), and the round trip both tries record.
   Scalar folds[2] = {0, 0}, round_trip[2] = {-1, -1};
@@ -407,6 +412,11 @@ TEST(RegistrationStage, BestStartTakesTheAlignedStartOnlyWhereThePairFoldsLessAn
   const MapResult& expected = aligned_wins ? al : lo;
   EXPECT_EQ(best.m1_as_m2, expected.m1_as_m2);
   EXPECT_EQ(best.m2_as_m1, expected.m2_as_m1);
+  // The default (decided before the finish) keeps the same maps here.
+  const MapResult by_default =
+      map_surfaces(a, b, lm, options(MapMode::fast, 2, RegisterMode::arap, RegisterStart::best));
+  EXPECT_EQ(by_default.m1_as_m2, expected.m1_as_m2);
+  EXPECT_EQ(by_default.m2_as_m1, expected.m2_as_m1);
   if (!best.registration[0].retried) {
     EXPECT_EQ(best.registration[0].start,
               aligned_wins ? RegisterStart::aligned : RegisterStart::landmarks);
@@ -414,6 +424,76 @@ TEST(RegistrationStage, BestStartTakesTheAlignedStartOnlyWhereThePairFoldsLessAn
   // On this isometric bend the aligned start is kept on M1' and no worse than the other.
   EXPECT_TRUE(al.registration[0].accepted);
   EXPECT_LT(gt_mean(a, b, al), gt_mean(a, b, lo) + 1e-3);
+}
+
+TEST(RegistrationStage, DecidingBeforeTheFinishFinishesOnlyTheChosenStartAndKeepsItsMap) {
+  // register_decide_before_finish: the pair rule sees both starts' maps after their stages and
+  // only the chosen start is fold-repaired and passed on-sheet. Where that rule picks what the
+  // full one picks (here, and on every GT pair, E1 and E3: docs/registration.md), the kept
+  // maps and the chosen try's figures are the full rule's to the last bit.
+  const ThreadLimit one(1);
+  const Strip strip;
+  const Mesh &a = strip.flat, &b = strip.bent;
+  const Landmarks lm = identity_landmarks(a, 8);
+  MapOptions o = options(MapMode::fast, 2, RegisterMode::arap, RegisterStart::best);
+  o.register_decide_before_finish = false;
+  const MapResult full = map_surfaces(a, b, lm, o);
+  o.register_decide_before_finish = true;
+  const MapResult early = map_surfaces(a, b, lm, o);
+  EXPECT_EQ(early.m1_as_m2, full.m1_as_m2);
+  EXPECT_EQ(early.m2_as_m1, full.m2_as_m1);
+  int compared = 0;
+  for (int s = 0; s < 2; ++s) {
+    const SideRegistration &f = full.registration[static_cast<size_t>(s)],
+                           &e = early.registration[static_cast<size_t>(s)];
+    EXPECT_EQ(e.start, f.start);
+    EXPECT_EQ(e.accepted, f.accepted);
+    EXPECT_EQ(e.flipped_after, f.flipped_after);
+    EXPECT_EQ(e.error_after, f.error_after);
+    EXPECT_EQ(e.stats.folds_after, f.stats.folds_after);
+    ASSERT_EQ(e.tries.size(), f.tries.size());
+    if (e.skipped) continue;
+    ++compared;
+    const size_t k = e.start == RegisterStart::aligned ? 1 : 0;
+    EXPECT_EQ(e.tries[k].flipped_after, f.tries[k].flipped_after);
+    EXPECT_EQ(e.tries[k].accepted, f.tries[k].accepted);
+    // The other start stopped after its stages: its fold repair and on-sheet pass did not run,
+    // so its landmarks are not snapped exactly and its figures are its own, not the full one's.
+    EXPECT_NE(e.tries[1 - k].error_after, f.tries[1 - k].error_after);
+  }
+  EXPECT_GT(compared, 0);
+  EXPECT_TRUE(kDefaultRegisterDecideBeforeFinish);
+}
+
+TEST(RegistrationStage, MetricsReuseTheRegistrationsQueriesOnlyUntilTheNextIteration) {
+  // result() takes the dense map and the flipped share of a registered M' from the
+  // registration's own measure of it; an iteration after the registration changes M', and
+  // the metrics must then be of the new M' (queried again), not the registration's.
+  const ThreadLimit one(1);
+  const Strip strip;
+  const Mesh &a = strip.flat, &b = strip.bent;
+  const Landmarks lm = identity_landmarks(a, 8);
+  const MapOptions o = options(MapMode::fast, 1, RegisterMode::arap, RegisterStart::best);
+  const SurfaceIndex on_b(b);
+  SurfaceMapper mapper(a, b, lm, o);
+  mapper.iterate();
+  mapper.register_sides();
+  for (bool after_iteration : {false, true}) {
+    if (after_iteration) mapper.iterate();
+    const MapResult r = mapper.result(true);
+    const Mesh m1p = a.with_vertices(r.m1_as_m2);
+    // The dense map and the flipped share a fresh query of this M' gives.
+    const std::vector<MeshPoint> fresh = dense_map(r.m1_as_m2, on_b);
+    ASSERT_EQ(r.m1_to_m2.size(), fresh.size());
+    Index same_face = 0;
+    for (size_t v = 0; v < fresh.size(); ++v) same_face += r.m1_to_m2[v].face == fresh[v].face;
+    EXPECT_GE(same_face, static_cast<Index>(0.99 * static_cast<double>(fresh.size())))
+        << (after_iteration ? "after an iteration" : "after the registration");
+    EXPECT_NEAR(r.m1_as_m2_metrics.flipped_share, flipped_share(m1p, b, on_b), 1e-3);
+    if (!after_iteration) {
+      EXPECT_EQ(r.m1_as_m2_metrics.flipped_share, r.registration[0].flipped_after);
+    }
+  }
 }
 
 // End to end on a shared ground-truth pair: Sumner's horse reference and its

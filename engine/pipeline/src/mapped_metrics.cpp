@@ -8,8 +8,8 @@ std::vector<MeshPoint> side_dense_map(const MappingSides& sides, Side s) {
   return dense_map(sides[s].mapped, *sides[other(s)].surface);
 }
 
-MappedMetrics mapped_metrics(const MappingSides& sides, Side s,
-                             const std::vector<MeshPoint>& dense) {
+MappedMetrics mapped_metrics(const MappingSides& sides, Side s, const std::vector<MeshPoint>& dense,
+                             const Scalar* flipped) {
   const MappingSide& here = sides[s];
   const MappingSide& there = sides[other(s)];
   const Mesh mapped = here.mesh->with_vertices(here.mapped);
@@ -17,7 +17,7 @@ MappedMetrics mapped_metrics(const MappingSides& sides, Side s,
   // The dense map holds every vertex's closest point already: no second query.
   out.error = approximation_error(mapped, *there.mesh, dense);
   out.quality = triangle_quality(mapped);
-  out.flipped_share = flipped_share(mapped, *there.mesh, *there.surface);
+  out.flipped_share = flipped ? *flipped : flipped_share(mapped, *there.mesh, *there.surface);
   // The map-level metrics are undefined for zero areas (a mesh or M'
   // collapsed, e.g. one triangle mapped onto a torus): they stay 0 there
   // instead of failing the map.

@@ -174,6 +174,11 @@ struct SurfaceMapper::Impl {
   Sides<SideRegistration> registration;
   // Per side: the landmarks-only M' (the first solve), a registration start.
   Sides<Points> landmarks_only;
+  // Per side, after register_sides() and until the next iterate(): the final M''s closest
+  // points on the other mesh and its flipped share, as the registration measured them (so
+  // result() does not query them again); empty / negative: not known.
+  Sides<std::vector<SurfacePoint>> mapped_hits;
+  Sides<Scalar> mapped_flipped{{-1, -1}};
   PhaseTimes times;
   Timer lifetime;
   int iterations = 0;
@@ -275,6 +280,10 @@ SurfaceMapper::~SurfaceMapper() = default;
 
 void SurfaceMapper::iterate() {
   Impl& s = *impl_;
+  for (Side i : kSides) {  // the registration's measures are of the M' before this iteration
+    s.mapped_hits[i].clear();
+    s.mapped_flipped[i] = -1;
+  }
   VoronoiOptions vo;
   vo.distance = s.options.distance;
   vo.block_columns = s.options.block_columns;
@@ -345,6 +354,7 @@ void SurfaceMapper::register_sides() {
     Points moved;
     Scalar error = 0, flipped = 0;
     bool accepted = false;
+    std::vector<SurfacePoint> hits;  ///< moved's closest points on the other mesh (measure)
   };
   // Per side: what a try needs, and the tries so far. The tries of a side share one
   // RegistrationSystem (model, hard rows, analysis and a factorization per stage: none of
@@ -357,17 +367,23 @@ void SurfaceMapper::register_sides() {
     RegisterStart first = RegisterStart::landmarks;
     std::vector<Outcome> tries;
     std::unique_ptr<RegistrationSystem> system;
+    std::vector<SurfacePoint> enriched_hits;  ///< the enriched M''s closest points (measure)
   };
   Sides<SideWork> work;
-  auto measure = [&](Side i, const Points& p, Scalar& error, Scalar& flipped) {
+  // The keep rule's figures of one M' (p); its vertices' closest points on the other mesh go
+  // to `hits`, for the pair rule's and result()'s dense maps (the same query, made once).
+  auto measure = [&](Side i, const Points& p, Scalar& error, Scalar& flipped,
+                     std::vector<SurfacePoint>& hits) {
     const MappingSide& x = s.sides[i];
     const MappingSide& there = s.sides[other(i)];
     const Mesh m = x.mesh->with_vertices(p);
-    error = approximation_error(m, *there.mesh, *there.surface).mean;
+    hits = there.surface->closest_points(p);
+    error = approximation_error(m, *there.mesh, hits).mean;
     flipped = flipped_share(m, *there.mesh, *there.surface);
   };
-  // Tries of one side from these starts, registered together (stage by stage on one factor).
-  auto attempt = [&](Side i, const std::vector<RegisterStart>& froms) {
+  // Tries of one side from these starts, registered together (stage by stage on one factor);
+  // `defer`: stopped after the stages (RegistrationStart::defer_finish), measured there.
+  auto attempt = [&](Side i, const std::vector<RegisterStart>& froms, bool defer) {
     MappingSide& x = s.sides[i];
     const MappingSide& there = s.sides[other(i)];
     SideWork& w = work[i];
@@ -384,7 +400,9 @@ void SurfaceMapper::register_sides() {
       } else {
         r.moved = r.start == RegisterStart::landmarks ? s.landmarks_only[i] : x.mapped;
       }
-      starts.push_back({&r.moved, warmup});
+      RegistrationStart st{&r.moved, warmup};
+      st.defer_finish = defer;
+      starts.push_back(st);
     }
     std::vector<RegistrationStats> stats = naming_numerical_errors(x.mesh->source(), [&] {
       if (!w.system)
@@ -395,7 +413,7 @@ void SurfaceMapper::register_sides() {
     for (std::size_t k = 0; k < froms.size(); ++k) {
       Outcome& r = rs[k];
       r.stats = std::move(stats[k]);
-      measure(i, r.moved, r.error, r.flipped);
+      measure(i, r.moved, r.error, r.flipped, r.hits);
       r.accepted = r.flipped <= w.flipped_bound &&
                    r.error <= std::max(w.error_bound, kMaxRegisteredApproximationError);
       s.registration[i].tries.push_back(
@@ -416,7 +434,7 @@ void SurfaceMapper::register_sides() {
     out.start = start;
     // Both least-squares maps are measured: the keep rule compares the
     // registered M' with the better of the two, whichever it started from.
-    measure(i, x.mapped, out.error_before, out.flipped_before);
+    measure(i, x.mapped, out.error_before, out.flipped_before, w.enriched_hits);
     // Early-out: nothing to unfold and already on the surface (kSkipRegistrationError).
     if (out.error_before <= kSkipRegistrationError &&
         out.flipped_before <= kSkipRegistrationFlippedShare) {
@@ -426,7 +444,8 @@ void SurfaceMapper::register_sides() {
       return;
     }
     if (s.iterations > 0) {
-      measure(i, s.landmarks_only[i], out.error_landmarks_only, out.flipped_landmarks_only);
+      std::vector<SurfacePoint> unused;
+      measure(i, s.landmarks_only[i], out.error_landmarks_only, out.flipped_landmarks_only, unused);
     } else {  // no enrichment ran: the two are the same map
       out.error_landmarks_only = out.error_before;
       out.flipped_landmarks_only = out.flipped_before;
@@ -441,9 +460,9 @@ void SurfaceMapper::register_sides() {
     if (start == RegisterStart::best || (start == RegisterStart::aligned && !w.alignment))
       w.first = RegisterStart::landmarks;
     if (start == RegisterStart::best && w.alignment)
-      attempt(i, {w.first, RegisterStart::aligned});
+      attempt(i, {w.first, RegisterStart::aligned}, s.options.register_decide_before_finish);
     else
-      attempt(i, {w.first});
+      attempt(i, {w.first}, false);
   });
 
   // `best`: one start for the pair. Registered from the mesh itself, a pair of different
@@ -471,6 +490,10 @@ void SurfaceMapper::register_sides() {
       const Outcome* t = kept_try(i, k);
       return t ? t->flipped : s.registration[i].flipped_before;
     };
+    auto kept_hits = [&](Side i, int k) -> const std::vector<SurfacePoint>& {
+      const Outcome* t = kept_try(i, k);
+      return t ? t->hits : work[i].enriched_hits;
+    };
     Scalar round_trip[2] = {0, 0}, folds[2] = {0, 0};
     for (int k = 0; k < 2; ++k) {
       Sides<Scalar> rt{{0, 0}};
@@ -478,7 +501,7 @@ void SurfaceMapper::register_sides() {
         const MappingSide& x = s.sides[i];
         const MappingSide& there = s.sides[other(i)];
         if (x.mesh->area() <= 0) return;
-        rt[i] = round_trip_error(*x.mesh, *there.mesh, dense_map(kept(i, k), *there.surface),
+        rt[i] = round_trip_error(*x.mesh, *there.mesh, dense_map(kept_hits(i, k), *there.mesh),
                                  kept(other(i), k));
       });
       round_trip[k] = 0.5 * (rt[Side::m1] + rt[Side::m2]);
@@ -496,14 +519,34 @@ void SurfaceMapper::register_sides() {
   timed_both_sides(s.parallel(), s.times.side.registration, [&](Side i) {
     SideWork& w = work[i];
     SideRegistration& out = s.registration[i];
-    if (out.skipped) return;
+    if (out.skipped) {
+      s.mapped_hits[i] = std::move(w.enriched_hits);
+      s.mapped_flipped[i] = out.flipped_before;
+      return;
+    }
     int k = compared ? chosen[i] : 0;
+    if (w.system && w.system->deferred() > 0) {  // decided before the finish: finish the choice
+      Outcome& c = w.tries[static_cast<size_t>(k)];
+      RegistrationTry& shown = out.tries[static_cast<size_t>(k)];
+      c.stats = naming_numerical_errors(s.sides[i].mesh->source(),
+                                        [&] { return w.system->finish_deferred(k, c.moved); });
+      w.system->discard_deferred();
+      measure(i, c.moved, c.error, c.flipped, c.hits);
+      c.accepted = c.flipped <= w.flipped_bound &&
+                   c.error <= std::max(w.error_bound, kMaxRegisteredApproximationError);
+      shown.accepted = c.accepted;
+      shown.error_after = c.error;
+      shown.flipped_after = c.flipped;
+      shown.seconds = c.stats.seconds;
+    }
     if (!w.tries[static_cast<size_t>(k)].accepted) {
       const bool from_aligned = w.first == RegisterStart::aligned;
       if (s.iterations > 0 || from_aligned) {
         out.retried = true;
-        attempt(i, {w.first == RegisterStart::landmarks ? RegisterStart::enriched
-                                                        : RegisterStart::landmarks});
+        attempt(i,
+                {w.first == RegisterStart::landmarks ? RegisterStart::enriched
+                                                     : RegisterStart::landmarks},
+                false);
         if (w.tries.back().accepted) k = static_cast<int>(w.tries.size()) - 1;
       }
     }
@@ -513,7 +556,14 @@ void SurfaceMapper::register_sides() {
     out.flipped_after = c.flipped;
     out.accepted = c.accepted;
     out.stats = std::move(c.stats);
-    if (out.accepted) s.sides[i].mapped = std::move(c.moved);
+    if (out.accepted) {
+      s.sides[i].mapped = std::move(c.moved);
+      s.mapped_hits[i] = std::move(c.hits);
+      s.mapped_flipped[i] = c.flipped;
+    } else {
+      s.mapped_hits[i] = std::move(w.enriched_hits);
+      s.mapped_flipped[i] = out.flipped_before;
+    }
   });
   s.times.registration += t.seconds();
   s.registered = true;
@@ -554,8 +604,14 @@ MapResult SurfaceMapper::result(bool with_metrics) const {
     Sides<std::vector<MeshPoint>> dense;
     Sides<MappedMetrics> m;
     timed_both_sides(s.parallel(), r.timings.side.metrics, [&](Side i) {
-      dense[i] = side_dense_map(s.sides, i);
-      if (with_metrics) m[i] = mapped_metrics(s.sides, i, dense[i]);
+      // The registration's last measure of this M' holds its closest points and flipped share.
+      const bool measured = !s.mapped_hits[i].empty();
+      dense[i] = measured ? dense_map(s.mapped_hits[i], *s.sides[other(i)].mesh)
+                          : side_dense_map(s.sides, i);
+      if (with_metrics)
+        m[i] =
+            mapped_metrics(s.sides, i, dense[i],
+                           measured && s.mapped_flipped[i] >= 0 ? &s.mapped_flipped[i] : nullptr);
     });
     if (s.options.dense_maps) {
       r.m1_to_m2 = std::move(dense[Side::m1]);

@@ -54,6 +54,9 @@ inline constexpr RegisterStart kDefaultRegisterStart = RegisterStart::best;
 /// (RegistrationOptions::warmup_iterations; docs/registration.md, "Start").
 inline constexpr int kAlignedStartWarmup = 30;
 
+/// MapOptions::register_decide_before_finish's default.
+inline constexpr bool kDefaultRegisterDecideBeforeFinish = true;
+
 /// "landmarks", "enriched", "aligned" or "best"; UsageError otherwise.
 RegisterStart parse_register_start(const std::string& name);
 /// "landmarks", "enriched", "aligned", "best" (or "by_mode").
@@ -85,6 +88,12 @@ struct MapOptions {
   RegisterMode register_mode = RegisterMode::by_mode;
   /// The registration's start: by_mode = kDefaultRegisterStart.
   RegisterStart register_start = RegisterStart::by_mode;
+  /// `best` only: the pair rule compares the two starts' maps after their stages, before the
+  /// fold repair and the on-sheet pass, and only the chosen start's tries are finished (the
+  /// other start's report.json tries then show its figures before the finish). The kept maps
+  /// are those of the full rule wherever both pick the same start
+  /// (kDefaultRegisterDecideBeforeFinish; docs/registration.md, "Cost: cheaper best").
+  bool register_decide_before_finish = kDefaultRegisterDecideBeforeFinish;
   /// register_surface()'s knobs (iterations, stages, weights...); the mapper
   /// sets its `parallel`, `memory_limit_bytes` and `progress` from these options.
   RegistrationOptions registration;

@@ -21,9 +21,11 @@ std::vector<MeshPoint> side_dense_map(const MappingSides& sides, Side s);
 /// sides[s].mesh's faces) against the other side's mesh, through the other
 /// side's `surface` index. `dense` is side_dense_map(sides, s) (the round
 /// trip goes through it and the other side's M'). Coverage, area distortion
-/// and round trip stay 0 where an area they divide by is zero.
+/// and round trip stay 0 where an area they divide by is zero. `flipped`, when given, is
+/// M''s flipped share as flipped_share() through the same index already gave it (the
+/// registration's measure), taken instead of querying the face centroids again.
 /// @throws InputError if the other mesh has no faces or a zero bounding box.
-MappedMetrics mapped_metrics(const MappingSides& sides, Side s,
-                             const std::vector<MeshPoint>& dense);
+MappedMetrics mapped_metrics(const MappingSides& sides, Side s, const std::vector<MeshPoint>& dense,
+                             const Scalar* flipped = nullptr);
 
 }  // namespace lsmap
