@@ -9,6 +9,7 @@
 #   fast    the fast default: 3 iterations, registration from the default start
 #   fast-landmarks / fast-enriched / fast-aligned / fast-best
 #           fast with --register-start landmarks / enriched / aligned / best
+#   fast-untangle  fast with --register-untangle on (the region untangle)
 # Collects perf-reports/ground-truth.{json,md}.
 #
 # Usage: bench/ground_truth.sh [BUILD_DIR]   (from anywhere; default BUILD_DIR = build)
@@ -94,6 +95,7 @@ config_args() {
     fast-enriched) echo "--mode fast --iterations 3 --register-start enriched" ;;
     fast-aligned) echo "--mode fast --iterations 3 --register-start aligned" ;;
     fast-best) echo "--mode fast --iterations 3 --register-start best" ;;
+    fast-untangle) echo "--mode fast --iterations 3 --register-untangle on" ;;
     *) echo "ground_truth.sh: unknown configuration '$1'" >&2; exit 2 ;;
   esac
 }
@@ -167,7 +169,8 @@ date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC
 labels = {"lo": "landmarks only", "paper": "paper", "fastnr": "fast, no registration",
           "fast": "fast default", "fast-landmarks": "fast, start landmarks",
           "fast-enriched": "fast, start enriched", "fast-aligned": "fast, start aligned",
-          "fast-best": "fast, start best"}
+          "fast-best": "fast, start best",
+          "fast-untangle": "fast, region untangle"}
 
 
 def last_line(path):

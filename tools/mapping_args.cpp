@@ -17,6 +17,7 @@ MapOptions MappingArgs::map_options() const {
   opt.distance_ratio = distance_ratio;
   if (!registration.empty()) opt.register_mode = parse_register_mode(registration);
   if (!register_start.empty()) opt.register_start = parse_register_start(register_start);
+  if (!register_untangle.empty()) opt.registration.untangle_regions = register_untangle == "on";
   opt.guard_tolerance = guard_tolerance;
   return opt;
 }
@@ -55,6 +56,11 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
                  "bent onto them as rigidly as possible) or best (from landmarks and from "
                  "aligned; the kept one that folds less wins)")
       ->check(CLI::IsMember({"landmarks", "enriched", "aligned", "best"}));
+  app.add_option("--register-untangle", a.register_untangle,
+                 "Region untangle after the registration's fold repair: on or off (default): "
+                 "regions of faces flipped against the other surface restarted from their rest "
+                 "shape and re-registered alone, kept where they flip less")
+      ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--component-policy", a.policy,
                  "A component without landmarks: require (error, default) or pin (kept in "
                  "place)")

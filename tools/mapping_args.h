@@ -19,7 +19,8 @@ namespace lsmap::cli {
 struct MappingArgs {
   std::string mode = "fast", laplacian = "combinatorial", distance = "laplace", policy = "require",
               registration = "",  ///< "" = the mode's default
-      register_start = "";        ///< "" = kDefaultRegisterStart
+      register_start = "",        ///< "" = kDefaultRegisterStart
+      register_untangle = "";     ///< "" = the default (RegistrationOptions::untangle_regions)
   int refine = -1;
   Index batch = 0, block = 0;
   double alpha = kDefaultAlpha, separation = 1.0, distance_ratio = -1, guard_tolerance = -1;
@@ -30,8 +31,8 @@ struct MappingArgs {
 };
 
 /// Adds --mode, --laplacian, --distance, --batch, --block, --refine,
-/// --separation, --distance-ratio, --alpha, --register, --register-start, --guard-tolerance and
-/// --component-policy to a subcommand.
+/// --separation, --distance-ratio, --alpha, --register, --register-start, --register-untangle,
+/// --guard-tolerance and --component-policy to a subcommand.
 void add_mapping_options(CLI::App& app, MappingArgs& args);
 
 }  // namespace lsmap::cli

@@ -515,6 +515,25 @@ void SurfaceMapper::register_sides() {
     out.stats = std::move(c.stats);
     if (out.accepted) s.sides[i].mapped = std::move(c.moved);
   });
+  // The region untangle (RegistrationOptions::untangle_regions) of each kept M', kept itself
+  // only where it flips less and the keep rule still holds.
+  if (ro.untangle_regions)
+    timed_both_sides(s.parallel(), s.times.side.registration, [&](Side i) {
+      SideRegistration& out = s.registration[i];
+      if (out.skipped || !out.accepted || !work[i].system) return;
+      Timer ut;
+      Points p = s.sides[i].mapped;
+      const UntangleResult u = work[i].system->untangle(p);
+      Scalar error = 0, flipped = 0;
+      measure(i, p, error, flipped);
+      if (flipped < out.flipped_after &&
+          error <= std::max(work[i].error_bound, kMaxRegisteredApproximationError)) {
+        s.sides[i].mapped = std::move(p);
+        out.error_after = error;
+        out.flipped_after = flipped;
+      }
+      record_untangle(u, ut.seconds(), out.stats);
+    });
   s.times.registration += t.seconds();
   s.registered = true;
 }

@@ -16,6 +16,14 @@ namespace lsmap {
 
 RegistrationOptions RegistrationOptions::resolved() const { return resolved(0); }
 
+void record_untangle(const UntangleResult& u, double seconds, RegistrationStats& stats) {
+  stats.untangle_flipped_before = u.flipped_before;
+  stats.untangle_flipped_after = u.flipped_after;
+  stats.untangle_regions = u.regions;
+  stats.untangle_kept = u.regions_kept;
+  stats.untangle_seconds = seconds;
+}
+
 RegistrationOptions RegistrationOptions::resolved(Index vertices) const {
   RegistrationOptions o = *this;
   const bool large = vertices > kRegistrationFullBudgetVertices;
@@ -648,6 +656,20 @@ RegistrationStats RegistrationSystem::register_start(Points& positions) {
   return std::move(register_starts({{&positions, -1}}).front());
 }
 
+UntangleResult RegistrationSystem::untangle(Points& positions) const {
+  if (!impl_) throw UsageError("RegistrationSystem: used after a move");
+  const Impl& m = *impl_;
+  check_positions(m.source, positions);
+  UntangleOptions uo = m.o.untangle;
+  uo.parallel = m.o.parallel;
+  uo.on_sheet_pass = m.o.on_sheet_pass;
+  uo.on_sheet = m.o.on_sheet;
+  uo.repair_folds = m.o.repair_folds;
+  uo.fold_repair = m.o.fold_repair;
+  return untangle_flipped_regions(m.source, m.topo, m.surface, m.model, positions, m.locked,
+                                  m.o.correspondences, uo);
+}
+
 int RegistrationSystem::analyses() const { return impl_ ? impl_->analyses : 0; }
 int RegistrationSystem::factorizations() const { return impl_ ? impl_->factorizations : 0; }
 int RegistrationSystem::on_sheet_factorizations() const {
@@ -668,6 +690,11 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
   check_fixed(source, fixed, fixed_targets);
   RegistrationSystem system(source, target, target_index, fixed, fixed_targets, options);
   RegistrationStats stats = system.register_start(positions);
+  if (system.options().untangle_regions) {
+    Timer ut;
+    const UntangleResult u = system.untangle(positions);
+    record_untangle(u, ut.seconds(), stats);
+  }
   stats.seconds = total.seconds();
   return stats;
 }

@@ -25,6 +25,7 @@
 #include "lsmap/register/correspondences.h"
 #include "lsmap/register/folds.h"
 #include "lsmap/register/on_sheet.h"
+#include "lsmap/register/untangle.h"
 #include "lsmap/spatial/surface_index.h"
 
 namespace lsmap {
@@ -74,6 +75,13 @@ struct RegistrationOptions {
   /// On by default: it lowered the GT error and M1''s flipped share on all ten shared GT pairs
   /// (docs/registration.md, "Flips: the on-sheet pass").
   bool on_sheet_pass = true;
+  /// The region untangle (untangle.h) of the registered M': edge-connected regions of faces
+  /// flipped against the target are restarted from their rest shape fitted to the ring around
+  /// them and re-registered alone, kept where they flip less. register_surface() runs it after
+  /// the on-sheet pass; RegistrationSystem::register_starts() does not (the pipeline untangles
+  /// the map it keeps, RegistrationSystem::untangle()). Off by default (docs/registration.md,
+  /// "Flips: region untangle (engineer F)").
+  bool untangle_regions = false;
   /// Coarse-to-fine data term: the first `coarse_stages` stages (the stiff ones) query closest
   /// points only on an even subsample of the data vertices, a greedy independent set of the
   /// `coarse_rings`-ring graph (with their area shares renormalised, so lambda keeps its
@@ -103,7 +111,8 @@ struct RegistrationOptions {
   CorrespondenceOptions correspondences;
   ArapWeightOptions weights;
   FoldRepairOptions fold_repair;
-  OnSheetOptions on_sheet;  ///< used when on_sheet_pass
+  OnSheetOptions on_sheet;   ///< used when on_sheet_pass
+  UntangleOptions untangle;  ///< used when untangle_regions
 
   /// These options with every default filled in (for a mesh of at most
   /// kRegistrationFullBudgetVertices vertices).
@@ -166,6 +175,11 @@ struct RegistrationStats {
   Scalar on_sheet_mean_move = 0, on_sheet_max_move = 0;
   Index on_sheet_folds = 0;
   double on_sheet_seconds = 0;
+  /// The region untangle (RegistrationOptions::untangle_regions; all 0 when off): flipped faces
+  /// before / after it, regions re-solved and kept, its wall seconds.
+  Index untangle_flipped_before = 0, untangle_flipped_after = 0;
+  Index untangle_regions = 0, untangle_kept = 0;
+  double untangle_seconds = 0;
   /// Data vertices of the coarse stages (RegistrationOptions::coarse_stages; equal to
   /// data_vertices when there are none), and how many coarse stages ran.
   Index coarse_data_vertices = 0;
@@ -174,6 +188,9 @@ struct RegistrationStats {
   /// that was not frozen), and pairs reused from a frozen vertex instead of a query.
   Index queries = 0, frozen_pairs = 0;
 };
+
+/// Copies an untangle's figures (and its wall seconds) into `stats`' untangle_* fields.
+void record_untangle(const UntangleResult& u, double seconds, RegistrationStats& stats);
 
 /// The one-off registration (RegistrationSystem with one start).
 ///
@@ -252,6 +269,12 @@ class RegistrationSystem {
   int on_sheet_factorizations() const;
   /// The options, resolved for the source's size.
   const RegistrationOptions& options() const;
+  /// The region untangle (untangle.h, options().untangle with the system's on-sheet and fold
+  /// repair options) of `positions` (a registered M' of this system's source), on this system's
+  /// model, target and locked vertices (the landmarks never move). Whatever untangle_regions
+  /// says: the caller decides.
+  /// @throws InputError if positions does not have one finite row per source vertex.
+  UntangleResult untangle(Points& positions) const;
 
  private:
   struct Impl;

@@ -1,0 +1,99 @@
+#pragma once
+/// @file untangle.h
+/// Region-level untangle of a registered M' (engineer F, issue 12's flips goal): what the fold
+/// repair (folds.h) cannot see. A whole region of M' turned over against the target (a leg or a
+/// paw mapped inside out) keeps its own normals consistent, so it has no fold edge inside it;
+/// flipped_share() (lsmap/metrics/quality.h) counts its faces because their normals point
+/// against the target's face at the closest point of their centroids.
+///
+/// The untangle finds the edge-connected regions of such *flipped faces* (flipped_share()'s test:
+/// the face's normal against the normal of the target's face nearest its centroid), grows each by
+/// some rings, restarts it from its rest shape rigidly fitted (fit_similarity without scale) to
+/// the ring of held vertices around it, bends it onto that ring by pure ARAP iterations, and then
+/// runs a short non-rigid ICP on the region alone (ARAP + the closest-point data term of
+/// correspondences.h; the rest of the mesh and the `locked` vertices held). A region's result is
+/// kept only if it leaves fewer flipped faces, no more folded faces (folds.h) and no larger mean
+/// distance to the target than before (each region judged on its own; the others are
+/// independent in the solve, being separated by held vertices); else its vertices go back.
+/// Measurements: docs/registration.md, "Flips: region untangle (engineer F)".
+
+#include <cstdint>
+#include <vector>
+
+#include "lsmap/mesh/topology.h"
+#include "lsmap/register/arap.h"
+#include "lsmap/register/correspondences.h"
+#include "lsmap/register/folds.h"
+#include "lsmap/register/on_sheet.h"
+
+namespace lsmap {
+
+/// Options of untangle_flipped_regions().
+struct UntangleOptions {
+  int rounds = 3;       ///< rounds of (find regions, re-solve them, guard)
+  int rings = 3;        ///< first round: the region's vertices plus this many rings
+  int ring_growth = 3;  ///< each further round adds this many rings
+  /// Regions of fewer flipped faces are left alone (single faces across a thin rim are the
+  /// on-sheet pass's, on_sheet.h).
+  Index min_faces = 3;
+  int warmup_iterations = 5;  ///< pure ARAP iterations after the rigid restart (rim held)
+  /// ICP iterations on the regions, in `stages` stages with the data weight going geometrically
+  /// from data_weight_start to data_weight_end (register_surface's lambda: area shares of the
+  /// whole mesh); one small factorization per stage.
+  int iterations = 12;
+  int stages = 3;
+  Scalar data_weight_start = 10;
+  Scalar data_weight_end = 3000;
+  /// The guard's fold test: false, a region may not gain folded faces; true, its flipped and
+  /// folded faces together must drop (a region may trade a few folded faces for more flipped
+  /// ones undone).
+  bool folds_with_flips = true;
+  /// A region's mean vertex distance to the target may grow by at most this fraction, plus
+  /// distance_floor_edges mean target edges.
+  Scalar distance_tolerance = 0;
+  Scalar distance_floor_edges = 0.01;
+  /// After the ICP, the on-sheet pass (on_sheet.h) on the regions' vertices alone, before the
+  /// guard: the untangle runs after the registration's own pass, whose result it is judged
+  /// against.
+  bool on_sheet_pass = true;
+  OnSheetOptions on_sheet;
+  /// After the ICP, before that pass: the fold repair (folds.h) within the regions' vertices.
+  bool repair_folds = true;
+  FoldRepairOptions fold_repair;
+  /// A connected part of the grown regions with more than this share of the vertices is left
+  /// as it is.
+  Scalar max_region_share = 0.25;
+  bool parallel = true;  ///< TBB in the closest points
+};
+
+/// What the untangle did.
+struct UntangleResult {
+  Index flipped_before = 0;  ///< flipped faces (flipped_share()'s test) before
+  Index flipped_after = 0;   ///< ... and after
+  Index regions = 0;         ///< regions re-solved, over all rounds
+  Index regions_kept = 0;    ///< ... whose result the guard kept
+  Index vertices_moved = 0;  ///< distinct vertices of kept regions
+  int rounds = 0;            ///< rounds run
+};
+
+/// The faces of `positions` (source's connectivity) flipped against the target: face f is
+/// flipped when its normal points against (negative dot product) the normal of the target's
+/// face nearest its centroid, the target's normals reversed when the two meshes are wound in
+/// opposite directions (signed volumes of opposite sign), exactly as flipped_share(). One flag
+/// per face.
+std::vector<std::uint8_t> flipped_faces(const Triangles& faces, const Points& positions,
+                                        const TargetSurface& target);
+
+/// The region untangle (see the file comment) on `positions` (one row per vertex of `source`,
+/// `topology` = edges(source), `model` the registration's ARAP model of source). `locked`
+/// (one entry per vertex, or empty): 1 = never moved. Pairs with `correspondences` (the
+/// registration's), the normals of the current positions.
+/// @throws InputError if positions, locked or the model do not have one row per source vertex.
+/// @throws NumericalError if a region's system cannot be factorized.
+UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& topology,
+                                        const TargetSurface& target, const ArapModel& model,
+                                        Points& positions, const std::vector<std::uint8_t>& locked,
+                                        const CorrespondenceOptions& correspondences,
+                                        const UntangleOptions& options = {});
+
+}  // namespace lsmap

@@ -1,0 +1,151 @@
+// The region untangle: a region of M' turned over against the target is restarted from its rest
+// shape and re-registered; regions it cannot improve, small ones and locked vertices stay.
+#include "lsmap/register/untangle.h"
+
+#include <gtest/gtest.h>
+
+#include "lsmap/core/error.h"
+#include "lsmap/register/registration.h"
+#include "procedural.h"
+
+namespace lsmap {
+namespace {
+
+Index count(const std::vector<std::uint8_t>& v) {
+  Index c = 0;
+  for (std::uint8_t x : v) c += x != 0;
+  return c;
+}
+
+// A flat 31 x 7 strip over [0, 3] x [0, 0.6] (spacing 0.1), and a copy of it whose end
+// (x > 2) is folded back over the strip like paper: (x, y, 0) -> (4 - x, y, h (x - 2)), so
+// its 120 faces lie just above x in [1, 2] facing down, against the strip's up-facing faces.
+struct FoldedStrip {
+  Mesh strip = test::grid(31, 7, 3, 0.6);
+  Points folded;
+  FoldedStrip(Scalar h = 0.05) : folded(strip.vertices()) {
+    for (Index i = 0; i < folded.rows(); ++i)
+      if (folded(i, 0) > 2 + 1e-9) {
+        const Scalar x = folded(i, 0);
+        folded(i, 0) = 4 - x;
+        folded(i, 2) = h * (x - 2);
+      }
+  }
+};
+
+TEST(Untangle, FlippedFacesAreThoseFacingAgainstTheTargetAtTheirClosestPoint) {
+  const FoldedStrip s;
+  const SurfaceIndex index(s.strip);
+  const TargetSurface target(s.strip, index, false);
+  EXPECT_EQ(count(flipped_faces(s.strip.faces(), s.strip.vertices(), target)), 0);
+  EXPECT_EQ(count(flipped_faces(s.strip.faces(), s.folded, target)), 120);
+  Points up = s.strip.vertices();
+  up.col(2).array() += 1e-3;
+  EXPECT_EQ(count(flipped_faces(s.strip.faces(), up, target)), 0);
+}
+
+TEST(Untangle, ATurnedOverRegionIsRestartedFromItsRestShapeAndPutBack) {
+  const FoldedStrip s;
+  const SurfaceIndex index(s.strip);
+  const TargetSurface target(s.strip, index, false);
+  const EdgeTopology topo = edges(s.strip);
+  const ArapModel model = make_arap_model(s.strip);
+  const Index n = s.strip.num_vertices();
+  std::vector<std::uint8_t> locked(static_cast<std::size_t>(n), 0);
+  locked[0] = 1;
+  Points P = s.folded;
+  UntangleOptions o;
+  o.max_region_share = 0.6;  // the region (the end, 3 rings) is 98 of the strip's 217 vertices
+  const UntangleResult r = untangle_flipped_regions(s.strip, topo, target, model, P, locked, {}, o);
+  EXPECT_EQ(r.flipped_before, 120);
+  EXPECT_EQ(r.flipped_after, 0);
+  EXPECT_EQ(count(flipped_faces(s.strip.faces(), P, target)), 0);
+  EXPECT_GE(r.regions_kept, 1);
+  EXPECT_GE(r.rounds, 1);
+  // The folded end is back where it belongs (the identity), the rest of the strip (beyond the
+  // region's rings) and the locked vertex did not move at all.
+  Scalar worst = 0;
+  for (Index i = 0; i < n; ++i) {
+    worst = std::max(worst, (P.row(i) - s.strip.vertices().row(i)).norm());
+    if (s.strip.vertices()(i, 0) < 1.5) {
+      EXPECT_EQ(P.row(i), s.folded.row(i)) << i;
+    }
+  }
+  EXPECT_LT(worst, 1e-3);
+  EXPECT_EQ(P.row(0), s.folded.row(0));
+  EXPECT_GT(r.vertices_moved, 0);
+  EXPECT_LT(r.vertices_moved, n / 2);
+  // Over the budget (the default: a quarter of the vertices), nothing is tried.
+  P = s.folded;
+  EXPECT_EQ(untangle_flipped_regions(s.strip, topo, target, model, P, locked, {}).rounds, 0);
+  EXPECT_EQ(P, s.folded);
+}
+
+TEST(Untangle, LeavesAFlipFreeCopyAndRegionsBelowTheSizeAlone) {
+  const FoldedStrip s;
+  const SurfaceIndex index(s.strip);
+  const TargetSurface target(s.strip, index, false);
+  const EdgeTopology topo = edges(s.strip);
+  const ArapModel model = make_arap_model(s.strip);
+  Points P = s.strip.vertices();
+  P.col(2).array() += 1e-3;
+  const Points start = P;
+  UntangleResult r = untangle_flipped_regions(s.strip, topo, target, model, P, {}, {});
+  EXPECT_EQ(r.flipped_before, 0);
+  EXPECT_EQ(r.rounds, 0);
+  EXPECT_EQ(P, start);
+  // The folded end's 120 faces are one region: with a larger minimum it is left alone.
+  P = s.folded;
+  UntangleOptions o;
+  o.min_faces = 121;
+  r = untangle_flipped_regions(s.strip, topo, target, model, P, {}, {}, o);
+  EXPECT_EQ(r.flipped_after, 120);
+  EXPECT_EQ(r.regions, 0);
+  EXPECT_EQ(P, s.folded);
+  // ... and all of it locked: nothing to move.
+  P = s.folded;
+  const std::vector<std::uint8_t> all(static_cast<std::size_t>(s.strip.num_vertices()), 1);
+  r = untangle_flipped_regions(s.strip, topo, target, model, P, all, {});
+  EXPECT_EQ(P, s.folded);
+  EXPECT_EQ(r.regions_kept, 0);
+  EXPECT_THROW(untangle_flipped_regions(s.strip, topo, target, model, P,
+                                        std::vector<std::uint8_t>(3, 0), {}),
+               InputError);
+}
+
+TEST(Untangle, RegisterSurfaceUntanglesWhenAskedAndKeepsTheLandmarksExact) {
+  // The folded strip as a registration's start, one iteration, no fold repair nor on-sheet pass:
+  // the folded end stays turned over unless the untangle runs after the registration.
+  const FoldedStrip s;
+  const SurfaceIndex index(s.strip);
+  const TargetSurface target(s.strip, index, false);
+  const std::vector<MeshPoint> fixed{MeshPoint::at_vertex(0), MeshPoint::at_vertex(6 * 31),
+                                     MeshPoint::at_vertex(15)};
+  Points fixed_targets(3, 3);
+  for (int k = 0; k < 3; ++k)
+    fixed_targets.row(k) = s.strip.vertices().row(fixed[static_cast<std::size_t>(k)].vertices[0]);
+  RegistrationOptions o;
+  o.iterations = 1;
+  o.repair_folds = false;
+  o.on_sheet_pass = false;
+  o.untangle.max_region_share = 0.6;
+  Points off = s.folded;
+  const RegistrationStats a =
+      register_surface(s.strip, s.strip, index, fixed, fixed_targets, off, o);
+  EXPECT_GT(count(flipped_faces(s.strip.faces(), off, target)), 60);
+  EXPECT_EQ(a.untangle_regions, 0);
+  o.untangle_regions = true;
+  Points on = s.folded;
+  const RegistrationStats b =
+      register_surface(s.strip, s.strip, index, fixed, fixed_targets, on, o);
+  EXPECT_EQ(count(flipped_faces(s.strip.faces(), on, target)), 0);
+  EXPECT_GT(b.untangle_flipped_before, 60);
+  EXPECT_EQ(b.untangle_flipped_after, 0);
+  EXPECT_GE(b.untangle_kept, 1);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_EQ(on.row(fixed[static_cast<std::size_t>(k)].vertices[0]), fixed_targets.row(k));
+  EXPECT_LT((on - s.strip.vertices()).rowwise().norm().maxCoeff(), 1e-3);
+}
+
+}  // namespace
+}  // namespace lsmap
