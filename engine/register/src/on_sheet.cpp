@@ -69,10 +69,27 @@ Points solve_stage(const Mesh& source, const ArapModel& model, const TargetSurfa
     throw UsageError("move_onto_own_sheet: the cache was made for another set of free vertices");
   const CholeskySolver& solver = cache != nullptr ? *cache->solver : *own;
   Matrix rhs(m, 3), x(m, 3);
+  // The rotations the right-hand side needs: the free vertices' and their held neighbours'. When
+  // most vertices are held (the region untangle's pass, untangle.h) only those are fitted (the
+  // same fit_rotation() values); else all of them.
+  std::vector<Index> needed;
+  if (2 * m < n) {
+    std::vector<std::uint8_t> mark(static_cast<std::size_t>(n), 0);
+    for (Index i : free)
+      for (SparseMatrix::InnerIterator it(model.W, i); it; ++it)
+        if (!mark[static_cast<std::size_t>(it.row())])
+          mark[static_cast<std::size_t>(it.row())] = 1, needed.push_back(it.row());
+  }
+  std::vector<Eigen::Matrix3d> R;
   for (int it = 0; it < options.solve_iterations; ++it) {
     const Points normals = vertex_normals(P, source.faces());
     const Correspondences corr = find_correspondences(target, P, normals, copts, flags, parallel);
-    const std::vector<Eigen::Matrix3d> R = fit_rotations(model, P, parallel);
+    if (needed.empty()) {
+      R = fit_rotations(model, P, parallel);
+    } else {
+      R.assign(static_cast<std::size_t>(n), Eigen::Matrix3d::Identity());
+      for (Index i : needed) R[static_cast<std::size_t>(i)] = fit_rotation(model, P, i);
+    }
     for (Index k = 0; k < m; ++k) {
       const Index i = free[static_cast<std::size_t>(k)];
       const Vec3 b = arap_rhs_at(model, R, i) + tie * P.row(i).transpose() +

@@ -44,24 +44,43 @@ std::vector<Scalar> distances(const TargetSurface& target, const Points& P,
 
 }  // namespace
 
-std::vector<std::uint8_t> flipped_faces(const Triangles& F, const Points& P,
-                                        const TargetSurface& target) {
-  const Index nf = F.rows();
-  std::vector<std::uint8_t> out(static_cast<std::size_t>(nf), 0);
-  if (nf == 0) return out;
-  Points centroids(nf, 3);
-  for (Index f = 0; f < nf; ++f)
-    centroids.row(f) = (P.row(F(f, 0)) + P.row(F(f, 1)) + P.row(F(f, 2))) / 3;
+namespace {
+
+// The orientation of flipped_share(): -1 when M' and the target are wound in opposite directions.
+Scalar orientation_of(const Triangles& F, const Points& P, const TargetSurface& target) {
+  const Mesh& t = *target.mesh;
+  return signed_volume6(P, F) * signed_volume6(t.vertices(), t.faces()) < 0 ? -1 : 1;
+}
+
+// flipped_faces()' test on the listed faces only, into their entries of `out`.
+void test_faces(const Triangles& F, const Points& P, const TargetSurface& target,
+                Scalar orientation, const std::vector<Index>& faces,
+                std::vector<std::uint8_t>& out) {
+  if (faces.empty()) return;
+  Points centroids(static_cast<Index>(faces.size()), 3);
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    const Index f = faces[k];
+    centroids.row(static_cast<Index>(k)) = (P.row(F(f, 0)) + P.row(F(f, 1)) + P.row(F(f, 2))) / 3;
+  }
   const std::vector<SurfacePoint> closest = target.index->closest_points(centroids);
   const Mesh& t = *target.mesh;
-  const Scalar orientation =
-      signed_volume6(P, F) * signed_volume6(t.vertices(), t.faces()) < 0 ? -1 : 1;
-  for (Index f = 0; f < nf; ++f) {
-    const SurfacePoint& p = closest[static_cast<std::size_t>(f)];
-    if (!p.found()) continue;
-    const Vec3 theirs = face_normal(t.vertices(), t.faces(), p.face);
-    if (orientation * face_normal(P, F, f).dot(theirs) < 0) out[static_cast<std::size_t>(f)] = 1;
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    const Index f = faces[k];
+    const SurfacePoint& p = closest[k];
+    const Vec3 theirs =
+        p.found() ? face_normal(t.vertices(), t.faces(), p.face) : Vec3(Vec3::Zero());
+    out[static_cast<std::size_t>(f)] = orientation * face_normal(P, F, f).dot(theirs) < 0;
   }
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> flipped_faces(const Triangles& F, const Points& P,
+                                        const TargetSurface& target) {
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(F.rows()), 0);
+  std::vector<Index> all(static_cast<std::size_t>(F.rows()));
+  for (Index f = 0; f < F.rows(); ++f) all[static_cast<std::size_t>(f)] = f;
+  test_faces(F, P, target, orientation_of(F, P, target), all, out);
   return out;
 }
 
@@ -83,6 +102,9 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
   auto is_locked = [&](Index i) { return !locked.empty() && locked[static_cast<std::size_t>(i)]; };
 
   std::vector<std::uint8_t> flipped = flipped_faces(F, P, target);
+  // Kept for the whole untangle (a region's moves do not change how the meshes are wound), and
+  // only the faces around a round's free vertices are tested again.
+  const Scalar orientation = orientation_of(F, P, target);
   auto count = [](const std::vector<std::uint8_t>& v) {
     Index c = 0;
     for (std::uint8_t x : v) c += x != 0;
@@ -239,7 +261,7 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
     auto fit_all = [&] {
       auto fit = [&](Index a) {
         const Index i = active[static_cast<std::size_t>(a)];
-        R[static_cast<std::size_t>(i)] = fit_rotation(model, P, i);
+        R[static_cast<std::size_t>(i)] = closed_form_rotation(model, P, i);
       };
       if (options.parallel && na > 4096) {
         tbb::parallel_for(tbb::blocked_range<Index>(0, na, 1024),
@@ -319,7 +341,14 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
     }
 
     // The guard, part by part: fewer flipped faces, no more folded ones, no farther away.
-    const std::vector<std::uint8_t> flipped_now = flipped_faces(F, P, target);
+    std::vector<Index> touched;
+    ++stamp;
+    for (Index i : free)
+      for (Index f : faces_of.row(i))
+        if (face_stamp[static_cast<std::size_t>(f)] != stamp)
+          face_stamp[static_cast<std::size_t>(f)] = stamp, touched.push_back(f);
+    std::vector<std::uint8_t> flipped_now = flipped;
+    test_faces(F, P, target, orientation, touched, flipped_now);
     const std::vector<std::uint8_t> folds_was = folded_flags(source, topo, before);
     const std::vector<std::uint8_t> folds_now = folded_flags(source, topo, P);
     const std::vector<Scalar> d_was = distances(target, before, free);
@@ -350,8 +379,12 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
                        size * options.distance_floor_edges * target.mean_edge_length;
       if (keep) {
         ++result.regions_kept;
-        for (Index lk : members)
-          moved[static_cast<std::size_t>(free[static_cast<std::size_t>(lk)])] = 1;
+        for (Index lk : members) {
+          const Index gk = free[static_cast<std::size_t>(lk)];
+          moved[static_cast<std::size_t>(gk)] = 1;
+          for (Index f : faces_of.row(gk))
+            flipped[static_cast<std::size_t>(f)] = flipped_now[static_cast<std::size_t>(f)];
+        }
       } else {
         for (Index lk : members) {
           const Index gk = free[static_cast<std::size_t>(lk)];
@@ -361,7 +394,6 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
     }
     for (Index i : free) local[static_cast<std::size_t>(i)] = -1;
     ++result.rounds;
-    flipped = flipped_faces(F, P, target);
   }
   result.flipped_after = count(flipped);
   for (std::uint8_t v : moved) result.vertices_moved += v;
