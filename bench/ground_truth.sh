@@ -9,7 +9,8 @@
 #   fast    the fast default: 3 iterations, registration from the default start
 #   fast-landmarks / fast-enriched / fast-aligned / fast-best
 #           fast with --register-start landmarks / enriched / aligned / best
-#   fast-untangle  fast with --register-untangle on (the region untangle)
+#   fast-untangle / fast-no-untangle
+#           fast with --register-untangle on (the default) / off
 # Collects perf-reports/ground-truth.{json,md}.
 #
 # Usage: bench/ground_truth.sh [BUILD_DIR]   (from anywhere; default BUILD_DIR = build)
@@ -116,6 +117,7 @@ config_args() {
     fast-aligned) echo "--mode fast --iterations 3 --register-start aligned" ;;
     fast-best) echo "--mode fast --iterations 3 --register-start best" ;;
     fast-untangle) echo "--mode fast --iterations 3 --register-untangle on" ;;
+    fast-no-untangle) echo "--mode fast --iterations 3 --register-untangle off" ;;
     *) echo "ground_truth.sh: unknown configuration '$1'" >&2; exit 2 ;;
   esac
 }
@@ -191,7 +193,8 @@ labels = {"lo": "landmarks only", "paper": "paper", "fastnr": "fast, no registra
           "fast": "fast default", "fast-landmarks": "fast, start landmarks",
           "fast-enriched": "fast, start enriched", "fast-aligned": "fast, start aligned",
           "fast-best": "fast, start best",
-          "fast-untangle": "fast, region untangle"}
+          "fast-untangle": "fast, region untangle",
+          "fast-no-untangle": "fast, no region untangle"}
 
 
 def last_line(path):

@@ -58,7 +58,7 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
                  "better)")
       ->check(CLI::IsMember({"landmarks", "enriched", "aligned", "best"}));
   app.add_option("--register-untangle", a.register_untangle,
-                 "Region untangle after the registration's fold repair: on or off (default): "
+                 "Region untangle after the registration's fold repair: on (default) or off: "
                  "regions of faces flipped against the other surface restarted from their rest "
                  "shape and re-registered alone, kept where they flip less")
       ->check(CLI::IsMember({"on", "off"}));

@@ -532,6 +532,19 @@ TEST(RegistrationStage, RegistrationBeatsLandmarksOnlyAndUnfoldsOnAGroundTruthPa
     EXPECT_TRUE(side.accepted);
     EXPECT_EQ(side.stats.iteration_seconds.size(), static_cast<size_t>(side.stats.iterations));
   }
+  // The region untangle (on by default) kept some re-solved regions here, and the metrics
+  // are of the untangled M': result() reuses the registration's last measure of each side,
+  // which must be that of the map it returns (a stale one would give the flips before it).
+  Index kept = 0;
+  for (const SideRegistration& side : reg.registration) kept += side.stats.untangle_kept;
+  EXPECT_GT(kept, 0);
+  const SurfaceIndex on_m2(m2), on_m1(m1);
+  EXPECT_NEAR(reg.m1_as_m2_metrics.flipped_share,
+              flipped_share(m1.with_vertices(reg.m1_as_m2), m2, on_m2), 1e-3);
+  EXPECT_NEAR(reg.m2_as_m1_metrics.flipped_share,
+              flipped_share(m2.with_vertices(reg.m2_as_m1), m1, on_m1), 1e-3);
+  EXPECT_EQ(reg.m1_as_m2_metrics.flipped_share, reg.registration[0].flipped_after);
+  EXPECT_EQ(reg.m2_as_m1_metrics.flipped_share, reg.registration[1].flipped_after);
 }
 
 // The demo pair (CGAL cow -> bull, data/demo's 36 landmarks, 1 iteration as

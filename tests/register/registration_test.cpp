@@ -402,6 +402,9 @@ TEST(RegistrationSystem, StartsTogetherGiveExactlyWhatSeparateRegistrationsGive)
   const SurfaceIndex index(s.target);
   RegistrationOptions o;
   o.iterations = 10;  // 4 stages of 3, 3, 2, 2: the stages' split is per start too
+  // register_starts() does not untangle (the pipeline untangles the map it keeps), while
+  // register_surface() does when the option is on: compare the two without it.
+  o.untangle_regions = false;
   const int warmup = 12;
   auto with_loose = [&](Points P, Scalar at) {
     P.conservativeResize(P.rows() + 1, 3);

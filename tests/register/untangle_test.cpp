@@ -129,6 +129,7 @@ TEST(Untangle, RegisterSurfaceUntanglesWhenAskedAndKeepsTheLandmarksExact) {
   o.repair_folds = false;
   o.on_sheet_pass = false;
   o.untangle.max_region_share = 0.6;
+  o.untangle_regions = false;
   Points off = s.folded;
   const RegistrationStats a =
       register_surface(s.strip, s.strip, index, fixed, fixed_targets, off, o);

@@ -89,9 +89,9 @@ struct RegistrationOptions {
   /// flipped against the target are restarted from their rest shape fitted to the ring around
   /// them and re-registered alone, kept where they flip less. register_surface() runs it after
   /// the on-sheet pass; RegistrationSystem::register_starts() does not (the pipeline untangles
-  /// the map it keeps, RegistrationSystem::untangle()). Off by default (docs/registration.md,
-  /// "Flips: region untangle (engineer F)").
-  bool untangle_regions = false;
+  /// the map it keeps, RegistrationSystem::untangle()). On by default since the fresh-set
+  /// check (docs/registration.md, "Flips: region untangle (engineer F)" and "The fresh set").
+  bool untangle_regions = true;
   /// Coarse-to-fine data term: the first `coarse_stages` stages (the stiff ones) query closest
   /// points only on an even subsample of the data vertices, a greedy independent set of the
   /// `coarse_rings`-ring graph (with their area shares renormalised, so lambda keeps its
