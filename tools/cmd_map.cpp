@@ -91,6 +91,13 @@ nlohmann::json registration_json(const SideRegistration& side) {
           {"folds_before", st.folds_before},
           {"folds_after", st.folds_after},
           {"fold_repair_rounds", st.fold_repair_rounds},
+          {"untangle",
+           {{"kept", side.untangled},
+            {"regions", st.untangle_regions},
+            {"regions_kept", st.untangle_kept},
+            {"flipped_faces_before", st.untangle_flipped_before},
+            {"flipped_faces_after", st.untangle_flipped_after},
+            {"seconds", st.untangle_seconds}}},
           {"mean_distance", st.mean_distance},
           {"accepted_share", st.accepted_share}};
 }
@@ -178,6 +185,7 @@ int run_map(const MapArgs& a) {
         {"group_separation", used.group_separation},
         {"register", to_string(used.register_mode)},
         {"register_start", to_string(used.register_start)},
+        {"register_untangle", used.registration.untangle_regions},
         {"component_policy", a.mapping.policy},
         {"deterministic", a.deterministic}}},
       {"constraints",

@@ -134,6 +134,20 @@ st = r["registration"]["m1_as_m2"]
 assert not st["skipped"] and st["start"] == "enriched" and not st["retried"], st
 assert st["iterations"] > 0 and len(st["iteration_s"]) == st["iterations"], st
 assert st["error_mean_landmarks_only"] == st["error_mean_before"], st  # no iteration: one map
+# The region untangle is on by default and reports what it did on each kept side.
+assert r["options"]["register_untangle"] is True, r["options"]
+u = st["untangle"]
+assert u["regions_kept"] <= u["regions"] and u["seconds"] >= 0, u
+assert u["flipped_faces_after"] <= u["flipped_faces_before"], u
+assert isinstance(u["kept"], bool), u
+PY
+expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/nountangle" --threads 1 --progress none --iterations 0 --register-start enriched --register-untangle off
+python3 - "$tmp/nountangle/report.json" <<'PY' || fail "report: --register-untangle off wrong"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["options"]["register_untangle"] is False, r["options"]
+u = r["registration"]["m1_as_m2"]["untangle"]
+assert not u["kept"] and u["regions"] == 0 and u["seconds"] == 0, u
 PY
 expect_exit 2 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --register-start middle
 # --register none: no registration in the report; paper mode's default is none.

@@ -583,6 +583,7 @@ void SurfaceMapper::register_sides() {
         // result()'s dense map and flipped share are of this M' now.
         s.mapped_hits[i] = std::move(hits);
         s.mapped_flipped[i] = flipped;
+        out.untangled = true;
         out.error_after = error;
         out.flipped_after = flipped;
       }

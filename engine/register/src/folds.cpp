@@ -134,20 +134,8 @@ FoldRepairResult repair_folds(const Mesh& source, const EdgeTopology& topo, cons
         }
         std::sort(rim_of.begin(), rim_of.end());
         rim_of.erase(std::unique(rim_of.begin(), rim_of.end()), rim_of.end());
-        Points from(static_cast<Index>(rim_of.size()), 3), to(static_cast<Index>(rim_of.size()), 3);
-        for (std::size_t k = 0; k < rim_of.size(); ++k) {
-          from.row(static_cast<Index>(k)) = model.rest.row(rim_of[k]);
-          to.row(static_cast<Index>(k)) = P.row(rim_of[k]);
-        }
-        try {
-          const Similarity T = fit_similarity(from, to, /*with_scale=*/false);
-          for (Index lk : members) {
-            const Index gk = free[static_cast<std::size_t>(lk)];
-            P.row(gk) = T.apply(Vec3(model.rest.row(gk).transpose())).transpose();
-          }
-        } catch (const InputError&) {
-          // Fewer than 3 or collinear rim vertices: keep the current positions.
-        }
+        // Fewer than 3 or collinear rim vertices: the part keeps its current positions.
+        restart_part_from_rest(model, rim_of, free, members, P);
       }
     }
 
@@ -189,6 +177,27 @@ FoldRepairResult repair_folds(const Mesh& source, const EdgeTopology& topo, cons
   }
   for (std::uint8_t m : moved) result.vertices_moved += m;
   return result;
+}
+
+bool restart_part_from_rest(const ArapModel& model, const std::vector<Index>& fit_to,
+                            const std::vector<Index>& free, const std::vector<Index>& members,
+                            Points& positions) {
+  Points from(static_cast<Index>(fit_to.size()), 3), to(static_cast<Index>(fit_to.size()), 3);
+  for (std::size_t k = 0; k < fit_to.size(); ++k) {
+    from.row(static_cast<Index>(k)) = model.rest.row(fit_to[k]);
+    to.row(static_cast<Index>(k)) = positions.row(fit_to[k]);
+  }
+  Similarity T;
+  try {
+    T = fit_similarity(from, to, /*with_scale=*/false);
+  } catch (const InputError&) {
+    return false;
+  }
+  for (Index lk : members) {
+    const Index gk = free[static_cast<std::size_t>(lk)];
+    positions.row(gk) = T.apply(Vec3(model.rest.row(gk).transpose())).transpose();
+  }
+  return true;
 }
 
 }  // namespace lsmap

@@ -11,7 +11,6 @@
 #include "lsmap/laplacian/laplacian.h"
 #include "lsmap/register/folds.h"
 #include "lsmap/register/on_sheet.h"
-#include "lsmap/register/similarity.h"
 #include "lsmap/solve/cholesky.h"
 
 namespace lsmap {
@@ -238,20 +237,8 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
           if (local[static_cast<std::size_t>(it.row())] < 0) fit_to.push_back(it.row());
       std::sort(fit_to.begin(), fit_to.end());
       fit_to.erase(std::unique(fit_to.begin(), fit_to.end()), fit_to.end());
-      Points from(static_cast<Index>(fit_to.size()), 3), to(static_cast<Index>(fit_to.size()), 3);
-      for (std::size_t k = 0; k < fit_to.size(); ++k) {
-        from.row(static_cast<Index>(k)) = model.rest.row(fit_to[k]);
-        to.row(static_cast<Index>(k)) = P.row(fit_to[k]);
-      }
-      try {
-        const Similarity T = fit_similarity(from, to, /*with_scale=*/false);
-        for (Index lk : members) {
-          const Index gk = free[static_cast<std::size_t>(lk)];
-          P.row(gk) = T.apply(Vec3(model.rest.row(gk).transpose())).transpose();
-        }
-      } catch (const InputError&) {
-        // Fewer than 3 or collinear rim vertices: the part starts where it is.
-      }
+      // Fewer than 3 or collinear rim vertices: the part starts where it is.
+      restart_part_from_rest(model, fit_to, free, members, P);
       parts.push_back(std::move(members));
     }
 

@@ -71,6 +71,10 @@ struct SideRegistration {
   std::vector<RegistrationTry> tries;
   bool accepted = false;  ///< the registered positions were kept
   bool skipped = false;   ///< not registered: the enriched M' was already on the surface, unfolded
+  /// The region untangle (RegistrationOptions::untangle_regions) ran on the kept M' and its
+  /// result was kept (it flipped less and stayed within the keep rule's error bound); `stats`
+  /// holds its counts either way.
+  bool untangled = false;
   /// Approximation error mean (diagonals) and flipped share of the enriched
   /// least-squares M' (before), of the landmarks-only one, and of the
   /// registered M' (after).

@@ -64,4 +64,13 @@ FoldRepairResult repair_folds(const Mesh& source, const EdgeTopology& topology,
                               const std::vector<std::uint8_t>& locked,
                               const FoldRepairOptions& options = {});
 
+/// Restarts one connected part of a re-solved region from its rest shape: the vertices
+/// free[members[k]] are set to model.rest moved by the rigid motion (fit_similarity without
+/// scale) that best takes the rest positions of `fit_to` onto their current positions. Returns
+/// false, leaving `positions` as they are, when `fit_to` has fewer than 3 or only collinear
+/// vertices. The fold repair's later rounds and the region untangle (untangle.h) use it.
+bool restart_part_from_rest(const ArapModel& model, const std::vector<Index>& fit_to,
+                            const std::vector<Index>& free, const std::vector<Index>& members,
+                            Points& positions);
+
 }  // namespace lsmap
