@@ -274,9 +274,9 @@ report = {"generated_by": "bench/ground_truth.sh", "commit": commit, "worktree_d
           "metric": "geodesic (edge-graph Dijkstra) distance on M2 between phi(v) and the GT image, "
                     "divided by sqrt(area(M2)); phi(v) = closest point on M2 to v's position in M1'",
           "pairs": [pairs[n] for n in order]}
-report = os.environ.get("GT_REPORT") or os.path.join(
+report_path = os.environ.get("GT_REPORT") or os.path.join(
     here, "perf-reports", "ground-truth-fresh" if os.environ.get("GT_SET") == "fresh" else "ground-truth")
-with open(report + ".json", "w") as out:
+with open(report_path + ".json", "w") as out:
     json.dump(report, out, indent=1)
     out.write("\n")
 
@@ -415,7 +415,7 @@ md += ["", "*flipped* = share of faces whose normal is > 90° from the target's 
        "share of M2's area hit by the image of M1 (docs/map-metrics.md); *time* = `lsmap map`'s own total (load to "
        "write, metrics included). Per-run details are in `ground-truth.json`; scratch outputs in "
        "`.cache/ground-truth/`.", ""]
-with open(report + ".md", "w") as out:
+with open(report_path + ".md", "w") as out:
     out.write("\n".join(md))
 print("\n".join(md))
 PY
