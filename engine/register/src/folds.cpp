@@ -76,17 +76,8 @@ FoldRepairResult repair_folds(const Mesh& source, const EdgeTopology& topo, cons
       for (int c = 0; c < 3; ++c)
         if (!in[static_cast<std::size_t>(F(f, c))])
           in[static_cast<std::size_t>(F(f, c))] = 1, front.push_back(F(f, c));
-    std::vector<Index> region = front;
-    const int rings = options.rings + round * options.ring_growth;
-    for (int r = 0; r < rings; ++r) {
-      std::vector<Index> next;
-      for (Index i : front)
-        for (SparseMatrix::InnerIterator it(W, i); it; ++it)
-          if (!in[static_cast<std::size_t>(it.row())])
-            in[static_cast<std::size_t>(it.row())] = 1, next.push_back(it.row());
-      region.insert(region.end(), next.begin(), next.end());
-      front.swap(next);
-    }
+    const std::vector<Index> region =
+        grow_by_rings(W, std::move(front), options.rings + round * options.ring_growth, in);
     std::vector<Index> free;
     for (Index i : region)
       if (locked.empty() || !locked[static_cast<std::size_t>(i)]) free.push_back(i);
@@ -177,6 +168,21 @@ FoldRepairResult repair_folds(const Mesh& source, const EdgeTopology& topo, cons
   }
   for (std::uint8_t m : moved) result.vertices_moved += m;
   return result;
+}
+
+std::vector<Index> grow_by_rings(const SparseMatrix& W, std::vector<Index> front, int rings,
+                                 std::vector<std::uint8_t>& in) {
+  std::vector<Index> all = front;
+  for (int r = 0; r < rings; ++r) {
+    std::vector<Index> next;
+    for (Index i : front)
+      for (SparseMatrix::InnerIterator it(W, i); it; ++it)
+        if (!in[static_cast<std::size_t>(it.row())])
+          in[static_cast<std::size_t>(it.row())] = 1, next.push_back(it.row());
+    all.insert(all.end(), next.begin(), next.end());
+    front.swap(next);
+  }
+  return all;
 }
 
 bool restart_part_from_rest(const ArapModel& model, const std::vector<Index>& fit_to,

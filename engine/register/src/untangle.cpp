@@ -160,17 +160,8 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
             in[static_cast<std::size_t>(F(f, c))] = 1, front.push_back(F(f, c));
     }
     if (regions == 0) break;
-    const int rings = options.rings + round * options.ring_growth;
-    std::vector<Index> all = front;
-    for (int r = 0; r < rings; ++r) {
-      std::vector<Index> next;
-      for (Index i : front)
-        for (SparseMatrix::InnerIterator it(W, i); it; ++it)
-          if (!in[static_cast<std::size_t>(it.row())])
-            in[static_cast<std::size_t>(it.row())] = 1, next.push_back(it.row());
-      all.insert(all.end(), next.begin(), next.end());
-      front.swap(next);
-    }
+    const std::vector<Index> all =
+        grow_by_rings(W, std::move(front), options.rings + round * options.ring_growth, in);
     // The free vertices: the grown regions but the locked vertices, less every connected part
     // larger than the budget (max_region_share), which keeps its positions.
     std::vector<Index> free;

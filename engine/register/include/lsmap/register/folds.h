@@ -64,6 +64,13 @@ FoldRepairResult repair_folds(const Mesh& source, const EdgeTopology& topology,
                               const std::vector<std::uint8_t>& locked,
                               const FoldRepairOptions& options = {});
 
+/// Grows a vertex set ring by ring through the edges (the nonzeros of W): returns `front`
+/// followed by every vertex within `rings` steps of it, each once, in breadth-first order, and
+/// marks the new ones with 1 in `in` (the front's vertices must be marked already). The fold
+/// repair's and the region untangle's regions. No bounds check.
+std::vector<Index> grow_by_rings(const SparseMatrix& W, std::vector<Index> front, int rings,
+                                 std::vector<std::uint8_t>& in);
+
 /// Restarts one connected part of a re-solved region from its rest shape: the vertices
 /// free[members[k]] are set to model.rest moved by the rigid motion (fit_similarity without
 /// scale) that best takes the rest positions of `fit_to` onto their current positions. Returns
