@@ -363,6 +363,14 @@ void SurfaceMapper::register_sides() {
     std::vector<MeshPoint> fixed;
     Points fixed_targets;
     Scalar flipped_bound = 0, error_bound = 0;
+    /// The keep rule's error limit: the better least-squares map's error, or
+    /// kMaxRegisteredApproximationError where that is larger.
+    Scalar error_limit() const { return std::max(error_bound, kMaxRegisteredApproximationError); }
+    /// The keep rule (SideRegistration): folds no more than either least-squares map, and lies
+    /// on the other surface.
+    bool keeps(Scalar flipped, Scalar error) const {
+      return flipped <= flipped_bound && error <= error_limit();
+    }
     std::optional<Similarity> alignment;  ///< of the aligned start; none: it cannot be made
     RegisterStart first = RegisterStart::landmarks;
     std::vector<Outcome> tries;
@@ -414,8 +422,7 @@ void SurfaceMapper::register_sides() {
       Outcome& r = rs[k];
       r.stats = std::move(stats[k]);
       measure(i, r.moved, r.error, r.flipped, r.hits);
-      r.accepted = r.flipped <= w.flipped_bound &&
-                   r.error <= std::max(w.error_bound, kMaxRegisteredApproximationError);
+      r.accepted = w.keeps(r.flipped, r.error);
       s.registration[i].tries.push_back(
           {r.start, r.accepted, r.error, r.flipped, r.stats.seconds, 0});
       w.tries.push_back(std::move(r));
@@ -532,8 +539,7 @@ void SurfaceMapper::register_sides() {
                                         [&] { return w.system->finish_deferred(k, c.moved); });
       w.system->discard_deferred();
       measure(i, c.moved, c.error, c.flipped, c.hits);
-      c.accepted = c.flipped <= w.flipped_bound &&
-                   c.error <= std::max(w.error_bound, kMaxRegisteredApproximationError);
+      c.accepted = w.keeps(c.flipped, c.error);
       shown.accepted = c.accepted;
       shown.error_after = c.error;
       shown.flipped_after = c.flipped;
@@ -577,8 +583,7 @@ void SurfaceMapper::register_sides() {
       Scalar error = 0, flipped = 0;
       std::vector<SurfacePoint> hits;
       measure(i, p, error, flipped, hits);
-      if (flipped < out.flipped_after &&
-          error <= std::max(work[i].error_bound, kMaxRegisteredApproximationError)) {
+      if (flipped < out.flipped_after && error <= work[i].error_limit()) {
         s.sides[i].mapped = std::move(p);
         // result()'s dense map and flipped share are of this M' now.
         s.mapped_hits[i] = std::move(hits);
