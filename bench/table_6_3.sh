@@ -44,10 +44,15 @@ for e in "${experiments[@]}"; do
       fast) flags=(--mode fast --register none --guard-tolerance 0) ;;
       default) flags=(--mode fast) ;;
     esac
+    # The 1-minute load average before and after the run: on a shared machine it says
+    # which times were taken under load.
+    cut -d' ' -f1 /proc/loadavg > "$out/$e/$mode.load"
     /usr/bin/time -f "%M" -o "$out/$e/$mode.rss" "$lsmap" map "${m1[$e]}" "${m2[$e]}" \
       -l "${lm[$e]}" -o "$dir" "${flags[@]}" --threads "$threads" --progress none ||
       { echo "table_6_3.sh: lsmap map failed for $e ($mode)" >&2; exit 1; }
     mv "$out/$e/$mode.rss" "$dir/peak_rss_kib.txt"
+    { cat "$out/$e/$mode.load"; cut -d' ' -f1 /proc/loadavg; } > "$dir/load.txt"
+    rm "$out/$e/$mode.load"
     if [[ -n "${gt[$e]:-}" && -f "${gt[$e]}" ]]; then
       "$lsmap" eval "$dir/m1_as_m2.obj" "${m2[$e]}" --gt "${gt[$e]}" --gt-format dense \
         --max-vertices "${LSMAP_GT_MAX_VERTICES:-5000}" --threads "$threads" \

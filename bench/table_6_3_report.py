@@ -27,7 +27,10 @@ def load(run_dir):
     rss = int(open(os.path.join(run_dir, "peak_rss_kib.txt")).read().split()[-1])
     gt_path = os.path.join(run_dir, "ground_truth.json")
     gt = json.load(open(gt_path)) if os.path.exists(gt_path) else None
-    return r, rss, gt
+    load_path = os.path.join(run_dir, "load.txt")
+    loadavg = ([float(x) for x in open(load_path).read().split()]
+               if os.path.exists(load_path) else None)
+    return r, rss, gt, loadavg
 
 
 def ratio(a, b):
@@ -56,11 +59,12 @@ def main():
             "machine": {"cpu": cpu, "cores": os.cpu_count(), "host": platform.node()},
             "experiments": {}}
     rows, phase_rows, quality_rows, guard_rows, default_rows = [], [], [], [], []
+    load_rows = []
     for e in exps:
         entry = {}
         modes = [m for m in ("paper", "fast", "default") if os.path.isdir(os.path.join(runs, e, m))]
         for mode in modes:
-            r, rss, gt = load(os.path.join(runs, e, mode))
+            r, rss, gt, loadavg = load(os.path.join(runs, e, mode))
             t = r["timings_s"]
             entry[mode] = {
                 "vertices": [r["inputs"]["m1"]["vertices"], r["inputs"]["m2"]["vertices"]],
@@ -68,6 +72,7 @@ def main():
                 "metrics": r["metrics"], "ground_truth": None if gt is None else
                 {k: gt[k] for k in ("mean", "median", "evaluated", "ground_truth")},
                 "options": r["options"], "threads": r["threads"],
+                "load_average_1min": loadavg,
             }
         p, f = entry["paper"], entry["fast"]
         pt, ft = p["timings_s"], f["timings_s"]
@@ -83,6 +88,9 @@ def main():
         entry["thesis"] = {"initial": th[0], "total": th[1], "cholesky_s": [th[2], th[3]],
                            "total_s": th[4], "total_over_factorization": th[4] / (th[2] + th[3])}
         data["experiments"][e] = entry
+        if all(entry[m]["load_average_1min"] for m in modes):
+            load_rows.append(f"| {e.upper()} | " + " | ".join(
+                "{:.1f} → {:.1f}".format(*entry[m]["load_average_1min"]) for m in modes) + " |")
         v = f["vertices"]
         rows.append(
             f"| {e.upper()} | {v[0]} / {v[1]} | {p['constraints']['initial']} → "
@@ -163,6 +171,10 @@ def main():
                "| exp | total (vs fast above) | guard / registration | constraints | error mean "
                "M1'→M2 / M2'→M1 | flipped M1' / M2' | ground truth |",
                "|---|---|---|---|---|---|---|", *default_rows, ""]
+    if load_rows:
+        md += ["Machine load (1-minute load average before → after each run; above the thread "
+               "count, the run shared its cores with other work and its times are inflated):", "",
+               "| exp | paper | fast | default |", "|---|---|---|---|", *load_rows, ""]
     os.makedirs(report_dir, exist_ok=True)
     with open(os.path.join(report_dir, "table-6.3.md"), "w") as fh:
         fh.write("\n".join(md))
