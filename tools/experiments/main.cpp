@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "consistency_eval.h"
 #include "generators.h"
 #include "gt_landmarks.h"
 #include "lsmap/core/error.h"
@@ -51,6 +52,8 @@ int main(int argc, char** argv) {
   gt_sub->callback([&which] { which = "gt-landmarks"; });
   RegisterEvalOptions reg;
   add_register_eval(app, reg, which);
+  ConsistencyEvalOptions cons;
+  add_consistency_eval(app, cons, which);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -69,6 +72,7 @@ int main(int argc, char** argv) {
       generate_gt_landmarks(gt);
     }
     if (which == "register-eval") run_register_eval(reg);
+    if (which == "consistency-eval") run_consistency_eval(cons);
     if (which == "all") {
       const std::filesystem::path root(options.out_dir);
       GeneratorOptions o = options;
