@@ -18,6 +18,8 @@ MapOptions MappingArgs::map_options() const {
   if (!registration.empty()) opt.register_mode = parse_register_mode(registration);
   if (!register_start.empty()) opt.register_start = parse_register_start(register_start);
   if (!register_untangle.empty()) opt.registration.untangle_regions = register_untangle == "on";
+  if (!register_consistency.empty())
+    opt.registration.consistency_pass = register_consistency == "on";
   opt.guard_tolerance = guard_tolerance;
   return opt;
 }
@@ -61,6 +63,11 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
                  "Region untangle after the registration's fold repair: on (default) or off: "
                  "regions of faces flipped against the other surface restarted from their rest "
                  "shape and re-registered alone, kept where they flip less")
+      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--register-consistency", a.register_consistency,
+                 "Two-sided consistency step after the untangle: on or off (default): regions "
+                 "where M1' and the inverse estimate from M2' (and the reverse) disagree, and the "
+                 "inverse flips fewer faces, re-solved towards it, kept where they flip no more")
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--component-policy", a.policy,
                  "A component without landmarks: require (error, default) or pin (kept in "

@@ -20,7 +20,8 @@ struct MappingArgs {
   std::string mode = "fast", laplacian = "combinatorial", distance = "laplace", policy = "require",
               registration = "",  ///< "" = the mode's default
       register_start = "",        ///< "" = kDefaultRegisterStart
-      register_untangle = "";     ///< "" = the default (RegistrationOptions::untangle_regions)
+      register_untangle = "",     ///< "" = the default (RegistrationOptions::untangle_regions)
+      register_consistency = "";  ///< "" = the default (RegistrationOptions::consistency_pass)
   int refine = -1;
   Index batch = 0, block = 0;
   double alpha = kDefaultAlpha, separation = 1.0, distance_ratio = -1, guard_tolerance = -1;

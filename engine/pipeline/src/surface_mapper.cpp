@@ -21,6 +21,7 @@
 #include "lsmap/pairing/symmetric_sorting.h"
 #include "lsmap/pipeline/mapped_metrics.h"
 #include "lsmap/pipeline/normalization.h"
+#include "lsmap/register/consistency.h"
 #include "lsmap/register/registration.h"
 #include "lsmap/register/similarity.h"
 
@@ -594,6 +595,40 @@ void SurfaceMapper::register_sides() {
       }
       record_untangle(u, ut.seconds(), out.stats);
     });
+  // The two-sided consistency step (RegistrationOptions::consistency_pass): each kept M' against
+  // the inverse estimate from the other side's M' (both as they are here), kept itself only
+  // where it flips no more and the keep rule's error bound still holds.
+  if (ro.consistency_pass) {
+    Sides<std::vector<SurfacePoint>> inverse;
+    timed_both_sides(s.parallel(), s.times.side.registration, [&](Side i) {
+      const MappingSide& x = s.sides[i];
+      const MappingSide& there = s.sides[other(i)];
+      const Mesh reverse = there.mesh->with_vertices(there.mapped);
+      const SurfaceIndex reverse_index(reverse);
+      inverse[i] = inverse_estimate(*x.mesh, *there.mesh, reverse, reverse_index);
+    });
+    timed_both_sides(s.parallel(), s.times.side.registration, [&](Side i) {
+      SideRegistration& out = s.registration[i];
+      if (out.skipped || !out.accepted || !work[i].system) return;
+      Timer ct;
+      Points p = s.sides[i].mapped;
+      const ConsistencyResult c = work[i].system->make_consistent(p, inverse[i]);
+      if (c.parts_kept > 0) {
+        Scalar error = 0, flipped = 0;
+        std::vector<SurfacePoint> hits;
+        measure(i, p, error, flipped, hits);
+        if (flipped <= out.flipped_after && error <= work[i].error_limit()) {
+          s.sides[i].mapped = std::move(p);
+          s.mapped_hits[i] = std::move(hits);
+          s.mapped_flipped[i] = flipped;
+          out.consistent = true;
+          out.error_after = error;
+          out.flipped_after = flipped;
+        }
+      }
+      record_consistency(c, ct.seconds(), out.stats);
+    });
+  }
   s.times.registration += t.seconds();
   s.registered = true;
 }

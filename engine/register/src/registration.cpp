@@ -16,6 +16,17 @@ namespace lsmap {
 
 RegistrationOptions RegistrationOptions::resolved() const { return resolved(0); }
 
+void record_consistency(const ConsistencyResult& c, double seconds, RegistrationStats& stats) {
+  stats.consistency_disagreeing = c.disagreeing;
+  stats.consistency_regions = c.regions;
+  stats.consistency_trusted = c.regions_trusted;
+  stats.consistency_parts = c.parts;
+  stats.consistency_kept = c.parts_kept;
+  stats.consistency_disagreement_before = c.disagreement_before;
+  stats.consistency_disagreement_after = c.disagreement_after;
+  stats.consistency_seconds = seconds;
+}
+
 void record_untangle(const UntangleResult& u, double seconds, RegistrationStats& stats) {
   stats.untangle_flipped_before = u.flipped_before;
   stats.untangle_flipped_after = u.flipped_after;
@@ -742,6 +753,19 @@ UntangleResult RegistrationSystem::untangle(Points& positions) const {
   uo.fold_repair = m.o.fold_repair;
   return untangle_flipped_regions(m.source, m.topo, m.surface, m.model, positions, m.locked,
                                   m.o.correspondences, uo);
+}
+
+ConsistencyResult RegistrationSystem::make_consistent(
+    Points& positions, const std::vector<SurfacePoint>& inverse) const {
+  if (!impl_) throw UsageError("RegistrationSystem: used after a move");
+  const Impl& m = *impl_;
+  check_positions(m.source, positions);
+  ConsistencyOptions co = m.o.consistency;
+  co.parallel = m.o.parallel;
+  co.repair_folds = co.repair_folds && m.o.repair_folds;
+  co.fold_repair = m.o.fold_repair;
+  return lsmap::make_consistent(m.source, m.topo, m.surface, m.model, positions, m.locked, inverse,
+                                m.o.correspondences, co);
 }
 
 int RegistrationSystem::analyses() const { return impl_ ? impl_->analyses : 0; }

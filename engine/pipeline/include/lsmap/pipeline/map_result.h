@@ -75,6 +75,10 @@ struct SideRegistration {
   /// result was kept (it flipped less and stayed within the keep rule's error bound); `stats`
   /// holds its counts either way.
   bool untangled = false;
+  /// The two-sided consistency step (RegistrationOptions::consistency_pass) ran on the kept M'
+  /// and its result was kept (some region re-solved, no more flips, within the error bound);
+  /// `stats` holds its counts either way.
+  bool consistent = false;
   /// Approximation error mean (diagonals) and flipped share of the enriched
   /// least-squares M' (before), of the landmarks-only one, and of the
   /// registered M' (after).

@@ -22,6 +22,7 @@
 #include "lsmap/core/progress.h"
 #include "lsmap/mesh/mesh_point.h"
 #include "lsmap/register/arap.h"
+#include "lsmap/register/consistency.h"
 #include "lsmap/register/correspondences.h"
 #include "lsmap/register/folds.h"
 #include "lsmap/register/on_sheet.h"
@@ -118,6 +119,13 @@ struct RegistrationOptions {
   /// On by default: 3-4x cheaper rotations, the same maps but for round-off
   /// (docs/registration.md, "Cheaper iterations").
   bool closed_form_rotations = true;
+  /// The two-sided consistency step (consistency.h) at the end of the pipeline's registration
+  /// of both sides (SurfaceMapper::register_sides): regions where a side's M' disagrees with the
+  /// inverse estimate from the other side's M', and the inverse estimate flips fewer faces, are
+  /// re-solved towards it; kept only under the keep rule. Off by default (docs/registration.md,
+  /// "Two-sided consistency (engineer K)"). register_surface() (one side) never runs it.
+  bool consistency_pass = false;
+  ConsistencyOptions consistency;  ///< used when consistency_pass
   CorrespondenceOptions correspondences;
   ArapWeightOptions weights;
   FoldRepairOptions fold_repair;
@@ -197,6 +205,13 @@ struct RegistrationStats {
   Index untangle_flipped_before = 0, untangle_flipped_after = 0;
   Index untangle_regions = 0, untangle_kept = 0;
   double untangle_seconds = 0;
+  /// The two-sided consistency step (RegistrationOptions::consistency_pass; all 0 when off):
+  /// disagreeing vertices, regions, regions trusted to the inverse estimate, parts re-solved and
+  /// kept, mean disagreement before / after (over sqrt(area(target))), its wall seconds.
+  Index consistency_disagreeing = 0, consistency_regions = 0, consistency_trusted = 0;
+  Index consistency_parts = 0, consistency_kept = 0;
+  Scalar consistency_disagreement_before = 0, consistency_disagreement_after = 0;
+  double consistency_seconds = 0;
   /// Data vertices of the coarse stages (RegistrationOptions::coarse_stages; equal to
   /// data_vertices when there are none), and how many coarse stages ran.
   Index coarse_data_vertices = 0;
@@ -208,6 +223,8 @@ struct RegistrationStats {
 
 /// Copies an untangle's figures (and its wall seconds) into `stats`' untangle_* fields.
 void record_untangle(const UntangleResult& u, double seconds, RegistrationStats& stats);
+/// Copies a consistency step's figures (and its wall seconds) into `stats`' consistency_* fields.
+void record_consistency(const ConsistencyResult& c, double seconds, RegistrationStats& stats);
 
 /// The one-off registration (RegistrationSystem with one start).
 ///
@@ -311,6 +328,13 @@ class RegistrationSystem {
   /// says: the caller decides.
   /// @throws InputError if positions does not have one finite row per source vertex.
   UntangleResult untangle(Points& positions) const;
+  /// The two-sided consistency step (consistency.h, options().consistency with the system's
+  /// parallelism and fold repair options) of `positions` (a registered M' of this system's
+  /// source) towards `inverse` (inverse_estimate(): one point on the target per source vertex),
+  /// on this system's model, target and locked vertices. Whatever consistency_pass says.
+  /// @throws InputError if positions or inverse do not have one entry per source vertex.
+  ConsistencyResult make_consistent(Points& positions,
+                                    const std::vector<SurfacePoint>& inverse) const;
 
  private:
   struct Impl;
