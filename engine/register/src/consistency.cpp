@@ -266,6 +266,9 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
     fo.parallel = options.parallel;
     repair_folds(source, topo, model, P, held, fo);
   }
+  if (options.on_sheet_pass)
+    move_onto_own_sheet(source, topo, target, P, &model, held, copts, options.on_sheet,
+                        options.parallel);
 
   // 4. The guard, part by part.
   const std::vector<std::uint8_t> flipped_now = flipped_faces(F, P, target);

@@ -764,6 +764,8 @@ ConsistencyResult RegistrationSystem::make_consistent(
   co.parallel = m.o.parallel;
   co.repair_folds = co.repair_folds && m.o.repair_folds;
   co.fold_repair = m.o.fold_repair;
+  co.on_sheet_pass = co.on_sheet_pass && m.o.on_sheet_pass;
+  co.on_sheet = m.o.on_sheet;
   return lsmap::make_consistent(m.source, m.topo, m.surface, m.model, positions, m.locked, inverse,
                                 m.o.correspondences, co);
 }

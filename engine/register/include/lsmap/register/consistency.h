@@ -16,6 +16,7 @@
 #include "lsmap/register/arap.h"
 #include "lsmap/register/correspondences.h"
 #include "lsmap/register/folds.h"
+#include "lsmap/register/on_sheet.h"
 #include "lsmap/spatial/surface_index.h"
 
 namespace lsmap {
@@ -51,12 +52,16 @@ struct ConsistencyOptions {
   Scalar target_weight = 1000;
   /// Then a short non-rigid ICP on the free vertices (closest points, lambda geometric from
   /// data_weight_start to data_weight_end over `stages` stages).
-  int iterations = 6;
-  int stages = 2;
+  int iterations = 12;
+  int stages = 3;
   Scalar data_weight_start = 100;
-  Scalar data_weight_end = 3000;
+  Scalar data_weight_end = 10000;
   bool repair_folds = true;  ///< the fold repair within the free vertices after the ICP
   FoldRepairOptions fold_repair;
+  /// Then the on-sheet pass (on_sheet.h) on the free vertices alone, before the guard: the
+  /// registration's own pass put the rest of the map on the target, which the guard compares.
+  bool on_sheet_pass = true;
+  OnSheetOptions on_sheet;
   /// A connected part of the free vertices with more than this share of the vertices is left.
   Scalar max_region_share = 0.25;
   /// The guard's distance slack: a part's summed vertex distance to the target may grow by
@@ -87,7 +92,7 @@ struct ConsistencyResult {
 ///    (flipped_faces()) than they do in `positions`.
 /// 3. *Re-solve*: each trusted region grown by `rings` rings is re-solved alone (the rest of the
 ///    mesh and the locked vertices held): ARAP with soft targets at the inverse estimates, then
-///    a short ICP onto the target with `correspondences` and the fold repair.
+///    a short ICP onto the target with `correspondences`, the fold repair and the on-sheet pass.
 /// 4. *Guard, per connected part*: kept only if its faces flip no more, flip and fold no more
 ///    together, its mean disagreement drops and its distance to the target does not grow beyond
 ///    the slack; else its vertices go back exactly.

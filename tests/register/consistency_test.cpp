@@ -1,0 +1,143 @@
+// The two-sided consistency step: the inverse estimate from the reverse map, the disagreement,
+// and make_consistent() on a planted turned-over region (put back), a consistent map (left
+// bit-identical) and regions where the inverse estimate is not the better side (left alone).
+#include "lsmap/register/consistency.h"
+
+#include <gtest/gtest.h>
+
+#include "lsmap/core/error.h"
+#include "lsmap/register/untangle.h"
+#include "procedural.h"
+
+namespace lsmap {
+namespace {
+
+Index count(const std::vector<std::uint8_t>& v) {
+  Index c = 0;
+  for (std::uint8_t x : v) c += x != 0;
+  return c;
+}
+
+// A flat 31 x 7 strip over [0, 3] x [0, 0.6], and a copy whose end (x > 2) is folded back over
+// the strip like paper (120 faces facing down onto up-facing ones; as in untangle_test.cpp).
+struct FoldedStrip {
+  Mesh strip = test::grid(31, 7, 3, 0.6);
+  Points folded;
+  FoldedStrip() : folded(strip.vertices()) {
+    for (Index i = 0; i < folded.rows(); ++i)
+      if (folded(i, 0) > 2 + 1e-9) {
+        const Scalar x = folded(i, 0);
+        folded(i, 0) = 4 - x;
+        folded(i, 2) = 0.05 * (x - 2);
+      }
+  }
+};
+
+// The inverse estimate of an exact reverse map: every vertex at its own image.
+std::vector<SurfacePoint> exact_inverse(const Mesh& source, const Mesh& target) {
+  const Mesh reverse = target.with_vertices(source.vertices());
+  const SurfaceIndex index(reverse);
+  return inverse_estimate(source, target, reverse, index);
+}
+
+TEST(Consistency, TheInverseEstimateEvaluatesTheReverseMapsLocationOnTheTarget) {
+  const Mesh flat = test::grid(21, 6, 2, 0.5);
+  const Mesh bent = flat.with_vertices(test::bend(flat.vertices(), 1.0));
+  // M2' = the bent mesh's connectivity at the flat positions: each flat vertex lies on its own
+  // vertex of M2', so its estimate is that vertex of the bent mesh.
+  const std::vector<SurfacePoint> inv = exact_inverse(flat, bent);
+  ASSERT_EQ(inv.size(), static_cast<std::size_t>(flat.num_vertices()));
+  for (Index i = 0; i < flat.num_vertices(); ++i) {
+    ASSERT_TRUE(inv[static_cast<std::size_t>(i)].found());
+    EXPECT_LT((inv[static_cast<std::size_t>(i)].point - bent.vertex(i)).norm(), 1e-9) << i;
+  }
+  const Vector d = disagreement(bent.vertices(), inv, bent);
+  EXPECT_LT(d.maxCoeff(), 1e-9);
+  // A forward map shifted by 0.1 disagrees by 0.1 / sqrt(area) everywhere.
+  Points shifted = bent.vertices();
+  shifted.col(1).array() += 0.1;
+  const Vector ds = disagreement(shifted, inv, bent);
+  EXPECT_NEAR(ds.minCoeff(), 0.1 / std::sqrt(bent.area()), 1e-9);
+  EXPECT_NEAR(ds.maxCoeff(), 0.1 / std::sqrt(bent.area()), 1e-9);
+  // The reverse map must have the target's connectivity; one estimate per forward row.
+  const Mesh other = test::grid(5, 5, 1, 1);
+  const SurfaceIndex other_index(other);
+  EXPECT_THROW(inverse_estimate(flat, bent, other, other_index), InputError);
+  EXPECT_THROW(disagreement(shifted.topRows(3), inv, bent), InputError);
+}
+
+TEST(Consistency, ATurnedOverRegionIsPulledToTheInverseEstimateAndPutBack) {
+  const FoldedStrip s;
+  const SurfaceIndex index(s.strip);
+  const TargetSurface target(s.strip, index, false);
+  const EdgeTopology topo = edges(s.strip);
+  const ArapModel model = make_arap_model(s.strip);
+  const Index n = s.strip.num_vertices();
+  std::vector<std::uint8_t> locked(static_cast<std::size_t>(n), 0);
+  locked[0] = 1;
+  const std::vector<SurfacePoint> inv = exact_inverse(s.strip, s.strip);
+  Points P = s.folded;
+  ConsistencyOptions o;
+  o.max_region_share = 0.6;
+  const ConsistencyResult r = make_consistent(s.strip, topo, target, model, P, locked, inv, {}, o);
+  EXPECT_EQ(r.flipped_before, 120);
+  EXPECT_EQ(r.flipped_after, 0);
+  EXPECT_EQ(count(flipped_faces(s.strip.faces(), P, target)), 0);
+  EXPECT_EQ(r.regions, 1);
+  EXPECT_EQ(r.regions_trusted, 1);
+  EXPECT_EQ(r.parts_kept, 1);
+  EXPECT_LT(r.disagreement_after, 0.1 * r.disagreement_before);
+  Scalar worst = 0;
+  for (Index i = 0; i < n; ++i) {
+    worst = std::max(worst, (P.row(i) - s.strip.vertices().row(i)).norm());
+    // Beyond the region and its two rings nothing moved.
+    if (s.strip.vertices()(i, 0) < 1.0) {
+      EXPECT_EQ(P.row(i), s.folded.row(i)) << i;
+    }
+  }
+  EXPECT_LT(worst, 1e-2);
+  EXPECT_EQ(P.row(0), s.folded.row(0));
+  // Over the budget (a quarter of the vertices by default) it is left as it is.
+  P = s.folded;
+  EXPECT_EQ(make_consistent(s.strip, topo, target, model, P, locked, inv, {}).parts, 0);
+  EXPECT_EQ(P, s.folded);
+}
+
+TEST(Consistency, AConsistentMapAndRegionsTheInverseDoesNotImproveAreLeftBitIdentical) {
+  const FoldedStrip s;
+  const SurfaceIndex index(s.strip);
+  const TargetSurface target(s.strip, index, false);
+  const EdgeTopology topo = edges(s.strip);
+  const ArapModel model = make_arap_model(s.strip);
+  const Index n = s.strip.num_vertices();
+  ConsistencyOptions o;
+  o.max_region_share = 0.6;
+  // Both maps agree: nothing disagrees, nothing moves.
+  const std::vector<SurfacePoint> inv = exact_inverse(s.strip, s.strip);
+  Points P = s.strip.vertices();
+  ConsistencyResult r = make_consistent(s.strip, topo, target, model, P, {}, inv, {}, o);
+  EXPECT_EQ(r.disagreeing, 0);
+  EXPECT_EQ(r.parts, 0);
+  EXPECT_EQ(P, s.strip.vertices());
+  // The inverse estimate is the folded one: it flips more, so the region is not trusted to it.
+  const std::vector<SurfacePoint> folded_inv = index.closest_points(s.folded);
+  r = make_consistent(s.strip, topo, target, model, P, {}, folded_inv, {}, o);
+  EXPECT_GE(r.regions, 1);
+  EXPECT_EQ(r.regions_trusted, 0);
+  EXPECT_EQ(P, s.strip.vertices());
+  // A region slid along the strip (not turned over) is invisible to the flip rule: left alone.
+  Points slid = s.strip.vertices();
+  for (Index i = 0; i < n; ++i)
+    if (slid(i, 0) > 2 + 1e-9)
+      slid(i, 0) = std::min<Scalar>(3, slid(i, 0) + 0.3 * (slid(i, 0) - 2));
+  P = slid;
+  r = make_consistent(s.strip, topo, target, model, P, {}, inv, {}, o);
+  EXPECT_GE(r.regions, 1);
+  EXPECT_EQ(r.regions_trusted, 0);
+  EXPECT_EQ(P, slid);
+  // Sizes are checked.
+  EXPECT_THROW(make_consistent(s.strip, topo, target, model, P, {}, {}, {}, o), InputError);
+}
+
+}  // namespace
+}  // namespace lsmap
