@@ -247,8 +247,13 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
       fit_all();
       for (Index k = 0; k < m; ++k) {
         const Index i = free[static_cast<std::size_t>(k)];
-        const Vec3 b = arap_rhs_at(model, R, i) + tie * P.row(i).transpose() +
-                       lambda * share[i] * corr.targets.row(i).transpose();
+        // The first inverse_stages stages pull the trusted vertices to their inverse estimates.
+        const bool to_inverse =
+            stage < options.inverse_stages && pulled[static_cast<std::size_t>(i)];
+        const Vec3 c =
+            to_inverse ? Vec3(B.row(i).transpose()) : Vec3(corr.targets.row(i).transpose());
+        const Vec3 b =
+            arap_rhs_at(model, R, i) + tie * P.row(i).transpose() + lambda * share[i] * c;
         rhs.row(k) = minus_held_neighbours(model, P, local, i, b).transpose();
       }
       solver.solve(rhs, x);

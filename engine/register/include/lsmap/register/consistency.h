@@ -49,13 +49,16 @@ struct ConsistencyOptions {
   /// towards their inverse estimates with weight target_weight (register_surface's lambda: the
   /// whole mesh's area shares), the rest of the mesh held.
   int target_iterations = 10;
-  Scalar target_weight = 1000;
+  Scalar target_weight = 30000;
   /// Then a short non-rigid ICP on the free vertices (closest points, lambda geometric from
   /// data_weight_start to data_weight_end over `stages` stages).
   int iterations = 12;
   int stages = 3;
   Scalar data_weight_start = 100;
   Scalar data_weight_end = 10000;
+  /// The first this many ICP stages take the inverse estimates, not the closest points, as the
+  /// data targets of the trusted regions' vertices (0: closest points in every stage).
+  int inverse_stages = 2;
   bool repair_folds = true;  ///< the fold repair within the free vertices after the ICP
   FoldRepairOptions fold_repair;
   /// Then the on-sheet pass (on_sheet.h) on the free vertices alone, before the guard: the
