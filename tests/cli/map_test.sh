@@ -141,6 +141,26 @@ assert u["regions_kept"] <= u["regions"] and u["seconds"] >= 0, u
 assert u["flipped_faces_after"] <= u["flipped_faces_before"], u
 assert isinstance(u["kept"], bool), u
 PY
+# The two-sided consistency step is off by default; on, it reports what it did on each side, and a
+# side where it kept nothing has the same M' as without it (byte for byte).
+expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/consistency" --threads 1 --progress none --iterations 0 --register-start enriched --register-consistency on
+python3 - "$tmp/start" "$tmp/consistency" <<'PY' || fail "report: --register-consistency wrong"
+import json, sys
+off = json.load(open(sys.argv[1] + "/report.json"))
+on = json.load(open(sys.argv[2] + "/report.json"))
+assert off["options"]["register_consistency"] is False, off["options"]
+assert on["options"]["register_consistency"] is True, on["options"]
+for d, f in (("m1_as_m2", "m1_as_m2.obj"), ("m2_as_m1", "m2_as_m1.obj")):
+    c0 = off["registration"][d]["consistency"]
+    assert not c0["kept"] and c0["regions"] == 0 and c0["seconds"] == 0, c0
+    c = on["registration"][d]["consistency"]
+    assert c["regions_trusted"] <= c["regions"] and c["parts_kept"] <= c["parts"], c
+    assert c["disagreement_after"] <= c["disagreement_before"] and c["seconds"] >= 0, c
+    if not c["kept"]:
+        assert open(sys.argv[1] + "/" + f, "rb").read() == open(sys.argv[2] + "/" + f, "rb").read(), d
+    else:
+        assert on["registration"][d]["flipped_after"] <= off["registration"][d]["flipped_after"], d
+PY
 expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/nountangle" --threads 1 --progress none --iterations 0 --register-start enriched --register-untangle off
 python3 - "$tmp/nountangle/report.json" <<'PY' || fail "report: --register-untangle off wrong"
 import json, sys
