@@ -50,8 +50,8 @@ struct ConsistencyOptions {
   /// whole mesh's area shares), the rest of the mesh held.
   int target_iterations = 10;
   Scalar target_weight = 30000;
-  /// Then a short non-rigid ICP on the free vertices (closest points, lambda geometric from
-  /// data_weight_start to data_weight_end over `stages` stages).
+  /// Then a short non-rigid ICP on the free vertices (lambda geometric from data_weight_start
+  /// to data_weight_end over `stages` stages).
   int iterations = 12;
   int stages = 3;
   Scalar data_weight_start = 100;
@@ -95,7 +95,8 @@ struct ConsistencyResult {
 ///    (flipped_faces()) than they do in `positions`.
 /// 3. *Re-solve*: each trusted region grown by `rings` rings is re-solved alone (the rest of the
 ///    mesh and the locked vertices held): ARAP with soft targets at the inverse estimates, then
-///    a short ICP onto the target with `correspondences`, the fold repair and the on-sheet pass.
+///    a short ICP (its first inverse_stages stages still to the inverse estimates, then to the
+///    closest points found with `correspondences`), the fold repair and the on-sheet pass.
 /// 4. *Guard, per connected part*: kept only if its faces flip no more, flip and fold no more
 ///    together, its mean disagreement drops and its distance to the target does not grow beyond
 ///    the slack; else its vertices go back exactly.
