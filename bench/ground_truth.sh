@@ -11,6 +11,8 @@
 #           fast with --register-start landmarks / enriched / aligned / best
 #   fast-untangle / fast-no-untangle
 #           fast with --register-untangle on (the default) / off
+#   fast-consistency
+#           fast with --register-consistency on (the two-sided consistency step; off by default)
 # Collects perf-reports/ground-truth.{json,md}.
 #
 # Usage: bench/ground_truth.sh [BUILD_DIR]   (from anywhere; default BUILD_DIR = build)
@@ -118,6 +120,7 @@ config_args() {
     fast-best) echo "--mode fast --iterations 3 --register-start best" ;;
     fast-untangle) echo "--mode fast --iterations 3 --register-untangle on" ;;
     fast-no-untangle) echo "--mode fast --iterations 3 --register-untangle off" ;;
+    fast-consistency) echo "--mode fast --iterations 3 --register-consistency on" ;;
     *) echo "ground_truth.sh: unknown configuration '$1'" >&2; exit 2 ;;
   esac
 }
@@ -194,7 +197,8 @@ labels = {"lo": "landmarks only", "paper": "paper", "fastnr": "fast, no registra
           "fast-enriched": "fast, start enriched", "fast-aligned": "fast, start aligned",
           "fast-best": "fast, start best",
           "fast-untangle": "fast, region untangle",
-          "fast-no-untangle": "fast, no region untangle"}
+          "fast-no-untangle": "fast, no region untangle",
+          "fast-consistency": "fast, two-sided consistency"}
 
 
 def last_line(path):
