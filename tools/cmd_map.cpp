@@ -95,6 +95,8 @@ nlohmann::json registration_json(const SideRegistration& side) {
            {{"kept", side.untangled},
             {"regions", st.untangle_regions},
             {"regions_kept", st.untangle_kept},
+            {"retries", st.untangle_retries},
+            {"retries_kept", st.untangle_retries_kept},
             {"flipped_faces_before", st.untangle_flipped_before},
             {"flipped_faces_after", st.untangle_flipped_after},
             {"seconds", st.untangle_seconds}}},
@@ -186,6 +188,9 @@ int run_map(const MapArgs& a) {
         {"register", to_string(used.register_mode)},
         {"register_start", to_string(used.register_start)},
         {"register_untangle", used.registration.untangle_regions},
+        {"register_untangle_retry", !used.registration.untangle.retry_rejected ? "off"
+                                    : used.registration.untangle.best_of_both  ? "both"
+                                                                               : "rejected"},
         {"component_policy", a.mapping.policy},
         {"deterministic", a.deterministic}}},
       {"constraints",

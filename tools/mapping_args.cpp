@@ -18,6 +18,10 @@ MapOptions MappingArgs::map_options() const {
   if (!registration.empty()) opt.register_mode = parse_register_mode(registration);
   if (!register_start.empty()) opt.register_start = parse_register_start(register_start);
   if (!register_untangle.empty()) opt.registration.untangle_regions = register_untangle == "on";
+  if (!register_untangle_retry.empty()) {
+    opt.registration.untangle.retry_rejected = register_untangle_retry != "off";
+    opt.registration.untangle.best_of_both = register_untangle_retry == "both";
+  }
   opt.guard_tolerance = guard_tolerance;
   return opt;
 }
@@ -62,6 +66,11 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
                  "regions of faces flipped against the other surface restarted from their rest "
                  "shape and re-registered alone, kept where they flip less")
       ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--register-untangle-retry", a.register_untangle_retry,
+                 "Region untangle, second pairing: off (default: closest points only), "
+                 "rejected (the regions the guard rejects are solved again with pairs searched "
+                 "along the normal) or both (every region solved both ways, the better kept)")
+      ->check(CLI::IsMember({"off", "rejected", "both"}));
   app.add_option("--component-policy", a.policy,
                  "A component without landmarks: require (error, default) or pin (kept in "
                  "place)")

@@ -18,9 +18,10 @@ namespace lsmap::cli {
 /// The shared mapping options as given on the command line.
 struct MappingArgs {
   std::string mode = "fast", laplacian = "combinatorial", distance = "laplace", policy = "require",
-              registration = "",  ///< "" = the mode's default
-      register_start = "",        ///< "" = kDefaultRegisterStart
-      register_untangle = "";     ///< "" = the default (RegistrationOptions::untangle_regions)
+              registration = "",     ///< "" = the mode's default
+      register_start = "",           ///< "" = kDefaultRegisterStart
+      register_untangle = "",        ///< "" = the default (RegistrationOptions::untangle_regions)
+      register_untangle_retry = "";  ///< "" = the default (UntangleOptions::retry_rejected)
   int refine = -1;
   Index batch = 0, block = 0;
   double alpha = kDefaultAlpha, separation = 1.0, distance_ratio = -1, guard_tolerance = -1;
@@ -32,6 +33,7 @@ struct MappingArgs {
 
 /// Adds --mode, --laplacian, --distance, --batch, --block, --refine,
 /// --separation, --distance-ratio, --alpha, --register, --register-start, --register-untangle,
+/// --register-untangle-retry,
 /// --guard-tolerance and --component-policy to a subcommand.
 void add_mapping_options(CLI::App& app, MappingArgs& args);
 

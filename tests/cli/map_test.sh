@@ -140,7 +140,22 @@ u = st["untangle"]
 assert u["regions_kept"] <= u["regions"] and u["seconds"] >= 0, u
 assert u["flipped_faces_after"] <= u["flipped_faces_before"], u
 assert isinstance(u["kept"], bool), u
+# The retry with the other pairing is off by default.
+assert r["options"]["register_untangle_retry"] == "off", r["options"]
+assert u["retries"] == 0 and u["retries_kept"] == 0, u
 PY
+# --register-untangle-retry both: every region the untangle tries is tried with both pairings.
+expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/retry" --threads 1 --progress none --iterations 0 --register-start enriched --register-untangle-retry both
+python3 - "$tmp/retry/report.json" <<'PY' || fail "report: --register-untangle-retry both wrong"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["options"]["register_untangle_retry"] == "both", r["options"]
+for d in ("m1_as_m2", "m2_as_m1"):
+    u = r["registration"][d]["untangle"]
+    assert u["retries"] == u["regions"] and u["retries_kept"] <= u["retries"], u
+    assert u["regions_kept"] <= u["regions"], u
+PY
+expect_exit 2 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --register-untangle-retry sometimes
 expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/nountangle" --threads 1 --progress none --iterations 0 --register-start enriched --register-untangle off
 python3 - "$tmp/nountangle/report.json" <<'PY' || fail "report: --register-untangle off wrong"
 import json, sys

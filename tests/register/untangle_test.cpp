@@ -148,5 +148,100 @@ TEST(Untangle, RegisterSurfaceUntanglesWhenAskedAndKeepsTheLandmarksExact) {
   EXPECT_LT((on - s.strip.vertices()).rowwise().norm().maxCoeff(), 1e-3);
 }
 
+// The folded strip over a target whose end (x > 2) curves up, z = 0.2 (x - 2)^2: the restart
+// puts the end back flat (its rest shape), 0.2 below the target at x = 3, so the ICP's pairs are
+// what bring it onto the curve.
+struct CurvedTarget {
+  FoldedStrip s;
+  Mesh target;
+  CurvedTarget() : target(curved(s.strip), s.strip.faces(), {}, {}, "curved strip") {}
+  static Points curved(const Mesh& strip) {
+    Points V = strip.vertices();
+    for (Index i = 0; i < V.rows(); ++i)
+      if (V(i, 0) > 2) V(i, 2) = 0.2 * (V(i, 0) - 2) * (V(i, 0) - 2);
+    return V;
+  }
+};
+
+// Worst distance of a vertex from its partner on the target (the same vertex index).
+Scalar worst_error(const Points& P, const Mesh& target) {
+  return (P - target.vertices()).rowwise().norm().maxCoeff();
+}
+
+// Worst distance of a vertex from the target surface.
+Scalar worst_distance(const Points& P, const SurfaceIndex& index) {
+  Scalar worst = 0;
+  for (const SurfacePoint& h : index.closest_points(P)) worst = std::max(worst, h.distance);
+  return worst;
+}
+
+TEST(Untangle, PairsAlongTheNormalBringTheRestartedRegionOntoTheTarget) {
+  const CurvedTarget c;
+  const SurfaceIndex index(c.target);
+  const TargetSurface target(c.target, index, false);
+  const EdgeTopology topo = edges(c.s.strip);
+  const ArapModel model = make_arap_model(c.s.strip);
+  UntangleOptions o;
+  o.max_region_share = 0.6;
+  o.repair_folds = false;  // the ICP alone brings the end onto the curve
+  o.on_sheet_pass = false;
+  for (const bool along : {false, true}) {
+    o.pairs_along_normal = along;
+    o.iterations = 0;  // restart and bend only: the end stays flat, far below the curve
+    Points P = c.s.folded;
+    UntangleResult r = untangle_flipped_regions(c.s.strip, topo, target, model, P, {}, {}, o);
+    EXPECT_EQ(r.flipped_before, 120) << along;
+    const Scalar error_bent = worst_error(P, c.target), distance_bent = worst_distance(P, index);
+    EXPECT_GT(error_bent, 0.1) << along;
+    EXPECT_GT(distance_bent, 0.04) << along;
+    o.iterations = 12;
+    P = c.s.folded;
+    r = untangle_flipped_regions(c.s.strip, topo, target, model, P, {}, {}, o);
+    EXPECT_EQ(r.flipped_after, 0) << along;
+    EXPECT_GE(r.regions_kept, 1) << along;
+    // Measured: closest points 0.045 from the partner, 1e-4 from the surface; along the normal
+    // (vertical pairs, slower to converge) 0.036 and 0.029.
+    EXPECT_LT(worst_error(P, c.target), 0.06) << along;
+    EXPECT_LT(worst_distance(P, index), 0.6 * distance_bent) << along;
+  }
+}
+
+TEST(Untangle, ARejectedRegionIsRetriedOnceWithThePairsAlongTheNormalAndGoesBackIfStillRejected) {
+  const CurvedTarget c;
+  const SurfaceIndex index(c.target);
+  const TargetSurface target(c.target, index, false);
+  const EdgeTopology topo = edges(c.s.strip);
+  const ArapModel model = make_arap_model(c.s.strip);
+  UntangleOptions o;
+  o.max_region_share = 0.6;
+  o.rounds = 1;
+  o.retry_rejected = true;
+  // Kept at the first try: no retry.
+  Points P = c.s.folded;
+  UntangleResult r = untangle_flipped_regions(c.s.strip, topo, target, model, P, {}, {}, o);
+  EXPECT_EQ(r.regions, 1);
+  EXPECT_EQ(r.regions_kept, 1);
+  EXPECT_EQ(r.retries, 0);
+  EXPECT_EQ(r.flipped_after, 0);
+  // A guard that rejects everything (no distance is small enough): one retry, rejected too, and
+  // the region is back exactly where it was.
+  o.distance_floor_edges = -1e9;
+  P = c.s.folded;
+  r = untangle_flipped_regions(c.s.strip, topo, target, model, P, {}, {}, o);
+  EXPECT_EQ(r.regions, 1);
+  EXPECT_EQ(r.retries, 1);
+  EXPECT_EQ(r.retries_kept, 0);
+  EXPECT_EQ(r.regions_kept, 0);
+  EXPECT_EQ(r.flipped_after, 120);
+  EXPECT_EQ(P, c.s.folded);
+  // Without the retry the same guard rejects the region once.
+  o.retry_rejected = false;
+  P = c.s.folded;
+  r = untangle_flipped_regions(c.s.strip, topo, target, model, P, {}, {}, o);
+  EXPECT_EQ(r.regions, 1);
+  EXPECT_EQ(r.retries, 0);
+  EXPECT_EQ(P, c.s.folded);
+}
+
 }  // namespace
 }  // namespace lsmap

@@ -21,6 +21,8 @@ void record_untangle(const UntangleResult& u, double seconds, RegistrationStats&
   stats.untangle_flipped_after = u.flipped_after;
   stats.untangle_regions = u.regions;
   stats.untangle_kept = u.regions_kept;
+  stats.untangle_retries = u.retries;
+  stats.untangle_retries_kept = u.retries_kept;
   stats.untangle_seconds = seconds;
 }
 

@@ -5,11 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <string>
 
 #include "lsmap/core/error.h"
 #include "lsmap/laplacian/laplacian.h"
 #include "lsmap/register/folds.h"
+#include "lsmap/register/normal_search.h"
 #include "lsmap/register/on_sheet.h"
 #include "lsmap/solve/cholesky.h"
 
@@ -83,6 +85,177 @@ std::vector<std::uint8_t> flipped_faces(const Triangles& F, const Points& P,
   return out;
 }
 
+namespace {
+
+// A connected part of a round's free vertices (in W's graph), with the held vertices its restart
+// is fitted to.
+struct Part {
+  std::vector<Index> vertices;  // sorted
+  std::vector<Index> fit_to;    // its rim and the held ring beyond it
+};
+
+// What every solve of one untangle shares.
+struct Solve {
+  const Mesh& source;
+  const EdgeTopology& topo;
+  const TargetSurface& target;
+  const ArapModel& model;
+  const CorrespondenceOptions& copts;
+  const UntangleOptions& options;
+  Vector share;                          // vertex area shares of the whole mesh
+  std::vector<std::uint8_t> base_flags;  // CorrespondenceFlag bits (source boundary)
+  Scalar tie;                            // keeps a part touching no held vertex definite
+  std::vector<Eigen::Matrix3d> R;        // rotations, one per vertex
+  std::vector<Index> local;              // a free vertex's row, -1 when held
+};
+
+// The pairs of the listed free vertices searched along their normals only (search_along_normal,
+// `reach` either way, the normal test of `copts`); a vertex without one is paired with itself.
+void pairs_along_normal(const Solve& s, const std::vector<Index>& free, const Points& P,
+                        const Points& normals, Scalar reach, Points& targets, bool parallel) {
+  const Scalar min_cos = std::cos(s.copts.max_normal_angle_degrees * M_PI / 180);
+  auto one = [&](Index k) {
+    const Index i = free[static_cast<std::size_t>(k)];
+    targets.row(i) = P.row(i);
+    const Vec3 ni = normals.row(i).transpose();
+    if (ni.squaredNorm() == 0) return;
+    const SurfacePoint h = search_along_normal(s.target, P.row(i).transpose(), ni, min_cos, reach);
+    if (h.found() && !(s.copts.reject_boundary && on_target_boundary(s.target, h.face, h.weights) &&
+                       !(s.base_flags[static_cast<std::size_t>(i)] & kMayHitBoundary)))
+      targets.row(i) = h.point.transpose();
+  };
+  const Index m = static_cast<Index>(free.size());
+  if (parallel && m > 256) {
+    tbb::parallel_for(tbb::blocked_range<Index>(0, m, 64), [&](const tbb::blocked_range<Index>& r) {
+      for (Index k = r.begin(); k < r.end(); ++k) one(k);
+    });
+  } else {
+    for (Index k = 0; k < m; ++k) one(k);
+  }
+}
+
+// One try at the listed parts: each restarted from its rest shape (restart_part_from_rest), bent
+// onto its rim by pure ARAP, then the short ICP (pairs from closest points, or along the normal
+// when `along_normal`), the fold repair and the on-sheet pass, all on the parts' vertices alone.
+// False (P partly changed) when a solve is not finite.
+bool solve_parts(Solve& s, const std::vector<const Part*>& parts, bool along_normal, Points& P) {
+  const UntangleOptions& o = s.options;
+  const Index n = s.source.num_vertices();
+  std::vector<Index> free;
+  for (const Part* part : parts)
+    free.insert(free.end(), part->vertices.begin(), part->vertices.end());
+  std::sort(free.begin(), free.end());
+  const Index m = static_cast<Index>(free.size());
+  if (m == 0) return true;
+  for (Index k = 0; k < m; ++k)
+    s.local[static_cast<std::size_t>(free[static_cast<std::size_t>(k)])] = k;
+  std::vector<Index> rim;  // every held neighbour (their rotations enter the rhs)
+  {
+    std::vector<std::uint8_t> on_rim(static_cast<std::size_t>(n), 0);
+    for (Index i : free)
+      for (SparseMatrix::InnerIterator it(s.model.W, i); it; ++it) {
+        const Index j = it.row();
+        if (s.local[static_cast<std::size_t>(j)] < 0 && !on_rim[static_cast<std::size_t>(j)])
+          on_rim[static_cast<std::size_t>(j)] = 1, rim.push_back(j);
+      }
+  }
+  // The restart; fewer than 3 or collinear rim vertices: the part starts where it is.
+  for (const Part* part : parts) {
+    std::vector<Index> members(part->vertices.size());
+    std::iota(members.begin(), members.end(), Index(0));
+    restart_part_from_rest(s.model, part->fit_to, part->vertices, members, P);
+  }
+  std::vector<Index> active = free;  // vertices whose rotations change
+  active.insert(active.end(), rim.begin(), rim.end());
+  const Index na = static_cast<Index>(active.size());
+  auto fit_all = [&] {
+    auto fit = [&](Index a) {
+      const Index i = active[static_cast<std::size_t>(a)];
+      s.R[static_cast<std::size_t>(i)] = closed_form_rotation(s.model, P, i);
+    };
+    if (o.parallel && na > 4096) {
+      tbb::parallel_for(tbb::blocked_range<Index>(0, na, 1024),
+                        [&](const tbb::blocked_range<Index>& r) {
+                          for (Index a = r.begin(); a < r.end(); ++a) fit(a);
+                        });
+    } else {
+      for (Index a = 0; a < na; ++a) fit(a);
+    }
+  };
+  Matrix rhs(m, 3), x(m, 3);
+  // Pure ARAP: the restarted parts bend onto their rims.
+  if (o.warmup_iterations > 0) {
+    CholeskySolver solver;
+    solver.compute(arap_free_matrix(s.model, free, s.local, Vector::Constant(m, s.tie)));
+    for (int it = 0; it < o.warmup_iterations; ++it) {
+      fit_all();
+      for (Index k = 0; k < m; ++k) {
+        const Index i = free[static_cast<std::size_t>(k)];
+        const Vec3 b = arap_rhs_at(s.model, s.R, i) + s.tie * P.row(i).transpose();
+        rhs.row(k) = minus_held_neighbours(s.model, P, s.local, i, b).transpose();
+      }
+      solver.solve(rhs, x);
+      for (Index k = 0; k < m; ++k) P.row(free[static_cast<std::size_t>(k)]) = x.row(k);
+    }
+  }
+  // Short non-rigid ICP on the free vertices: stiff to soft.
+  std::vector<std::uint8_t> flags = s.base_flags;
+  for (Index i = 0; i < n; ++i)
+    if (s.local[static_cast<std::size_t>(i)] < 0) flags[static_cast<std::size_t>(i)] |= kSkipVertex;
+  const int stages = std::max(1, std::min(o.stages, o.iterations));
+  const int per_stage = o.iterations / stages, extra = o.iterations % stages;
+  const Scalar reach = o.normal_pairs_reach_edges * s.target.mean_edge_length;
+  Points targets = P;
+  for (int stage = 0; stage < stages && o.iterations > 0; ++stage) {
+    const Scalar ratio = stages > 1 ? static_cast<Scalar>(stage) / (stages - 1) : 1;
+    const Scalar lambda =
+        o.data_weight_start * std::pow(o.data_weight_end / o.data_weight_start, ratio);
+    Vector extra_diag(m);
+    for (Index k = 0; k < m; ++k)
+      extra_diag[k] = lambda * s.share[free[static_cast<std::size_t>(k)]] + s.tie;
+    CholeskySolver solver;
+    solver.compute(arap_free_matrix(s.model, free, s.local, extra_diag));
+    const int iters = per_stage + (stage < extra ? 1 : 0);
+    for (int it = 0; it < iters; ++it) {
+      const Points normals = vertex_normals(P, s.source.faces());
+      if (along_normal) {
+        pairs_along_normal(s, free, P, normals, reach, targets, o.parallel);
+      } else {
+        targets = find_correspondences(s.target, P, normals, s.copts, flags, o.parallel).targets;
+      }
+      fit_all();
+      for (Index k = 0; k < m; ++k) {
+        const Index i = free[static_cast<std::size_t>(k)];
+        const Vec3 b = arap_rhs_at(s.model, s.R, i) + s.tie * P.row(i).transpose() +
+                       lambda * s.share[i] * targets.row(i).transpose();
+        rhs.row(k) = minus_held_neighbours(s.model, P, s.local, i, b).transpose();
+      }
+      solver.solve(rhs, x);
+      for (Index k = 0; k < m; ++k) P.row(free[static_cast<std::size_t>(k)]) = x.row(k);
+    }
+  }
+  for (Index i : free) s.local[static_cast<std::size_t>(i)] = -1;
+  bool finite = true;
+  for (Index i : free) finite = finite && P.row(i).allFinite();
+  if (!finite) return false;
+  // Onto the target: the fold repair (folds.h) and the on-sheet pass (on_sheet.h) on the free
+  // vertices alone, so that a part is judged as the registration leaves the rest of the mesh
+  // (both ran there already).
+  std::vector<std::uint8_t> held(static_cast<std::size_t>(n), 1);
+  for (Index i : free) held[static_cast<std::size_t>(i)] = 0;
+  if (o.repair_folds) {
+    FoldRepairOptions fo = o.fold_repair;
+    fo.parallel = o.parallel;
+    repair_folds(s.source, s.topo, s.model, P, held, fo);
+  }
+  if (o.on_sheet_pass)
+    move_onto_own_sheet(s.source, s.topo, s.target, P, &s.model, held, s.copts, o.on_sheet,
+                        o.parallel);
+  return true;
+}
+
+}  // namespace
+
 UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& topo,
                                         const TargetSurface& target, const ArapModel& model,
                                         Points& P, const std::vector<std::uint8_t>& locked,
@@ -113,19 +286,27 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
   if (result.flipped_before == 0) return result;
 
   const SparseMatrix& W = model.W;
-  Vector share = vertex_areas(source);
-  share /= std::max(share.sum(), 1e-300);
-  const Adjacency faces_of = vertex_faces(source);
-  std::vector<std::uint8_t> base_flags(static_cast<std::size_t>(n), 0);
+  Solve s{source,
+          topo,
+          target,
+          model,
+          copts,
+          options,
+          vertex_areas(source),
+          {},
+          1e-8 * model.mean_weight,
+          std::vector<Eigen::Matrix3d>(static_cast<std::size_t>(n), Eigen::Matrix3d::Identity()),
+          std::vector<Index>(static_cast<std::size_t>(n), -1)};
+  s.share /= std::max(s.share.sum(), 1e-300);
+  s.base_flags.assign(static_cast<std::size_t>(n), 0);
   for (Index e = 0; e < topo.num_edges(); ++e)
     if (topo.face_count[e] != 2)
       for (int c = 0; c < 2; ++c)
-        base_flags[static_cast<std::size_t>(topo.endpoints(e, c))] |= kMayHitBoundary;
-  const Scalar tie = 1e-8 * model.mean_weight;
-  std::vector<Eigen::Matrix3d> R(static_cast<std::size_t>(n), Eigen::Matrix3d::Identity());
-  std::vector<Index> local(static_cast<std::size_t>(n), -1);
+        s.base_flags[static_cast<std::size_t>(topo.endpoints(e, c))] |= kMayHitBoundary;
+  const Adjacency faces_of = vertex_faces(source);
   std::vector<std::uint8_t> moved(static_cast<std::size_t>(n), 0);
   std::vector<int> face_stamp(static_cast<std::size_t>(nf), -1);
+  std::vector<Scalar> dist_was(static_cast<std::size_t>(n), 0);
   int stamp = 0;
 
   for (int round = 0; round < options.rounds; ++round) {
@@ -162,9 +343,9 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
     if (regions == 0) break;
     const std::vector<Index> all =
         grow_by_rings(W, std::move(front), options.rings + round * options.ring_growth, in);
-    // The free vertices: the grown regions but the locked vertices, less every connected part
-    // larger than the budget (max_region_share), which keeps its positions.
-    std::vector<Index> free;
+    // The parts: connected sets of the grown regions' vertices but the locked ones, less every
+    // part larger than the budget (max_region_share), which keeps its positions.
+    std::vector<Part> parts;
     {
       std::vector<std::uint8_t> seen(static_cast<std::size_t>(n), 0);
       const Scalar budget = options.max_region_share * n;
@@ -181,196 +362,128 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
               members.push_back(j);
             }
           }
-        if (static_cast<Scalar>(members.size()) <= budget)
-          free.insert(free.end(), members.begin(), members.end());
+        if (static_cast<Scalar>(members.size()) > budget) continue;
+        std::sort(members.begin(), members.end());
+        Part part;
+        part.vertices = std::move(members);
+        parts.push_back(std::move(part));
       }
     }
-    if (free.empty()) break;
-    std::sort(free.begin(), free.end());
-    const Index m = static_cast<Index>(free.size());
-    for (Index k = 0; k < m; ++k)
-      local[static_cast<std::size_t>(free[static_cast<std::size_t>(k)])] = k;
+    if (parts.empty()) break;
+    std::vector<Index> free;
+    for (const Part& part : parts)
+      free.insert(free.end(), part.vertices.begin(), part.vertices.end());
+    // Each part's restart is fitted to its rim and the held ring beyond it (two rings: a rim
+    // alone can be collinear, as along a strip's cross-section).
+    for (Index i : free) s.local[static_cast<std::size_t>(i)] = 0;
+    for (Part& part : parts) {
+      std::vector<Index> rim;
+      for (Index i : part.vertices)
+        for (SparseMatrix::InnerIterator it(W, i); it; ++it)
+          if (s.local[static_cast<std::size_t>(it.row())] < 0) rim.push_back(it.row());
+      std::sort(rim.begin(), rim.end());
+      rim.erase(std::unique(rim.begin(), rim.end()), rim.end());
+      part.fit_to = rim;
+      for (Index j : rim)
+        for (SparseMatrix::InnerIterator it(W, j); it; ++it)
+          if (s.local[static_cast<std::size_t>(it.row())] < 0) part.fit_to.push_back(it.row());
+      std::sort(part.fit_to.begin(), part.fit_to.end());
+      part.fit_to.erase(std::unique(part.fit_to.begin(), part.fit_to.end()), part.fit_to.end());
+    }
+    for (Index i : free) s.local[static_cast<std::size_t>(i)] = -1;
 
-    // Connected parts of the free vertices (in W's graph), each with its rim of held vertices.
-    std::vector<Index> part(static_cast<std::size_t>(m), -1);
-    std::vector<std::vector<Index>> parts;  // local rows
-    std::vector<Index> rim;                 // every held neighbour (their rotations enter the rhs)
-    std::vector<std::uint8_t> on_rim(static_cast<std::size_t>(n), 0);
     const Points before = P;
-    for (Index s = 0; s < m; ++s) {
-      if (part[static_cast<std::size_t>(s)] >= 0) continue;
-      const Index id = static_cast<Index>(parts.size());
-      std::vector<Index> members{s}, rim_of;
-      part[static_cast<std::size_t>(s)] = id;
-      for (std::size_t q = 0; q < members.size(); ++q) {
-        const Index gi = free[static_cast<std::size_t>(members[q])];
-        for (SparseMatrix::InnerIterator it(W, gi); it; ++it) {
-          const Index j = it.row();
-          const Index lj = local[static_cast<std::size_t>(j)];
-          if (lj >= 0 && part[static_cast<std::size_t>(lj)] < 0) {
-            part[static_cast<std::size_t>(lj)] = id;
-            members.push_back(lj);
-          } else if (lj < 0 && j != gi) {
-            rim_of.push_back(j);
+    const std::vector<std::uint8_t> folds_was = folded_flags(source, topo, before);
+    {
+      const std::vector<Scalar> d = distances(target, before, free);
+      for (std::size_t k = 0; k < free.size(); ++k)
+        dist_was[static_cast<std::size_t>(free[k])] = d[k];
+    }
+    // The tries: all parts with the first pairing (closest points, or along the normal with
+    // pairs_along_normal); with retry_rejected the parts the guard rejected once more with the
+    // other pairing (with best_of_both every part, each keeping the better result that passes).
+    std::vector<std::uint8_t> kept(parts.size(), 0);
+    std::vector<Index> score(parts.size(), 0);  // flipped + folded faces of a kept part
+    const std::vector<std::uint8_t> flipped_start = flipped;
+    Points first;  // with best_of_both: the first try's result
+    const int tries = options.retry_rejected ? 2 : 1;
+    for (int attempt = 0; attempt < tries; ++attempt) {
+      std::vector<const Part*> trying;
+      for (std::size_t p = 0; p < parts.size(); ++p)
+        if (!kept[p] || options.best_of_both) trying.push_back(&parts[p]);
+      if (trying.empty()) break;
+      if (attempt > 0 && options.best_of_both) {
+        first = P;
+        for (const Part* part : trying)
+          for (Index i : part->vertices) P.row(i) = before.row(i);
+      }
+      const bool along_normal = (attempt > 0) != options.pairs_along_normal;
+      if (!solve_parts(s, trying, along_normal, P)) {
+        P = before;
+        throw NumericalError("untangle_flipped_regions: a region's solve is not finite");
+      }
+      // The guard, part by part: fewer flipped faces, no more folded ones, no farther away.
+      std::vector<Index> touched, tried;
+      ++stamp;
+      for (const Part* part : trying) {
+        tried.insert(tried.end(), part->vertices.begin(), part->vertices.end());
+        for (Index i : part->vertices)
+          for (Index f : faces_of.row(i))
+            if (face_stamp[static_cast<std::size_t>(f)] != stamp)
+              face_stamp[static_cast<std::size_t>(f)] = stamp, touched.push_back(f);
+      }
+      std::vector<std::uint8_t> flipped_now = flipped;
+      test_faces(F, P, target, orientation, touched, flipped_now);
+      const std::vector<std::uint8_t> folds_now = folded_flags(source, topo, P);
+      const std::vector<Scalar> d_now = distances(target, P, tried);
+      std::size_t at = 0;
+      for (std::size_t p = 0, t = 0; p < parts.size(); ++p) {
+        if (kept[p] && !options.best_of_both) continue;
+        const Part& part = *trying[t++];
+        ++stamp;
+        Index flip0 = 0, flip1 = 0, fold0 = 0, fold1 = 0;
+        Scalar dist0 = 0, dist1 = 0;
+        for (Index i : part.vertices) {
+          dist0 += dist_was[static_cast<std::size_t>(i)];
+          dist1 += d_now[at++];
+          for (Index f : faces_of.row(i)) {
+            const std::size_t sf = static_cast<std::size_t>(f);
+            if (face_stamp[sf] == stamp) continue;
+            face_stamp[sf] = stamp;
+            flip0 += flipped_start[sf];
+            flip1 += flipped_now[sf];
+            fold0 += folds_was[sf];
+            fold1 += folds_now[sf];
           }
         }
-      }
-      std::sort(rim_of.begin(), rim_of.end());
-      rim_of.erase(std::unique(rim_of.begin(), rim_of.end()), rim_of.end());
-      for (Index j : rim_of)
-        if (!on_rim[static_cast<std::size_t>(j)])
-          on_rim[static_cast<std::size_t>(j)] = 1, rim.push_back(j);
-      // The restart: the part's rest shape, rigidly fitted to its rim and the held ring beyond
-      // it (two rings: a rim alone can be collinear, as along a strip's cross-section).
-      std::vector<Index> fit_to = rim_of;
-      for (Index j : rim_of)
-        for (SparseMatrix::InnerIterator it(W, j); it; ++it)
-          if (local[static_cast<std::size_t>(it.row())] < 0) fit_to.push_back(it.row());
-      std::sort(fit_to.begin(), fit_to.end());
-      fit_to.erase(std::unique(fit_to.begin(), fit_to.end()), fit_to.end());
-      // Fewer than 3 or collinear rim vertices: the part starts where it is.
-      restart_part_from_rest(model, fit_to, free, members, P);
-      parts.push_back(std::move(members));
-    }
-
-    std::vector<Index> active = free;  // vertices whose rotations change
-    active.insert(active.end(), rim.begin(), rim.end());
-    const Index na = static_cast<Index>(active.size());
-    auto fit_all = [&] {
-      auto fit = [&](Index a) {
-        const Index i = active[static_cast<std::size_t>(a)];
-        R[static_cast<std::size_t>(i)] = closed_form_rotation(model, P, i);
-      };
-      if (options.parallel && na > 4096) {
-        tbb::parallel_for(tbb::blocked_range<Index>(0, na, 1024),
-                          [&](const tbb::blocked_range<Index>& r) {
-                            for (Index a = r.begin(); a < r.end(); ++a) fit(a);
-                          });
-      } else {
-        for (Index a = 0; a < na; ++a) fit(a);
-      }
-    };
-    Matrix rhs(m, 3), x(m, 3);
-    // Pure ARAP: the restarted parts bend onto their rims.
-    if (options.warmup_iterations > 0) {
-      CholeskySolver solver;
-      solver.compute(arap_free_matrix(model, free, local, Vector::Constant(m, tie)));
-      for (int it = 0; it < options.warmup_iterations; ++it) {
-        fit_all();
-        for (Index k = 0; k < m; ++k) {
-          const Index i = free[static_cast<std::size_t>(k)];
-          const Vec3 b = arap_rhs_at(model, R, i) + tie * P.row(i).transpose();
-          rhs.row(k) = minus_held_neighbours(model, P, local, i, b).transpose();
-        }
-        solver.solve(rhs, x);
-        for (Index k = 0; k < m; ++k) P.row(free[static_cast<std::size_t>(k)]) = x.row(k);
-      }
-    }
-    // Short non-rigid ICP on the free vertices: stiff to soft.
-    std::vector<std::uint8_t> flags = base_flags;
-    for (Index i = 0; i < n; ++i)
-      if (local[static_cast<std::size_t>(i)] < 0) flags[static_cast<std::size_t>(i)] |= kSkipVertex;
-    const int stages = std::max(1, std::min(options.stages, options.iterations));
-    const int per_stage = options.iterations / stages, extra = options.iterations % stages;
-    for (int stage = 0; stage < stages && options.iterations > 0; ++stage) {
-      const Scalar ratio = stages > 1 ? static_cast<Scalar>(stage) / (stages - 1) : 1;
-      const Scalar lambda = options.data_weight_start *
-                            std::pow(options.data_weight_end / options.data_weight_start, ratio);
-      Vector extra_diag(m);
-      for (Index k = 0; k < m; ++k)
-        extra_diag[k] = lambda * share[free[static_cast<std::size_t>(k)]] + tie;
-      CholeskySolver solver;
-      solver.compute(arap_free_matrix(model, free, local, extra_diag));
-      const int iters = per_stage + (stage < extra ? 1 : 0);
-      for (int it = 0; it < iters; ++it) {
-        const Points normals = vertex_normals(P, F);
-        const Correspondences corr =
-            find_correspondences(target, P, normals, copts, flags, options.parallel);
-        fit_all();
-        for (Index k = 0; k < m; ++k) {
-          const Index i = free[static_cast<std::size_t>(k)];
-          const Vec3 b = arap_rhs_at(model, R, i) + tie * P.row(i).transpose() +
-                         lambda * share[i] * corr.targets.row(i).transpose();
-          rhs.row(k) = minus_held_neighbours(model, P, local, i, b).transpose();
-        }
-        solver.solve(rhs, x);
-        for (Index k = 0; k < m; ++k) P.row(free[static_cast<std::size_t>(k)]) = x.row(k);
-      }
-    }
-    if (!P.allFinite()) {
-      P = before;
-      for (Index i : free) local[static_cast<std::size_t>(i)] = -1;
-      throw NumericalError("untangle_flipped_regions: a region's solve is not finite");
-    }
-
-    // Onto the target: the on-sheet pass (on_sheet.h) on the free vertices alone, so that a part
-    // is judged as the registration leaves the rest of the mesh (the pass ran there already).
-    std::vector<std::uint8_t> held(static_cast<std::size_t>(n), 1);
-    for (Index i : free) held[static_cast<std::size_t>(i)] = 0;
-    // The folds the ICP made (folds.h), repaired within the free vertices.
-    if (options.repair_folds) {
-      FoldRepairOptions fo = options.fold_repair;
-      fo.parallel = options.parallel;
-      repair_folds(source, topo, model, P, held, fo);
-    }
-    if (options.on_sheet_pass) {
-      move_onto_own_sheet(source, topo, target, P, &model, held, copts, options.on_sheet,
-                          options.parallel);
-    }
-
-    // The guard, part by part: fewer flipped faces, no more folded ones, no farther away.
-    std::vector<Index> touched;
-    ++stamp;
-    for (Index i : free)
-      for (Index f : faces_of.row(i))
-        if (face_stamp[static_cast<std::size_t>(f)] != stamp)
-          face_stamp[static_cast<std::size_t>(f)] = stamp, touched.push_back(f);
-    std::vector<std::uint8_t> flipped_now = flipped;
-    test_faces(F, P, target, orientation, touched, flipped_now);
-    const std::vector<std::uint8_t> folds_was = folded_flags(source, topo, before);
-    const std::vector<std::uint8_t> folds_now = folded_flags(source, topo, P);
-    const std::vector<Scalar> d_was = distances(target, before, free);
-    const std::vector<Scalar> d_now = distances(target, P, free);
-    for (const std::vector<Index>& members : parts) {
-      ++stamp;
-      Index flip0 = 0, flip1 = 0, fold0 = 0, fold1 = 0;
-      Scalar dist0 = 0, dist1 = 0;
-      for (Index lk : members) {
-        dist0 += d_was[static_cast<std::size_t>(lk)];
-        dist1 += d_now[static_cast<std::size_t>(lk)];
-        for (Index f : faces_of.row(free[static_cast<std::size_t>(lk)])) {
-          const std::size_t sf = static_cast<std::size_t>(f);
-          if (face_stamp[sf] == stamp) continue;
-          face_stamp[sf] = stamp;
-          flip0 += flipped[sf];
-          flip1 += flipped_now[sf];
-          fold0 += folds_was[sf];
-          fold1 += folds_now[sf];
-        }
-      }
-      ++result.regions;
-      const Scalar size = static_cast<Scalar>(members.size());
-      const bool keep =
-          flip1 < flip0 &&
-          (options.folds_with_flips ? flip1 + fold1 < flip0 + fold0 : fold1 <= fold0) &&
-          dist1 <= dist0 * (1 + std::max<Scalar>(options.distance_tolerance, 0)) +
-                       size * options.distance_floor_edges * target.mean_edge_length;
-      if (keep) {
-        ++result.regions_kept;
-        for (Index lk : members) {
-          const Index gk = free[static_cast<std::size_t>(lk)];
-          moved[static_cast<std::size_t>(gk)] = 1;
-          for (Index f : faces_of.row(gk))
-            flipped[static_cast<std::size_t>(f)] = flipped_now[static_cast<std::size_t>(f)];
-        }
-      } else {
-        for (Index lk : members) {
-          const Index gk = free[static_cast<std::size_t>(lk)];
-          P.row(gk) = before.row(gk);
+        if (attempt == 0)
+          ++result.regions;
+        else
+          ++result.retries;
+        const Scalar size = static_cast<Scalar>(part.vertices.size());
+        const bool keep =
+            flip1 < flip0 &&
+            (options.folds_with_flips ? flip1 + fold1 < flip0 + fold0 : fold1 <= fold0) &&
+            dist1 <= dist0 * (1 + std::max<Scalar>(options.distance_tolerance, 0)) +
+                         size * options.distance_floor_edges * target.mean_edge_length;
+        const bool better = keep && (!kept[p] || flip1 + fold1 < score[p]);
+        if (better) {
+          if (!kept[p]) ++result.regions_kept;
+          kept[p] = 1;
+          score[p] = flip1 + fold1;
+          if (attempt > 0) ++result.retries_kept;
+          for (Index i : part.vertices) {
+            moved[static_cast<std::size_t>(i)] = 1;
+            for (Index f : faces_of.row(i))
+              flipped[static_cast<std::size_t>(f)] = flipped_now[static_cast<std::size_t>(f)];
+          }
+        } else if (kept[p]) {
+          for (Index i : part.vertices) P.row(i) = first.row(i);
+        } else {
+          for (Index i : part.vertices) P.row(i) = before.row(i);
         }
       }
     }
-    for (Index i : free) local[static_cast<std::size_t>(i)] = -1;
     ++result.rounds;
   }
   result.flipped_after = count(flipped);

@@ -196,6 +196,8 @@ struct RegistrationStats {
   /// before / after it, regions re-solved and kept, its wall seconds.
   Index untangle_flipped_before = 0, untangle_flipped_after = 0;
   Index untangle_regions = 0, untangle_kept = 0;
+  /// ... regions tried again with the other pairing (UntangleOptions::retry_rejected) / kept so
+  Index untangle_retries = 0, untangle_retries_kept = 0;
   double untangle_seconds = 0;
   /// Data vertices of the coarse stages (RegistrationOptions::coarse_stages; equal to
   /// data_vertices when there are none), and how many coarse stages ran.

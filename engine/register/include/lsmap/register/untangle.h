@@ -63,6 +63,20 @@ struct UntangleOptions {
   /// A connected part of the grown regions with more than this share of the vertices is left
   /// as it is.
   Scalar max_region_share = 0.25;
+  /// The ICP's pairs: false, the closest points with the registration's tests
+  /// (find_correspondences); true, only the nearest point along each free vertex's normal that
+  /// passes the normal test (search_along_normal, normal_pairs_reach_edges mean target edges
+  /// either way), a vertex without one paired with itself.
+  bool pairs_along_normal = false;
+  /// Retry: the parts the guard rejects are solved once more in the same round, from the same
+  /// restart, with the other pairing (along the normal, or closest points when
+  /// pairs_along_normal), and judged by the same guard.
+  bool retry_rejected = false;
+  /// With retry_rejected: the parts kept at the first try are tried with the other pairing too,
+  /// and each part keeps the result with fewer flipped + folded faces of the two that pass.
+  bool best_of_both = false;
+  /// How far the pairs along the normal are searched, in mean target edges, either way.
+  Scalar normal_pairs_reach_edges = 20;
   bool parallel = true;  ///< TBB in the closest points
 };
 
@@ -71,7 +85,10 @@ struct UntangleResult {
   Index flipped_before = 0;  ///< flipped faces (flipped_share()'s test) before
   Index flipped_after = 0;   ///< ... and after
   Index regions = 0;         ///< regions re-solved, over all rounds
-  Index regions_kept = 0;    ///< ... whose result the guard kept
+  Index regions_kept = 0;    ///< ... whose result the guard kept (first try or retry)
+  /// Regions tried again with the other pairing (UntangleOptions::retry_rejected), and of them
+  /// those whose second result was kept (over a rejected or, best_of_both, a worse first one).
+  Index retries = 0, retries_kept = 0;
   Index vertices_moved = 0;  ///< distinct vertices of kept regions
   int rounds = 0;            ///< rounds run
 };
