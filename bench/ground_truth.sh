@@ -11,6 +11,9 @@
 #           fast with --register-start landmarks / enriched / aligned / best
 #   fast-untangle / fast-no-untangle
 #           fast with --register-untangle on (the default) / off
+#   fast-untangle-retry
+#           fast with --register-untangle-retry both (each region also solved
+#           with pairs along the normal, the better kept; docs/registration.md)
 # Collects perf-reports/ground-truth.{json,md}.
 #
 # Usage: bench/ground_truth.sh [BUILD_DIR]   (from anywhere; default BUILD_DIR = build)
@@ -118,6 +121,7 @@ config_args() {
     fast-best) echo "--mode fast --iterations 3 --register-start best" ;;
     fast-untangle) echo "--mode fast --iterations 3 --register-untangle on" ;;
     fast-no-untangle) echo "--mode fast --iterations 3 --register-untangle off" ;;
+    fast-untangle-retry) echo "--mode fast --iterations 3 --register-untangle-retry both" ;;
     *) echo "ground_truth.sh: unknown configuration '$1'" >&2; exit 2 ;;
   esac
 }
@@ -194,7 +198,8 @@ labels = {"lo": "landmarks only", "paper": "paper", "fastnr": "fast, no registra
           "fast-enriched": "fast, start enriched", "fast-aligned": "fast, start aligned",
           "fast-best": "fast, start best",
           "fast-untangle": "fast, region untangle",
-          "fast-no-untangle": "fast, no region untangle"}
+          "fast-no-untangle": "fast, no region untangle",
+          "fast-untangle-retry": "fast, untangle retry (both pairings)"}
 
 
 def last_line(path):
