@@ -15,7 +15,10 @@
 /// kept only if it leaves fewer flipped faces, no more folded faces (folds.h) and no larger mean
 /// distance to the target than before (each region judged on its own; the others are
 /// independent in the solve, being separated by held vertices); else its vertices go back.
-/// Measurements: docs/registration.md, "Flips: region untangle (engineer F)".
+/// Options: the ICP's pairs searched along the normal instead, and a second try of each rejected
+/// (or every) region with the other pairing (UntangleOptions::retry_rejected, best_of_both).
+/// Measurements: docs/registration.md, "Flips: region untangle (engineer F)" and "... a second
+/// pairing (engineer G)".
 
 #include <cstdint>
 #include <vector>
