@@ -13,6 +13,9 @@
 #           fast with --register-untangle on (the default) / off
 #   fast-consistency
 #           fast with --register-consistency on (the two-sided consistency step; off by default)
+#   fast-untangle-retry
+#           fast with --register-untangle-retry both (each region also solved
+#           with pairs along the normal, the better kept; docs/registration.md)
 # Collects perf-reports/ground-truth.{json,md}.
 #
 # Usage: bench/ground_truth.sh [BUILD_DIR]   (from anywhere; default BUILD_DIR = build)
@@ -121,6 +124,7 @@ config_args() {
     fast-untangle) echo "--mode fast --iterations 3 --register-untangle on" ;;
     fast-no-untangle) echo "--mode fast --iterations 3 --register-untangle off" ;;
     fast-consistency) echo "--mode fast --iterations 3 --register-consistency on" ;;
+    fast-untangle-retry) echo "--mode fast --iterations 3 --register-untangle-retry both" ;;
     *) echo "ground_truth.sh: unknown configuration '$1'" >&2; exit 2 ;;
   esac
 }
@@ -198,7 +202,8 @@ labels = {"lo": "landmarks only", "paper": "paper", "fastnr": "fast, no registra
           "fast-best": "fast, start best",
           "fast-untangle": "fast, region untangle",
           "fast-no-untangle": "fast, no region untangle",
-          "fast-consistency": "fast, two-sided consistency"}
+          "fast-consistency": "fast, two-sided consistency",
+          "fast-untangle-retry": "fast, untangle retry (both pairings)"}
 
 
 def last_line(path):

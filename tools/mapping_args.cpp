@@ -20,6 +20,10 @@ MapOptions MappingArgs::map_options() const {
   if (!register_untangle.empty()) opt.registration.untangle_regions = register_untangle == "on";
   if (!register_consistency.empty())
     opt.registration.consistency_pass = register_consistency == "on";
+  if (!register_untangle_retry.empty()) {
+    opt.registration.untangle.retry_rejected = register_untangle_retry != "off";
+    opt.registration.untangle.best_of_both = register_untangle_retry == "both";
+  }
   opt.guard_tolerance = guard_tolerance;
   return opt;
 }
@@ -69,6 +73,11 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
                  "where M1' and the inverse estimate from M2' (and the reverse) disagree, and the "
                  "inverse flips fewer faces, re-solved towards it, kept where they flip no more")
       ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--register-untangle-retry", a.register_untangle_retry,
+                 "Region untangle, second pairing: off (default: closest points only), "
+                 "rejected (the regions the guard rejects are solved again with pairs searched "
+                 "along the normal) or both (every region solved both ways, the better kept)")
+      ->check(CLI::IsMember({"off", "rejected", "both"}));
   app.add_option("--component-policy", a.policy,
                  "A component without landmarks: require (error, default) or pin (kept in "
                  "place)")
