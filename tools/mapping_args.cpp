@@ -69,7 +69,7 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
                  "shape and re-registered alone, kept where they flip less")
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--register-consistency", a.register_consistency,
-                 "Two-sided consistency step after the untangle: on or off (default): regions "
+                 "Two-sided consistency step after the untangle: on (default) or off: regions "
                  "where M1' and the inverse estimate from M2' (and the reverse) disagree, and the "
                  "inverse flips fewer faces, re-solved towards it, kept where they flip no more")
       ->check(CLI::IsMember({"on", "off"}));

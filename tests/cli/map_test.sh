@@ -144,10 +144,10 @@ assert isinstance(u["kept"], bool), u
 assert r["options"]["register_untangle_retry"] == "off", r["options"]
 assert u["retries"] == 0 and u["retries_kept"] == 0, u
 PY
-# The two-sided consistency step is off by default; on, it reports what it did on each side, and a
-# side where it kept nothing has the same M' as without it (byte for byte).
-expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/consistency" --threads 1 --progress none --iterations 0 --register-start enriched --register-consistency on
-python3 - "$tmp/start" "$tmp/consistency" <<'PY' || fail "report: --register-consistency wrong"
+# The two-sided consistency step is on by default and reports what it did on each side; off, it
+# reports nothing, and a side where it kept nothing has the same M' as without it (byte for byte).
+expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/consistency" --threads 1 --progress none --iterations 0 --register-start enriched --register-consistency off
+python3 - "$tmp/consistency" "$tmp/start" <<'PY' || fail "report: --register-consistency wrong"
 import json, sys
 off = json.load(open(sys.argv[1] + "/report.json"))
 on = json.load(open(sys.argv[2] + "/report.json"))

@@ -122,9 +122,10 @@ struct RegistrationOptions {
   /// The two-sided consistency step (consistency.h) at the end of the pipeline's registration
   /// of both sides (SurfaceMapper::register_sides): regions where a side's M' disagrees with the
   /// inverse estimate from the other side's M', and the inverse estimate flips fewer faces, are
-  /// re-solved towards it; kept only under the keep rule. Off by default (docs/registration.md,
-  /// "Two-sided consistency (engineer K)"). register_surface() (one side) never runs it.
-  bool consistency_pass = false;
+  /// re-solved towards it; kept only under the keep rule. On by default: better or equal GT on
+  /// the training, held-out and fresh pairs at no more flips (docs/registration.md, "Two-sided
+  /// consistency (engineer K)"). register_surface() (one side) never runs it.
+  bool consistency_pass = true;
   ConsistencyOptions consistency;  ///< used when consistency_pass
   CorrespondenceOptions correspondences;
   ArapWeightOptions weights;
