@@ -219,4 +219,23 @@ Scalar arap_energy(const ArapModel& model, const Points& P, const std::vector<Ei
   return e / 2;
 }
 
+void fit_rotations_at(const ArapModel& model, const Points& positions,
+                      const std::vector<Index>& vertices, bool closed_form, bool parallel,
+                      std::vector<Eigen::Matrix3d>& rotations) {
+  const Index na = static_cast<Index>(vertices.size());
+  auto fit = [&](Index a) {
+    const Index i = vertices[static_cast<std::size_t>(a)];
+    rotations[static_cast<std::size_t>(i)] =
+        closed_form ? closed_form_rotation(model, positions, i) : fit_rotation(model, positions, i);
+  };
+  if (parallel && na > 4096) {
+    tbb::parallel_for(tbb::blocked_range<Index>(0, na, 1024),
+                      [&](const tbb::blocked_range<Index>& r) {
+                        for (Index a = r.begin(); a < r.end(); ++a) fit(a);
+                      });
+  } else {
+    for (Index a = 0; a < na; ++a) fit(a);
+  }
+}
+
 }  // namespace lsmap

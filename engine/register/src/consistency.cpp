@@ -141,29 +141,11 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
   const std::vector<Index> all = grow_by_rings(W, std::move(front), options.rings, in);
 
   // The free vertices: connected parts of the grown regions within the budget.
+  const std::vector<std::vector<Index>> parts =  // global vertex ids
+      connected_parts(W, all, in, locked, options.max_region_share * n);
   std::vector<Index> free;
-  std::vector<std::vector<Index>> parts;  // global vertex ids
-  {
-    std::vector<std::uint8_t> seen(static_cast<std::size_t>(n), 0);
-    const Scalar budget = options.max_region_share * n;
-    for (Index s0 : all) {
-      if (is_locked(s0) || seen[static_cast<std::size_t>(s0)]) continue;
-      std::vector<Index> members{s0};
-      seen[static_cast<std::size_t>(s0)] = 1;
-      for (std::size_t q = 0; q < members.size(); ++q)
-        for (SparseMatrix::InnerIterator it(W, members[q]); it; ++it) {
-          const Index j = it.row();
-          if (in[static_cast<std::size_t>(j)] && !is_locked(j) &&
-              !seen[static_cast<std::size_t>(j)]) {
-            seen[static_cast<std::size_t>(j)] = 1;
-            members.push_back(j);
-          }
-        }
-      if (static_cast<Scalar>(members.size()) > budget) continue;
-      free.insert(free.end(), members.begin(), members.end());
-      parts.push_back(std::move(members));
-    }
-  }
+  for (const std::vector<Index>& members : parts)
+    free.insert(free.end(), members.begin(), members.end());
   if (free.empty()) return result;
   std::sort(free.begin(), free.end());
   const Index m = static_cast<Index>(free.size());
@@ -181,21 +163,7 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
   share /= std::max(share.sum(), 1e-300);
   const Scalar tie = 1e-8 * model.mean_weight;
   std::vector<Eigen::Matrix3d> R(static_cast<std::size_t>(n), Eigen::Matrix3d::Identity());
-  const Index na = static_cast<Index>(active.size());
-  auto fit_all = [&] {
-    auto fit = [&](Index a) {
-      const Index i = active[static_cast<std::size_t>(a)];
-      R[static_cast<std::size_t>(i)] = closed_form_rotation(model, P, i);
-    };
-    if (options.parallel && na > 4096) {
-      tbb::parallel_for(tbb::blocked_range<Index>(0, na, 1024),
-                        [&](const tbb::blocked_range<Index>& r) {
-                          for (Index a = r.begin(); a < r.end(); ++a) fit(a);
-                        });
-    } else {
-      for (Index a = 0; a < na; ++a) fit(a);
-    }
-  };
+  auto fit_all = [&] { fit_rotations_at(model, P, active, true, options.parallel, R); };
   const Points before = P;
   Matrix rhs(m, 3), x(m, 3);
   // 3a. Soft targets: the disagreeing vertices towards their inverse estimates.

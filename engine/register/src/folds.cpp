@@ -132,21 +132,9 @@ FoldRepairResult repair_folds(const Mesh& source, const EdgeTopology& topo, cons
 
     std::vector<Index> active = free;  // vertices whose rotations change
     active.insert(active.end(), rim.begin(), rim.end());
-    const Index na = static_cast<Index>(active.size());
     Matrix rhs(m, 3), x(m, 3);
     for (int it = 0; it < options.iterations; ++it) {
-      auto fit = [&](Index a) {
-        const Index i = active[static_cast<std::size_t>(a)];
-        R[static_cast<std::size_t>(i)] = fit_rotation(model, P, i);
-      };
-      if (options.parallel && na > 4096) {
-        tbb::parallel_for(tbb::blocked_range<Index>(0, na, 1024),
-                          [&](const tbb::blocked_range<Index>& r) {
-                            for (Index a = r.begin(); a < r.end(); ++a) fit(a);
-                          });
-      } else {
-        for (Index a = 0; a < na; ++a) fit(a);
-      }
+      fit_rotations_at(model, P, active, false, options.parallel, R);
       for (Index k = 0; k < m; ++k) {
         const Index i = free[static_cast<std::size_t>(k)];
         const Vec3 b = arap_rhs_at(model, R, i) + tie * P.row(i).transpose();
@@ -204,6 +192,32 @@ bool restart_part_from_rest(const ArapModel& model, const std::vector<Index>& fi
     positions.row(gk) = T.apply(Vec3(model.rest.row(gk).transpose())).transpose();
   }
   return true;
+}
+
+std::vector<std::vector<Index>> connected_parts(const SparseMatrix& W,
+                                                const std::vector<Index>& seeds,
+                                                const std::vector<std::uint8_t>& in,
+                                                const std::vector<std::uint8_t>& locked,
+                                                Scalar max_size) {
+  auto is_locked = [&](Index i) { return !locked.empty() && locked[static_cast<std::size_t>(i)]; };
+  std::vector<std::uint8_t> seen(in.size(), 0);
+  std::vector<std::vector<Index>> parts;
+  for (Index s0 : seeds) {
+    if (is_locked(s0) || seen[static_cast<std::size_t>(s0)]) continue;
+    std::vector<Index> members{s0};
+    seen[static_cast<std::size_t>(s0)] = 1;
+    for (std::size_t q = 0; q < members.size(); ++q)
+      for (SparseMatrix::InnerIterator it(W, members[q]); it; ++it) {
+        const Index j = it.row();
+        if (in[static_cast<std::size_t>(j)] && !is_locked(j) &&
+            !seen[static_cast<std::size_t>(j)]) {
+          seen[static_cast<std::size_t>(j)] = 1;
+          members.push_back(j);
+        }
+      }
+    if (static_cast<Scalar>(members.size()) <= max_size) parts.push_back(std::move(members));
+  }
+  return parts;
 }
 
 }  // namespace lsmap

@@ -167,21 +167,7 @@ bool solve_parts(Solve& s, const std::vector<const Part*>& parts, bool along_nor
   }
   std::vector<Index> active = free;  // vertices whose rotations change
   active.insert(active.end(), rim.begin(), rim.end());
-  const Index na = static_cast<Index>(active.size());
-  auto fit_all = [&] {
-    auto fit = [&](Index a) {
-      const Index i = active[static_cast<std::size_t>(a)];
-      s.R[static_cast<std::size_t>(i)] = closed_form_rotation(s.model, P, i);
-    };
-    if (o.parallel && na > 4096) {
-      tbb::parallel_for(tbb::blocked_range<Index>(0, na, 1024),
-                        [&](const tbb::blocked_range<Index>& r) {
-                          for (Index a = r.begin(); a < r.end(); ++a) fit(a);
-                        });
-    } else {
-      for (Index a = 0; a < na; ++a) fit(a);
-    }
-  };
+  auto fit_all = [&] { fit_rotations_at(s.model, P, active, true, o.parallel, s.R); };
   Matrix rhs(m, 3), x(m, 3);
   // Pure ARAP: the restarted parts bend onto their rims.
   if (o.warmup_iterations > 0) {
@@ -271,7 +257,6 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
   const Triangles& F = source.faces();
   const Index nf = F.rows();
   if (nf == 0 || n == 0) return result;
-  auto is_locked = [&](Index i) { return !locked.empty() && locked[static_cast<std::size_t>(i)]; };
 
   std::vector<std::uint8_t> flipped = flipped_faces(F, P, target);
   // Kept for the whole untangle (a region's moves do not change how the meshes are wound), and
@@ -346,28 +331,12 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
     // The parts: connected sets of the grown regions' vertices but the locked ones, less every
     // part larger than the budget (max_region_share), which keeps its positions.
     std::vector<Part> parts;
-    {
-      std::vector<std::uint8_t> seen(static_cast<std::size_t>(n), 0);
-      const Scalar budget = options.max_region_share * n;
-      for (Index s0 : all) {
-        if (is_locked(s0) || seen[static_cast<std::size_t>(s0)]) continue;
-        std::vector<Index> members{s0};
-        seen[static_cast<std::size_t>(s0)] = 1;
-        for (std::size_t q = 0; q < members.size(); ++q)
-          for (SparseMatrix::InnerIterator it(W, members[q]); it; ++it) {
-            const Index j = it.row();
-            if (in[static_cast<std::size_t>(j)] && !is_locked(j) &&
-                !seen[static_cast<std::size_t>(j)]) {
-              seen[static_cast<std::size_t>(j)] = 1;
-              members.push_back(j);
-            }
-          }
-        if (static_cast<Scalar>(members.size()) > budget) continue;
-        std::sort(members.begin(), members.end());
-        Part part;
-        part.vertices = std::move(members);
-        parts.push_back(std::move(part));
-      }
+    for (std::vector<Index>& members :
+         connected_parts(W, all, in, locked, options.max_region_share * n)) {
+      std::sort(members.begin(), members.end());
+      Part part;
+      part.vertices = std::move(members);
+      parts.push_back(std::move(part));
     }
     if (parts.empty()) break;
     std::vector<Index> free;

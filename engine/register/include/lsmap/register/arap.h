@@ -60,6 +60,14 @@ Eigen::Matrix3d closed_form_rotation(const ArapModel& model, const Points& posit
 std::vector<Eigen::Matrix3d> closed_form_rotations(const ArapModel& model, const Points& positions,
                                                    bool parallel = true);
 
+/// The local step at the listed vertices only: rotations[i] for every i in `vertices`
+/// (closed_form_rotation() when `closed_form`, else fit_rotation()); the other entries are left
+/// as they are. In parallel (TBB) when `parallel` and the list is long. The local re-solves'
+/// step (fold repair, region untangle, consistency step). No bounds check.
+void fit_rotations_at(const ArapModel& model, const Points& positions,
+                      const std::vector<Index>& vertices, bool closed_form, bool parallel,
+                      std::vector<Eigen::Matrix3d>& rotations);
+
 /// Global step's right-hand side: b_i = sum_j w_ij / 2 (R_i + R_j)(x_i - x_j), so that
 /// W p = b minimises E for fixed rotations (with whatever other terms the caller adds).
 /// @throws InputError if there is not one rotation per vertex.

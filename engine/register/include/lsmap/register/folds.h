@@ -71,6 +71,16 @@ FoldRepairResult repair_folds(const Mesh& source, const EdgeTopology& topology,
 std::vector<Index> grow_by_rings(const SparseMatrix& W, std::vector<Index> front, int rings,
                                  std::vector<std::uint8_t>& in);
 
+/// The connected parts, through the nonzeros of W, of the vertices marked in `in` that are not
+/// locked (`locked` empty: none is), each found from the first of `seeds` it holds and listed
+/// in breadth-first order; a part with more than `max_size` vertices is left out. The region
+/// untangle's and the consistency step's parts. No bounds check.
+std::vector<std::vector<Index>> connected_parts(const SparseMatrix& W,
+                                                const std::vector<Index>& seeds,
+                                                const std::vector<std::uint8_t>& in,
+                                                const std::vector<std::uint8_t>& locked,
+                                                Scalar max_size);
+
 /// Restarts one connected part of a re-solved region from its rest shape: the vertices
 /// free[members[k]] are set to model.rest moved by the rigid motion (fit_similarity without
 /// scale) that best takes the rest positions of `fit_to` onto their current positions. Returns
