@@ -12,26 +12,8 @@
 namespace lsmap {
 namespace {
 
-Index count(const std::vector<std::uint8_t>& v) {
-  Index c = 0;
-  for (std::uint8_t x : v) c += x != 0;
-  return c;
-}
-
-// A flat 31 x 7 strip over [0, 3] x [0, 0.6], and a copy whose end (x > 2) is folded back over
-// the strip like paper (120 faces facing down onto up-facing ones; as in untangle_test.cpp).
-struct FoldedStrip {
-  Mesh strip = test::grid(31, 7, 3, 0.6);
-  Points folded;
-  FoldedStrip() : folded(strip.vertices()) {
-    for (Index i = 0; i < folded.rows(); ++i)
-      if (folded(i, 0) > 2 + 1e-9) {
-        const Scalar x = folded(i, 0);
-        folded(i, 0) = 4 - x;
-        folded(i, 2) = 0.05 * (x - 2);
-      }
-  }
-};
+using test::count;
+using test::FoldedStrip;
 
 // The inverse estimate of an exact reverse map: every vertex at its own image.
 std::vector<SurfacePoint> exact_inverse(const Mesh& source, const Mesh& target) {

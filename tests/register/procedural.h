@@ -1,6 +1,8 @@
 #pragma once
 // Procedural meshes and deformations for the registration tests (no files needed).
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "lsmap/mesh/mesh.h"
 
@@ -56,6 +58,30 @@ inline Mesh thin_slab(Scalar gap = 0.02) {
     F.row(m + f) << top.faces()(f, 0) + n, top.faces()(f, 2) + n, top.faces()(f, 1) + n;
   }
   return Mesh(V, F, {}, {}, "thin slab");
+}
+
+// A flat 31 x 7 strip over [0, 3] x [0, 0.6] (spacing 0.1), and a copy of it whose end
+// (x > 2) is folded back over the strip like paper: (x, y, 0) -> (4 - x, y, h (x - 2)), so
+// its 120 faces lie just above x in [1, 2] facing down, against the strip's up-facing faces.
+// The untangle's and the consistency step's planted turned-over region.
+struct FoldedStrip {
+  Mesh strip = grid(31, 7, 3, 0.6);
+  Points folded;
+  explicit FoldedStrip(Scalar h = 0.05) : folded(strip.vertices()) {
+    for (Index i = 0; i < folded.rows(); ++i)
+      if (folded(i, 0) > 2 + 1e-9) {
+        const Scalar x = folded(i, 0);
+        folded(i, 0) = 4 - x;
+        folded(i, 2) = h * (x - 2);
+      }
+  }
+};
+
+// The number of set flags (flipped_faces(), folded faces, ...).
+inline Index count(const std::vector<std::uint8_t>& flags) {
+  Index c = 0;
+  for (std::uint8_t x : flags) c += x != 0;
+  return c;
 }
 
 }  // namespace lsmap::test

@@ -11,27 +11,8 @@
 namespace lsmap {
 namespace {
 
-Index count(const std::vector<std::uint8_t>& v) {
-  Index c = 0;
-  for (std::uint8_t x : v) c += x != 0;
-  return c;
-}
-
-// A flat 31 x 7 strip over [0, 3] x [0, 0.6] (spacing 0.1), and a copy of it whose end
-// (x > 2) is folded back over the strip like paper: (x, y, 0) -> (4 - x, y, h (x - 2)), so
-// its 120 faces lie just above x in [1, 2] facing down, against the strip's up-facing faces.
-struct FoldedStrip {
-  Mesh strip = test::grid(31, 7, 3, 0.6);
-  Points folded;
-  FoldedStrip(Scalar h = 0.05) : folded(strip.vertices()) {
-    for (Index i = 0; i < folded.rows(); ++i)
-      if (folded(i, 0) > 2 + 1e-9) {
-        const Scalar x = folded(i, 0);
-        folded(i, 0) = 4 - x;
-        folded(i, 2) = h * (x - 2);
-      }
-  }
-};
+using test::count;
+using test::FoldedStrip;
 
 TEST(Untangle, FlippedFacesAreThoseFacingAgainstTheTargetAtTheirClosestPoint) {
   const FoldedStrip s;
