@@ -572,35 +572,48 @@ void SurfaceMapper::register_sides() {
       s.mapped_flipped[i] = out.flipped_before;
     }
   });
+  // The sides the post-passes below work on: registered, kept, with a registration system.
+  auto refined = [&](Side i) {
+    const SideRegistration& out = s.registration[i];
+    return !out.skipped && out.accepted && work[i].system != nullptr;
+  };
+  // Side i's M' becomes `p` if p flips less (or, with `allow_equal_flips`, no more) and the keep
+  // rule's error bound still holds; result()'s dense map and flipped share follow it.
+  auto adopt_if_better = [&](Side i, Points& p, bool allow_equal_flips) {
+    SideRegistration& out = s.registration[i];
+    Scalar error = 0, flipped = 0;
+    std::vector<SurfacePoint> hits;
+    measure(i, p, error, flipped, hits);
+    const bool fewer =
+        allow_equal_flips ? flipped <= out.flipped_after : flipped < out.flipped_after;
+    if (!fewer || error > work[i].error_limit()) return false;
+    s.sides[i].mapped = std::move(p);
+    s.mapped_hits[i] = std::move(hits);
+    s.mapped_flipped[i] = flipped;
+    out.error_after = error;
+    out.flipped_after = flipped;
+    return true;
+  };
   // The region untangle (RegistrationOptions::untangle_regions) of each kept M', kept itself
   // only where it flips less and the keep rule still holds.
   if (ro.untangle_regions)
     timed_both_sides(s.parallel(), s.times.side.registration, [&](Side i) {
-      SideRegistration& out = s.registration[i];
-      if (out.skipped || !out.accepted || !work[i].system) return;
+      if (!refined(i)) return;
       Timer ut;
       Points p = s.sides[i].mapped;
       const UntangleResult u = work[i].system->untangle(p);
-      Scalar error = 0, flipped = 0;
-      std::vector<SurfacePoint> hits;
-      measure(i, p, error, flipped, hits);
-      if (flipped < out.flipped_after && error <= work[i].error_limit()) {
-        s.sides[i].mapped = std::move(p);
-        // result()'s dense map and flipped share are of this M' now.
-        s.mapped_hits[i] = std::move(hits);
-        s.mapped_flipped[i] = flipped;
-        out.untangled = true;
-        out.error_after = error;
-        out.flipped_after = flipped;
-      }
-      record_untangle(u, ut.seconds(), out.stats);
+      if (adopt_if_better(i, p, false)) s.registration[i].untangled = true;
+      record_untangle(u, ut.seconds(), s.registration[i].stats);
     });
   // The two-sided consistency step (RegistrationOptions::consistency_pass): each kept M' against
   // the inverse estimate from the other side's M' (both as they are here), kept itself only
   // where it flips no more and the keep rule's error bound still holds.
   if (ro.consistency_pass) {
     Sides<std::vector<SurfacePoint>> inverse;
+    // Both estimates from the M' as they are before either side changes (only for the sides
+    // the step works on).
     timed_both_sides(s.parallel(), s.times.side.registration, [&](Side i) {
+      if (!refined(i)) return;
       const MappingSide& x = s.sides[i];
       const MappingSide& there = s.sides[other(i)];
       const Mesh reverse = there.mesh->with_vertices(there.mapped);
@@ -608,25 +621,12 @@ void SurfaceMapper::register_sides() {
       inverse[i] = inverse_estimate(*x.mesh, *there.mesh, reverse, reverse_index);
     });
     timed_both_sides(s.parallel(), s.times.side.registration, [&](Side i) {
-      SideRegistration& out = s.registration[i];
-      if (out.skipped || !out.accepted || !work[i].system) return;
+      if (!refined(i)) return;
       Timer ct;
       Points p = s.sides[i].mapped;
       const ConsistencyResult c = work[i].system->make_consistent(p, inverse[i]);
-      if (c.parts_kept > 0) {
-        Scalar error = 0, flipped = 0;
-        std::vector<SurfacePoint> hits;
-        measure(i, p, error, flipped, hits);
-        if (flipped <= out.flipped_after && error <= work[i].error_limit()) {
-          s.sides[i].mapped = std::move(p);
-          s.mapped_hits[i] = std::move(hits);
-          s.mapped_flipped[i] = flipped;
-          out.consistent = true;
-          out.error_after = error;
-          out.flipped_after = flipped;
-        }
-      }
-      record_consistency(c, ct.seconds(), out.stats);
+      if (c.parts_kept > 0 && adopt_if_better(i, p, true)) s.registration[i].consistent = true;
+      record_consistency(c, ct.seconds(), s.registration[i].stats);
     });
   }
   s.times.registration += t.seconds();
