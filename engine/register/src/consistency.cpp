@@ -49,17 +49,6 @@ Vector disagreement(const Points& forward, const std::vector<SurfacePoint>& inve
   return d;
 }
 
-namespace {
-
-std::vector<std::uint8_t> folded_flags(const Mesh& source, const EdgeTopology& topo,
-                                       const Points& P) {
-  std::vector<std::uint8_t> out(static_cast<std::size_t>(source.num_faces()), 0);
-  for (Index f : find_folds(source, topo, P).folded_faces) out[static_cast<std::size_t>(f)] = 1;
-  return out;
-}
-
-}  // namespace
-
 ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
                                   const TargetSurface& target, const ArapModel& model, Points& P,
                                   const std::vector<std::uint8_t>& locked,
@@ -245,8 +234,8 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
 
   // 4. The guard, part by part.
   const std::vector<std::uint8_t> flipped_now = flipped_faces(F, P, target);
-  const std::vector<std::uint8_t> folds_was = folded_flags(source, topo, before);
-  const std::vector<std::uint8_t> folds_now = folded_flags(source, topo, P);
+  const std::vector<std::uint8_t> folds_was = folded_face_flags(source, topo, before);
+  const std::vector<std::uint8_t> folds_now = folded_face_flags(source, topo, P);
   const Vector d1 = disagreement(P, inverse, T);
   Points q_before(m, 3), q_now(m, 3);
   for (Index k = 0; k < m; ++k) {

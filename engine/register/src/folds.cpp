@@ -220,4 +220,11 @@ std::vector<std::vector<Index>> connected_parts(const SparseMatrix& W,
   return parts;
 }
 
+std::vector<std::uint8_t> folded_face_flags(const Mesh& source, const EdgeTopology& topo,
+                                            const Points& P) {
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(source.num_faces()), 0);
+  for (Index f : find_folds(source, topo, P).folded_faces) out[static_cast<std::size_t>(f)] = 1;
+  return out;
+}
+
 }  // namespace lsmap

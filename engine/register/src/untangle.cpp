@@ -24,13 +24,6 @@ Vec3 face_normal(const Points& V, const Triangles& F, Index f) {
   return (b - a).cross(c - a);
 }
 
-std::vector<std::uint8_t> folded_flags(const Mesh& source, const EdgeTopology& topo,
-                                       const Points& P) {
-  std::vector<std::uint8_t> out(static_cast<std::size_t>(source.num_faces()), 0);
-  for (Index f : find_folds(source, topo, P).folded_faces) out[static_cast<std::size_t>(f)] = 1;
-  return out;
-}
-
 // Distance of each listed vertex to its closest point on the target.
 std::vector<Scalar> distances(const TargetSurface& target, const Points& P,
                               const std::vector<Index>& vertices) {
@@ -362,7 +355,7 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
     for (Index i : free) s.local[static_cast<std::size_t>(i)] = -1;
 
     const Points before = P;
-    const std::vector<std::uint8_t> folds_was = folded_flags(source, topo, before);
+    const std::vector<std::uint8_t> folds_was = folded_face_flags(source, topo, before);
     {
       const std::vector<Scalar> d = distances(target, before, free);
       for (std::size_t k = 0; k < free.size(); ++k)
@@ -403,7 +396,7 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
       }
       std::vector<std::uint8_t> flipped_now = flipped;
       test_faces(F, P, target, orientation, touched, flipped_now);
-      const std::vector<std::uint8_t> folds_now = folded_flags(source, topo, P);
+      const std::vector<std::uint8_t> folds_now = folded_face_flags(source, topo, P);
       const std::vector<Scalar> d_now = distances(target, P, tried);
       std::size_t at = 0;
       for (std::size_t p = 0, t = 0; p < parts.size(); ++p) {

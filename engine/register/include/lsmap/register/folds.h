@@ -28,6 +28,11 @@ struct FoldReport {
 /// @throws InputError if positions does not have one row per vertex.
 FoldReport find_folds(const Mesh& source, const EdgeTopology& topology, const Points& positions);
 
+/// find_folds()' folded faces as one flag per face (1: the face has a fold edge), for guards
+/// that compare counts face by face (the region untangle, the consistency step).
+std::vector<std::uint8_t> folded_face_flags(const Mesh& source, const EdgeTopology& topology,
+                                            const Points& positions);
+
 /// Budget and shape of the fold repair.
 struct FoldRepairOptions {
   int max_rounds = 6;              ///< rounds of (find folds, re-solve their regions); the budget
