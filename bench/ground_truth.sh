@@ -12,7 +12,10 @@
 #   fast-untangle / fast-no-untangle
 #           fast with --register-untangle on (the default) / off
 #   fast-consistency
-#           fast with --register-consistency on (the two-sided consistency step; off by default)
+#           fast with --register-consistency on (the two-sided consistency step; the default)
+#   fast-no-average
+#           fast with --register-average off (the averaging pass, on by default since it landed)
+#   x0-x9   fast with the options in GT_ARGS_x0 ... GT_ARGS_x9 (experiments)
 #   fast-untangle-retry
 #           fast with --register-untangle-retry both (each region also solved
 #           with pairs along the normal, the better kept; docs/registration.md)
@@ -125,6 +128,8 @@ config_args() {
     fast-no-untangle) echo "--mode fast --iterations 3 --register-untangle off" ;;
     fast-consistency) echo "--mode fast --iterations 3 --register-consistency on" ;;
     fast-untangle-retry) echo "--mode fast --iterations 3 --register-untangle-retry both" ;;
+    fast-no-average) echo "--mode fast --iterations 3 --register-average off" ;;
+    x[0-9]) v="GT_ARGS_$1"; echo "--mode fast --iterations 3 ${!v:?set $v to the options of configuration $1}" ;;
     *) echo "ground_truth.sh: unknown configuration '$1'" >&2; exit 2 ;;
   esac
 }
@@ -203,7 +208,8 @@ labels = {"lo": "landmarks only", "paper": "paper", "fastnr": "fast, no registra
           "fast-untangle": "fast, region untangle",
           "fast-no-untangle": "fast, no region untangle",
           "fast-consistency": "fast, two-sided consistency",
-          "fast-untangle-retry": "fast, untangle retry (both pairings)"}
+          "fast-untangle-retry": "fast, untangle retry (both pairings)",
+          "fast-no-average": "fast without the averaging pass"}
 
 
 def last_line(path):

@@ -110,6 +110,12 @@ nlohmann::json registration_json(const SideRegistration& side) {
             {"disagreement_before", st.consistency_disagreement_before},
             {"disagreement_after", st.consistency_disagreement_after},
             {"seconds", st.consistency_seconds}}},
+          {"average",
+           {{"kept", side.averaged},
+            {"guarded", st.average_guarded},
+            {"disagreement_before", st.average_disagreement_before},
+            {"disagreement_after", st.average_disagreement_after},
+            {"seconds", st.average_seconds}}},
           {"mean_distance", st.mean_distance},
           {"accepted_share", st.accepted_share}};
 }
@@ -199,6 +205,7 @@ int run_map(const MapArgs& a) {
         {"register_start", to_string(used.register_start)},
         {"register_untangle", used.registration.untangle_regions},
         {"register_consistency", used.registration.consistency_pass},
+        {"register_average", used.registration.average_pass},
         {"register_untangle_retry", !used.registration.untangle.retry_rejected ? "off"
                                     : used.registration.untangle.best_of_both  ? "both"
                                                                                : "rejected"},

@@ -20,6 +20,7 @@ MapOptions MappingArgs::map_options() const {
   if (!register_untangle.empty()) opt.registration.untangle_regions = register_untangle == "on";
   if (!register_consistency.empty())
     opt.registration.consistency_pass = register_consistency == "on";
+  if (!register_average.empty()) opt.registration.average_pass = register_average == "on";
   if (!register_untangle_retry.empty()) {
     opt.registration.untangle.retry_rejected = register_untangle_retry != "off";
     opt.registration.untangle.best_of_both = register_untangle_retry == "both";
@@ -72,6 +73,11 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
                  "Two-sided consistency step after the untangle: on (default) or off: regions "
                  "where M1' and the inverse estimate from M2' (and the reverse) disagree, and the "
                  "inverse flips fewer faces, re-solved towards it, kept where they flip no more")
+      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--register-average", a.register_average,
+                 "Averaging pass after the consistency step: on (default) or off: each M' "
+                 "re-solved as a whole towards the midpoint of itself and the inverse estimate "
+                 "from the other side's M', kept where it flips no more")
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--register-untangle-retry", a.register_untangle_retry,
                  "Region untangle, second pairing: off (default: closest points only), "

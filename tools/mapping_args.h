@@ -22,7 +22,8 @@ struct MappingArgs {
       register_start = "",           ///< "" = kDefaultRegisterStart
       register_untangle = "",        ///< "" = the default (RegistrationOptions::untangle_regions)
       register_untangle_retry = "",  ///< "" = the default (UntangleOptions::retry_rejected)
-      register_consistency = "";     ///< "" = the default (RegistrationOptions::consistency_pass)
+      register_consistency = "",     ///< "" = the default (RegistrationOptions::consistency_pass)
+      register_average = "";         ///< "" = the default (RegistrationOptions::average_pass)
   int refine = -1;
   Index batch = 0, block = 0;
   double alpha = kDefaultAlpha, separation = 1.0, distance_ratio = -1, guard_tolerance = -1;

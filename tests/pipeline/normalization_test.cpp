@@ -90,7 +90,10 @@ TEST(Normalization, ExtremeScalesGiveTheScaleOneMapTimesTheScale) {
 // pass through edges, so a 1e-16 change of the input can turn a hit into a miss
 // (a vertex then keeps its rejected pair). Measured at 3fdc426: M1' differs from
 // the scale-1 map by up to 2 % of its size at one vertex, the mean
-// approximation error by 5e-4 relative, the flipped share by one face of 320.
+// approximation error by 5e-4 relative, the flipped share by one face of 320. Since the
+// averaging pass (each side re-solved towards the midpoint of itself and the other side's
+// inverse) a side's difference also reaches the other side: M2' differs by up to 6.7 % of its
+// size at one vertex, with both sides averaged at every scale and the error checks below met.
 TEST(Normalization, ExtremeScalesRegisterAsWellAsScaleOne) {
   const Mesh a = test::torus(kNu, kNv, 1.0, 0.5, 0.03), b = test::torus(kNu, kNv, 1.0, 0.2, 0.03);
   MapOptions o;
@@ -103,8 +106,11 @@ TEST(Normalization, ExtremeScalesRegisterAsWellAsScaleOne) {
         map_surfaces(scaled(a, s, "a.off"), scaled(b, s, "b.off"), ring_landmarks(), o);
     ASSERT_TRUE(r.m1_as_m2.allFinite() && r.m2_as_m1.allFinite());
     expect_same_correspondences(r, base);  // the enrichment is before the registration
-    EXPECT_LT(relative_difference(r.m1_as_m2, base.m1_as_m2, s), 0.05);
-    EXPECT_LT(relative_difference(r.m2_as_m1, base.m2_as_m1, s), 0.05);
+    EXPECT_LT(relative_difference(r.m1_as_m2, base.m1_as_m2, s), 0.1);
+    EXPECT_LT(relative_difference(r.m2_as_m1, base.m2_as_m1, s), 0.1);
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_EQ(r.registration[k].averaged, base.registration[k].averaged) << k;
+    }
     for (int k = 0; k < 2; ++k) {
       EXPECT_EQ(r.registration[k].accepted, base.registration[k].accepted) << k;
     }

@@ -535,9 +535,18 @@ TEST(RegistrationStage, RegistrationBeatsLandmarksOnlyAndUnfoldsOnAGroundTruthPa
   // The region untangle (on by default) kept some re-solved regions here, and the metrics
   // are of the untangled M': result() reuses the registration's last measure of each side,
   // which must be that of the map it returns (a stale one would give the flips before it).
-  Index kept = 0;
-  for (const SideRegistration& side : reg.registration) kept += side.stats.untangle_kept;
+  Index kept = 0, averaged = 0;
+  for (const SideRegistration& side : reg.registration) {
+    kept += side.stats.untangle_kept;
+    averaged += side.averaged;
+    // The averaging pass halves the maps' disagreement where it is kept.
+    if (side.averaged) {
+      EXPECT_LT(side.stats.average_disagreement_after,
+                0.8 * side.stats.average_disagreement_before);
+    }
+  }
   EXPECT_GT(kept, 0);
+  EXPECT_GE(averaged, 1);  // one side here (with these landmarks GT 0.0097)
   const SurfaceIndex on_m2(m2), on_m1(m1);
   EXPECT_NEAR(reg.m1_as_m2_metrics.flipped_share,
               flipped_share(m1.with_vertices(reg.m1_as_m2), m2, on_m2), 1e-3);

@@ -121,5 +121,44 @@ TEST(Consistency, AConsistentMapAndRegionsTheInverseDoesNotImproveAreLeftBitIden
   EXPECT_THROW(make_consistent(s.strip, topo, target, model, P, {}, {}, {}, o), InputError);
 }
 
+TEST(Consistency, AveragingPullsASlidRegionHalfwayToTheInverseEstimate) {
+  // The slid region that the flip rule leaves alone (previous test): with `average` the map is
+  // pulled towards the midpoint of itself and the inverse estimate (here the exact identity),
+  // so its disagreement and its error against the identity drop, and nothing folds.
+  const FoldedStrip s;
+  const SurfaceIndex index(s.strip);
+  const TargetSurface target(s.strip, index, false);
+  const EdgeTopology topo = edges(s.strip);
+  const ArapModel model = make_arap_model(s.strip);
+  const Index n = s.strip.num_vertices();
+  const std::vector<SurfacePoint> inv = exact_inverse(s.strip, s.strip);
+  Points slid = s.strip.vertices();
+  for (Index i = 0; i < n; ++i)
+    if (slid(i, 0) > 2 + 1e-9)
+      slid(i, 0) = std::min<Scalar>(3, slid(i, 0) + 0.3 * (slid(i, 0) - 2));
+  auto error = [&](const Points& P) { return (P - s.strip.vertices()).rowwise().norm().mean(); };
+  std::vector<std::uint8_t> locked(static_cast<std::size_t>(n), 0);
+  locked[0] = 1;
+  {
+    ConsistencyOptions o;
+    o.average = 0.5;
+    Points P = slid;
+    const ConsistencyResult r =
+        make_consistent(s.strip, topo, target, model, P, locked, inv, {}, o);
+    EXPECT_EQ(r.regions_trusted, 1);
+    EXPECT_EQ(r.parts_kept, 1);
+    EXPECT_LT(r.disagreement_after, 0.7 * r.disagreement_before);
+    EXPECT_LT(error(P), 0.7 * error(slid));
+    EXPECT_EQ(count(flipped_faces(s.strip.faces(), P, target)), 0);
+    EXPECT_EQ(P.row(0), slid.row(0));  // locked
+  }
+  // Maps that agree are left bit-identical by the averaging too.
+  ConsistencyOptions o;
+  o.average = 0.5;
+  Points P = s.strip.vertices();
+  EXPECT_EQ(make_consistent(s.strip, topo, target, model, P, {}, inv, {}, o).parts, 0);
+  EXPECT_EQ(P, s.strip.vertices());
+}
+
 }  // namespace
 }  // namespace lsmap

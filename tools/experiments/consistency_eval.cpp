@@ -5,11 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <numeric>
+#include <sstream>
 
 #include "gt_landmarks.h"
 #include "lsmap/core/error.h"
 #include "lsmap/io/mesh_io.h"
+#include "lsmap/mesh/geodesic.h"
 #include "lsmap/register/consistency.h"
 #include "lsmap/register/correspondences.h"
 #include "lsmap/register/untangle.h"
@@ -33,8 +36,56 @@ struct UnionFind {
 
 // One side: source S (its connectivity), target T; forward = S' (on T), reverse = T' (on S);
 // truth[k] = (source vertex, its true target vertex).
+// Per landmark k, edge-graph distances from its vertex on S (dS[k]) and on T (dT[k]).
+struct LandmarkFields {
+  std::vector<Vector> dS, dT;
+};
+
+LandmarkFields landmark_fields(const Mesh& S, const Mesh& T,
+                               const std::vector<std::pair<Index, Index>>& landmarks) {
+  LandmarkFields L;
+  const EdgeGraphGeodesics gs(S), gt(T);
+  for (const auto& [a, b] : landmarks) {
+    L.dS.push_back(gs.distances_from(a));
+    L.dT.push_back(gt.distances_from(b));
+  }
+  return L;
+}
+
+// Per source vertex v, the mean over its `nearest` nearest landmarks (on S) of
+// |dS(v) * scale - dT(x)|, x = the image of v located on T (face + weights), over sqrt(area(T)):
+// how far the image breaks the landmark distances (0 for an isometry that keeps them).
+Vector signature_error(const Mesh& T, const LandmarkFields& L, const std::vector<SurfacePoint>& at,
+                       Scalar scale, int nearest) {
+  const Index n = static_cast<Index>(at.size());
+  const Index K = static_cast<Index>(L.dS.size());
+  const Triangles& F = T.faces();
+  const Scalar norm = 1 / std::sqrt(T.area());
+  Vector e = Vector::Zero(n);
+  std::vector<std::pair<Scalar, Index>> order(static_cast<std::size_t>(K));
+  for (Index v = 0; v < n; ++v) {
+    const SurfacePoint& h = at[static_cast<std::size_t>(v)];
+    if (!h.found() || K == 0) continue;
+    for (Index k = 0; k < K; ++k)
+      order[static_cast<std::size_t>(k)] = {L.dS[static_cast<std::size_t>(k)][v], k};
+    const Index m = std::min<Index>(nearest, K);
+    std::partial_sort(order.begin(), order.begin() + m, order.end());
+    Scalar sum = 0;
+    for (Index j = 0; j < m; ++j) {
+      const Index k = order[static_cast<std::size_t>(j)].second;
+      const Vector& d = L.dT[static_cast<std::size_t>(k)];
+      const Scalar dt = h.weights[0] * d[F(h.face, 0)] + h.weights[1] * d[F(h.face, 1)] +
+                        h.weights[2] * d[F(h.face, 2)];
+      sum += std::abs(order[static_cast<std::size_t>(j)].first * scale - dt);
+    }
+    e[v] = sum / m * norm;
+  }
+  return e;
+}
+
 void evaluate_side(const char* name, const Mesh& S, const Mesh& T, const Points& forward,
                    const Points& reverse, const std::vector<std::pair<Index, Index>>& truth,
+                   const std::vector<std::pair<Index, Index>>& landmarks,
                    const std::vector<Scalar>& tolerances) {
   const Mesh rev = T.with_vertices(reverse);
   const SurfaceIndex rev_index(rev);
@@ -46,6 +97,8 @@ void evaluate_side(const char* name, const Mesh& S, const Mesh& T, const Points&
   const Scalar scale = 1 / std::sqrt(T.area());
   const Index n = S.num_vertices();
   Vector errA = Vector::Constant(n, -1), errB = Vector::Constant(n, -1);
+  std::vector<Index> truth_of(static_cast<std::size_t>(n), -1);
+  for (const auto& [v, u] : truth) truth_of[static_cast<std::size_t>(v)] = u;
   for (const auto& [v, u] : truth) {
     errA[v] = (forward.row(v) - T.vertices().row(u)).norm() * scale;
     errB[v] = (B.row(v) - T.vertices().row(u)).norm() * scale;
@@ -56,6 +109,13 @@ void evaluate_side(const char* name, const Mesh& S, const Mesh& T, const Points&
   const std::vector<std::uint8_t> flipB = flipped_faces(S.faces(), B, target);
   const Triangles& F = S.faces();
   const Scalar rest = std::sqrt(T.area() / S.area());
+  // Landmark signatures of both candidates (zero without landmarks).
+  Vector sigA = Vector::Zero(S.num_vertices()), sigB = sigA;
+  if (!landmarks.empty()) {
+    const LandmarkFields L = landmark_fields(S, T, landmarks);
+    sigA = signature_error(T, L, t_index.closest_points(forward), rest, 5);
+    sigB = signature_error(T, L, inv, rest, 5);
+  }
   Scalar meanA = 0, meanB = 0;
   Index counted = 0;
   for (Index v = 0; v < n; ++v)
@@ -76,7 +136,7 @@ void evaluate_side(const char* name, const Mesh& S, const Mesh& T, const Points&
       }
     struct Region {
       Index vertices = 0, gt = 0, facesA = 0, facesB = 0, faces = 0;
-      Scalar errA = 0, errB = 0, strainA = 0, strainB = 0, dsum = 0;
+      Scalar errA = 0, errB = 0, strainA = 0, strainB = 0, dsum = 0, sigA = 0, sigB = 0;
     };
     std::vector<Index> id(static_cast<std::size_t>(n), -1);
     std::vector<Region> regions;
@@ -91,6 +151,8 @@ void evaluate_side(const char* name, const Mesh& S, const Mesh& T, const Points&
       id[static_cast<std::size_t>(v)] = id[static_cast<std::size_t>(r)];
       ++g.vertices;
       g.dsum += d[v];
+      g.sigA += sigA[v];
+      g.sigB += sigB[v];
       if (errA[v] >= 0) ++g.gt, g.errA += errA[v], g.errB += errB[v];
     }
     // Faces with a corner in a region: flipped counts and edge strain of both candidates.
@@ -131,6 +193,30 @@ void evaluate_side(const char* name, const Mesh& S, const Mesh& T, const Points&
       }
       return sum / counted;
     };
+    // The midpoint of both candidates in every region (not projected onto T).
+    Scalar mid = 0;
+    for (Index v = 0; v < n; ++v) {
+      if (errA[v] < 0) continue;
+      if (!dis[static_cast<std::size_t>(v)]) {
+        mid += errA[v];
+        continue;
+      }
+      const Index u = truth_of[static_cast<std::size_t>(v)];
+      mid += (0.5 * (forward.row(v) + B.row(v)) - T.vertices().row(u)).norm() * scale;
+    }
+    Scalar mid_all = 0, w25 = 0;
+    for (Index v = 0; v < n; ++v) {
+      if (errA[v] < 0) continue;
+      const Index u = truth_of[static_cast<std::size_t>(v)];
+      mid_all += (0.5 * (forward.row(v) + B.row(v)) - T.vertices().row(u)).norm() * scale;
+      w25 += dis[static_cast<std::size_t>(v)]
+                 ? (0.75 * forward.row(v) + 0.25 * B.row(v) - T.vertices().row(u)).norm() * scale
+                 : errA[v];
+    }
+    std::printf(
+        "    midpoint in every region: whole-map err %.5f; at every vertex %.5f; 1/4 towards the "
+        "inverse in every region %.5f\n",
+        mid / counted, mid_all / counted, w25 / counted);
     auto oracle = [](const Region& g) { return g.gt > 0 && g.errB < g.errA; };
     auto by_flips = [](const Region& g) { return g.facesB < g.facesA; };
     auto by_strain = [](const Region& g) { return g.strainB < g.strainA; };
@@ -139,6 +225,13 @@ void evaluate_side(const char* name, const Mesh& S, const Mesh& T, const Points&
     };
     auto flips_and_strain = [](const Region& g) {
       return g.facesB <= g.facesA && g.strainB < g.strainA;
+    };
+    auto by_sig = [](const Region& g) { return g.sigB < g.sigA; };
+    auto flips_or_sig = [](const Region& g) {
+      return g.facesB <= g.facesA && (g.facesB < g.facesA || g.sigB < g.sigA);
+    };
+    auto sig_unless_flips = [](const Region& g) {
+      return g.sigB < g.sigA && g.facesB <= g.facesA + g.faces / 20;
     };
     auto agree = [&](auto rule) {
       Index right = 0, total = 0;
@@ -160,6 +253,12 @@ void evaluate_side(const char* name, const Mesh& S, const Mesh& T, const Points&
         meanA / counted, replaced([](const Region&) { return true; }), replaced(oracle),
         replaced(by_flips), replaced(by_strain), replaced(by_both), replaced(flips_and_strain),
         agree(by_flips), agree(by_strain), agree(by_both), agree(flips_and_strain));
+    if (!landmarks.empty())
+      std::printf(
+          "    landmark signature: whole-map err sig %.5f flips-or-sig %.5f sig-unless-flips %.5f "
+          "| rule = oracle: sig %.0f flips-or-sig %.0f sig-unless-flips %.0f %%\n",
+          replaced(by_sig), replaced(flips_or_sig), replaced(sig_unless_flips), agree(by_sig),
+          agree(flips_or_sig), agree(sig_unless_flips));
     // The largest regions.
     std::vector<std::size_t> order(regions.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
@@ -170,11 +269,12 @@ void evaluate_side(const char* name, const Mesh& S, const Mesh& T, const Points&
       const Region& g = regions[order[k]];
       std::printf(
           "    region %lld v: d %.4f, GT err fwd %.4f inv %.4f; flipped faces fwd %lld inv %lld of "
-          "%lld; strain fwd %.3f inv %.3f\n",
+          "%lld; strain fwd %.3f inv %.3f; signature fwd %.4f inv %.4f\n",
           static_cast<long long>(g.vertices), g.dsum / g.vertices, g.gt ? g.errA / g.gt : 0.0,
           g.gt ? g.errB / g.gt : 0.0, static_cast<long long>(g.facesA),
           static_cast<long long>(g.facesB), static_cast<long long>(g.faces),
-          g.strainA / std::max<Index>(1, g.faces), g.strainB / std::max<Index>(1, g.faces));
+          g.strainA / std::max<Index>(1, g.faces), g.strainB / std::max<Index>(1, g.faces),
+          g.sigA / g.vertices, g.sigB / g.vertices);
     }
   }
 }
@@ -192,6 +292,9 @@ CLI::App* add_consistency_eval(CLI::App& app, ConsistencyEvalOptions& o, std::st
   sub->add_option("--gt", o.gt, "identity, or a dense map file")->capture_default_str();
   sub->add_option("--gt-base", o.gt_base, "Index base of the dense map")->capture_default_str();
   sub->add_option("--tolerances", o.tolerances, "Disagreement tolerances (/ sqrt(area))");
+  sub->add_option("--landmarks", o.landmarks,
+                  "Landmark CSV (0-based m1,m2 vertex indices, # comments): adds the landmark "
+                  "signature rules");
   sub->callback([&which] { which = "consistency-eval"; });
   return sub;
 }
@@ -214,9 +317,25 @@ void run_consistency_eval(const ConsistencyEvalOptions& o) {
       fwd.emplace_back(static_cast<Index>(v), target_of[v]);
       bwd.emplace_back(target_of[v], static_cast<Index>(v));
     }
-  evaluate_side("M1 -> M2 (M1' vs M2'^-1)", m1, m2, p1.vertices(), p2.vertices(), fwd,
+  std::vector<std::pair<Index, Index>> lm12, lm21;
+  if (!o.landmarks.empty()) {
+    std::ifstream in(o.landmarks);
+    if (!in) throw InputError(o.landmarks + ": cannot open the landmark file");
+    for (std::string line; std::getline(in, line);) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream row(line);
+      long long a = -1, b = -1;
+      char comma = 0;
+      if (!(row >> a >> comma >> b) || a < 0 || b < 0 || a >= m1.num_vertices() ||
+          b >= m2.num_vertices())
+        throw InputError(o.landmarks + ": expected 'm1,m2' vertex indices, got '" + line + "'");
+      lm12.emplace_back(static_cast<Index>(a), static_cast<Index>(b));
+      lm21.emplace_back(static_cast<Index>(b), static_cast<Index>(a));
+    }
+  }
+  evaluate_side("M1 -> M2 (M1' vs M2'^-1)", m1, m2, p1.vertices(), p2.vertices(), fwd, lm12,
                 o.tolerances);
-  evaluate_side("M2 -> M1 (M2' vs M1'^-1)", m2, m1, p2.vertices(), p1.vertices(), bwd,
+  evaluate_side("M2 -> M1 (M2' vs M1'^-1)", m2, m1, p2.vertices(), p1.vertices(), bwd, lm21,
                 o.tolerances);
 }
 

@@ -24,6 +24,7 @@ struct ConsistencyEvalOptions {
   std::string gt = "identity";  ///< identity or a dense map file
   int gt_base = 0;
   std::vector<Scalar> tolerances{0.01, 0.02, 0.04};
+  std::string landmarks;  ///< optional landmark CSV: adds the landmark-signature rules
 };
 
 /// Adds the subcommand to `app`; its callback sets `which` to "consistency-eval".

@@ -608,12 +608,18 @@ void SurfaceMapper::register_sides() {
   // The two-sided consistency step (RegistrationOptions::consistency_pass): each kept M' against
   // the inverse estimate from the other side's M' (both as they are here), kept itself only
   // where it flips no more and the keep rule's error bound still holds.
-  if (ro.consistency_pass) {
+  // Then the averaging pass (RegistrationOptions::average_pass), from new estimates: each kept M'
+  // re-solved as a whole towards the midpoint of itself and the other side's inverse, under the
+  // same guard and keep rule; only when both sides are kept registrations (a least-squares M'
+  // on the other side is no estimate to meet halfway).
+  for (const bool averaging : {false, true}) {
+    if (!(averaging ? ro.average_pass : ro.consistency_pass)) continue;
+    auto works_on = [&](Side i) { return refined(i) && (!averaging || refined(other(i))); };
     Sides<std::vector<SurfacePoint>> inverse;
     // Both estimates from the M' as they are before either side changes (only for the sides
     // the step works on).
     timed_both_sides(s.parallel(), s.times.side.registration, [&](Side i) {
-      if (!refined(i)) return;
+      if (!works_on(i)) return;
       const MappingSide& x = s.sides[i];
       const MappingSide& there = s.sides[other(i)];
       const Mesh reverse = there.mesh->with_vertices(there.mapped);
@@ -621,12 +627,19 @@ void SurfaceMapper::register_sides() {
       inverse[i] = inverse_estimate(*x.mesh, *there.mesh, reverse, reverse_index);
     });
     timed_both_sides(s.parallel(), s.times.side.registration, [&](Side i) {
-      if (!refined(i)) return;
+      if (!works_on(i)) return;
       Timer ct;
       Points p = s.sides[i].mapped;
-      const ConsistencyResult c = work[i].system->make_consistent(p, inverse[i]);
-      if (c.parts_kept > 0 && adopt_if_better(i, p, true)) s.registration[i].consistent = true;
-      record_consistency(c, ct.seconds(), s.registration[i].stats);
+      const ConsistencyResult c = averaging ? work[i].system->average_with(p, inverse[i])
+                                            : work[i].system->make_consistent(p, inverse[i]);
+      const bool kept = c.parts_kept > 0 && adopt_if_better(i, p, true);
+      if (averaging) {
+        s.registration[i].averaged = kept;
+        record_average(c, ct.seconds(), s.registration[i].stats);
+      } else {
+        s.registration[i].consistent = s.registration[i].consistent || kept;
+        record_consistency(c, ct.seconds(), s.registration[i].stats);
+      }
     });
   }
   s.times.registration += t.seconds();

@@ -88,50 +88,75 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
   for (Index i = 0; i < n; ++i)
     if (d0[i] > options.tolerance && !is_locked(i))
       dis[static_cast<std::size_t>(i)] = 1, ++result.disagreeing;
-  if (result.disagreeing == 0) return result;
   const Adjacency faces_of = vertex_faces(source);
-  const std::vector<std::uint8_t> flipped_inverse = flipped_faces(F, B, target);
-  std::vector<Index> region(static_cast<std::size_t>(n), -1);
-  std::vector<std::uint8_t> in(static_cast<std::size_t>(n), 0);
-  std::vector<Index> front;
   std::vector<int> face_stamp(static_cast<std::size_t>(nf), -1);
   int stamp = 0;
-  for (Index s0 = 0; s0 < n; ++s0) {
-    if (!dis[static_cast<std::size_t>(s0)] || region[static_cast<std::size_t>(s0)] >= 0) continue;
-    std::vector<Index> members{s0};
-    region[static_cast<std::size_t>(s0)] = s0;
-    for (std::size_t q = 0; q < members.size(); ++q)
-      for (SparseMatrix::InnerIterator it(W, members[q]); it; ++it) {
-        const Index j = it.row();
-        if (dis[static_cast<std::size_t>(j)] && region[static_cast<std::size_t>(j)] < 0) {
-          region[static_cast<std::size_t>(j)] = s0;
-          members.push_back(j);
-        }
-      }
-    if (static_cast<Index>(members.size()) < options.min_vertices) continue;
-    ++result.regions;
-    // 2. Trusted where the inverse estimate flips fewer of the faces around the region.
-    ++stamp;
-    Index mine = 0, theirs = 0;
-    for (Index i : members)
-      for (Index f : faces_of.row(i)) {
-        if (face_stamp[static_cast<std::size_t>(f)] == stamp) continue;
-        face_stamp[static_cast<std::size_t>(f)] = stamp;
-        mine += flipped[static_cast<std::size_t>(f)];
-        theirs += flipped_inverse[static_cast<std::size_t>(f)];
-      }
-    if (theirs >= mine) continue;
-    ++result.regions_trusted;
-    for (Index i : members) in[static_cast<std::size_t>(i)] = 2, front.push_back(i);
-  }
-  if (front.empty()) return result;
   std::vector<std::uint8_t> pulled(static_cast<std::size_t>(n), 0);
-  for (Index i : front) pulled[static_cast<std::size_t>(i)] = 1;
-  const std::vector<Index> all = grow_by_rings(W, std::move(front), options.rings, in);
+  std::vector<std::vector<Index>> parts;  // global vertex ids
+  if (options.average > 0) {
+    if (result.disagreeing == 0) return result;
+    // The average of both maps: every unlocked vertex pulled towards the point `average` of the
+    // way from M'(v) to its inverse estimate, projected onto the target; one part, the mesh.
+    Points C = P;
+    for (Index i = 0; i < n; ++i)
+      if (inverse[static_cast<std::size_t>(i)].found())
+        C.row(i) = P.row(i) + options.average * (B.row(i) - P.row(i));
+    const std::vector<SurfacePoint> on = target.index->closest_points(C);
+    std::vector<Index> all;
+    for (Index i = 0; i < n; ++i) {
+      if (is_locked(i)) continue;
+      all.push_back(i);
+      if (inverse[static_cast<std::size_t>(i)].found() && on[static_cast<std::size_t>(i)].found()) {
+        B.row(i) = on[static_cast<std::size_t>(i)].point.transpose();
+        pulled[static_cast<std::size_t>(i)] = 1;
+      } else {
+        B.row(i) = P.row(i);
+      }
+    }
+    result.regions = result.regions_trusted = all.empty() ? 0 : 1;
+    if (all.empty()) return result;
+    parts.push_back(std::move(all));
+  } else {
+    if (result.disagreeing == 0) return result;
+    const std::vector<std::uint8_t> flipped_inverse = flipped_faces(F, B, target);
+    std::vector<Index> region(static_cast<std::size_t>(n), -1);
+    std::vector<std::uint8_t> in(static_cast<std::size_t>(n), 0);
+    std::vector<Index> front;
+    for (Index s0 = 0; s0 < n; ++s0) {
+      if (!dis[static_cast<std::size_t>(s0)] || region[static_cast<std::size_t>(s0)] >= 0) continue;
+      std::vector<Index> members{s0};
+      region[static_cast<std::size_t>(s0)] = s0;
+      for (std::size_t q = 0; q < members.size(); ++q)
+        for (SparseMatrix::InnerIterator it(W, members[q]); it; ++it) {
+          const Index j = it.row();
+          if (dis[static_cast<std::size_t>(j)] && region[static_cast<std::size_t>(j)] < 0) {
+            region[static_cast<std::size_t>(j)] = s0;
+            members.push_back(j);
+          }
+        }
+      if (static_cast<Index>(members.size()) < options.min_vertices) continue;
+      ++result.regions;
+      // 2. Trusted where the inverse estimate flips fewer of the faces around the region.
+      ++stamp;
+      Index mine = 0, theirs = 0;
+      for (Index i : members)
+        for (Index f : faces_of.row(i)) {
+          if (face_stamp[static_cast<std::size_t>(f)] == stamp) continue;
+          face_stamp[static_cast<std::size_t>(f)] = stamp;
+          mine += flipped[static_cast<std::size_t>(f)];
+          theirs += flipped_inverse[static_cast<std::size_t>(f)];
+        }
+      if (theirs >= mine) continue;
+      ++result.regions_trusted;
+      for (Index i : members) in[static_cast<std::size_t>(i)] = 2, front.push_back(i);
+    }
+    if (front.empty()) return result;
+    for (Index i : front) pulled[static_cast<std::size_t>(i)] = 1;
+    const std::vector<Index> all = grow_by_rings(W, std::move(front), options.rings, in);
 
-  // The free vertices: connected parts of the grown regions within the budget.
-  const std::vector<std::vector<Index>> parts =  // global vertex ids
-      connected_parts(W, all, in, locked, options.max_region_share * n);
+    // The free vertices: connected parts of the grown regions within the budget.
+    parts = connected_parts(W, all, in, locked, options.max_region_share * n);
+  }
   std::vector<Index> free;
   for (const std::vector<Index>& members : parts)
     free.insert(free.end(), members.begin(), members.end());

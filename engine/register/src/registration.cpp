@@ -27,6 +27,13 @@ void record_consistency(const ConsistencyResult& c, double seconds, Registration
   stats.consistency_seconds = seconds;
 }
 
+void record_average(const ConsistencyResult& c, double seconds, RegistrationStats& stats) {
+  stats.average_guarded = c.parts_kept > 0;
+  stats.average_disagreement_before = c.disagreement_before;
+  stats.average_disagreement_after = c.disagreement_after;
+  stats.average_seconds = seconds;
+}
+
 void record_untangle(const UntangleResult& u, double seconds, RegistrationStats& stats) {
   stats.untangle_flipped_before = u.flipped_before;
   stats.untangle_flipped_after = u.flipped_after;
@@ -759,6 +766,18 @@ UntangleResult RegistrationSystem::untangle(Points& positions) const {
 
 ConsistencyResult RegistrationSystem::make_consistent(
     Points& positions, const std::vector<SurfacePoint>& inverse) const {
+  return consistent(positions, inverse, 0);
+}
+
+ConsistencyResult RegistrationSystem::average_with(Points& positions,
+                                                   const std::vector<SurfacePoint>& inverse) const {
+  if (!impl_) throw UsageError("RegistrationSystem: used after a move");
+  return consistent(positions, inverse, impl_->o.average_weight);
+}
+
+ConsistencyResult RegistrationSystem::consistent(Points& positions,
+                                                 const std::vector<SurfacePoint>& inverse,
+                                                 Scalar average) const {
   if (!impl_) throw UsageError("RegistrationSystem: used after a move");
   const Impl& m = *impl_;
   check_positions(m.source, positions);
@@ -768,6 +787,7 @@ ConsistencyResult RegistrationSystem::make_consistent(
   co.fold_repair = m.o.fold_repair;
   co.on_sheet_pass = co.on_sheet_pass && m.o.on_sheet_pass;
   co.on_sheet = m.o.on_sheet;
+  co.average = average;
   return lsmap::make_consistent(m.source, m.topo, m.surface, m.model, positions, m.locked, inverse,
                                 m.o.correspondences, co);
 }

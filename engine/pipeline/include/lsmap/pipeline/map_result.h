@@ -79,6 +79,9 @@ struct SideRegistration {
   /// and its result was kept (some region re-solved, no more flips, within the error bound);
   /// `stats` holds its counts either way.
   bool consistent = false;
+  /// The averaging pass (RegistrationOptions::average_pass) ran on the kept M' and its result
+  /// was kept (no more flips, within the error bound); `stats` holds its figures either way.
+  bool averaged = false;
   /// Approximation error mean (diagonals) and flipped share of the enriched
   /// least-squares M' (before), of the landmarks-only one, and of the
   /// registered M' (after).

@@ -71,6 +71,12 @@ struct ConsistencyOptions {
   /// this many mean target edges per vertex.
   Scalar distance_floor_edges = 0.01;
   bool parallel = true;  ///< TBB in the closest points
+  /// The averaging form (0: the trust rule above): every unlocked vertex is pulled towards the
+  /// point this fraction of the way from M'(v) to its inverse estimate (0.5: the midpoint of the
+  /// two maps), projected onto the target, and the whole mesh is re-solved as one part (no
+  /// regions, no trust rule, no size budget; the same solve, fold repair, on-sheet pass and
+  /// guard). Nothing is done when no vertex disagrees by more than `tolerance`.
+  Scalar average = 0;
 };
 
 /// What make_consistent() did.

@@ -126,7 +126,15 @@ struct RegistrationOptions {
   /// the training, held-out and fresh pairs at no more flips (docs/registration.md, "Two-sided
   /// consistency (engineer K)"). register_surface() (one side) never runs it.
   bool consistency_pass = true;
-  ConsistencyOptions consistency;  ///< used when consistency_pass
+  ConsistencyOptions consistency;  ///< used when consistency_pass or average_pass
+  /// The averaging pass of the consistency step (ConsistencyOptions::average), after the
+  /// trust-rule pass: each kept M' is re-solved as a whole towards the midpoint
+  /// (average_weight) of itself and the inverse estimate from the other side's M', kept only where
+  /// it flips no more (the consistency guard and the keep rule). On by default: better or equal GT
+  /// on every training, held-out and fresh pair at no more flips, fewer on the demo and E1
+  /// (docs/registration.md, "Averaging both maps"). register_surface() never runs it.
+  bool average_pass = true;
+  Scalar average_weight = 0.5;  ///< the fraction of the way to the inverse estimate
   CorrespondenceOptions correspondences;
   ArapWeightOptions weights;
   FoldRepairOptions fold_repair;
@@ -215,6 +223,11 @@ struct RegistrationStats {
   Index consistency_parts = 0, consistency_kept = 0;
   Scalar consistency_disagreement_before = 0, consistency_disagreement_after = 0;
   double consistency_seconds = 0;
+  /// The averaging pass (RegistrationOptions::average_pass; all 0 when off): whether its re-solve
+  /// passed the consistency guard, the mean disagreement before / after, its wall seconds.
+  bool average_guarded = false;
+  Scalar average_disagreement_before = 0, average_disagreement_after = 0;
+  double average_seconds = 0;
   /// Data vertices of the coarse stages (RegistrationOptions::coarse_stages; equal to
   /// data_vertices when there are none), and how many coarse stages ran.
   Index coarse_data_vertices = 0;
@@ -228,6 +241,8 @@ struct RegistrationStats {
 void record_untangle(const UntangleResult& u, double seconds, RegistrationStats& stats);
 /// Copies a consistency step's figures (and its wall seconds) into `stats`' consistency_* fields.
 void record_consistency(const ConsistencyResult& c, double seconds, RegistrationStats& stats);
+/// Copies an averaging pass's figures (and its wall seconds) into `stats`' average_* fields.
+void record_average(const ConsistencyResult& c, double seconds, RegistrationStats& stats);
 
 /// The one-off registration (RegistrationSystem with one start).
 ///
@@ -338,8 +353,15 @@ class RegistrationSystem {
   /// @throws InputError if positions or inverse do not have one entry per source vertex.
   ConsistencyResult make_consistent(Points& positions,
                                     const std::vector<SurfacePoint>& inverse) const;
+  /// The averaging pass (make_consistent() with ConsistencyOptions::average =
+  /// options().average_weight): `positions` re-solved towards the midpoint of itself and
+  /// `inverse`. Whatever average_pass says.
+  /// @throws InputError if positions or inverse do not have one entry per source vertex.
+  ConsistencyResult average_with(Points& positions, const std::vector<SurfacePoint>& inverse) const;
 
  private:
+  ConsistencyResult consistent(Points& positions, const std::vector<SurfacePoint>& inverse,
+                               Scalar average) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
   double setup_seconds_ = 0;  ///< the constructor's, until a start has been charged with it
