@@ -19,6 +19,8 @@
 #   fast-untangle-retry
 #           fast with --register-untangle-retry both (each region also solved
 #           with pairs along the normal, the better kept; docs/registration.md)
+#   fast-relax
+#           fast with --register-relax on (surface relaxation of what stays flipped)
 # Collects perf-reports/ground-truth.{json,md}.
 #
 # Usage: bench/ground_truth.sh [BUILD_DIR]   (from anywhere; default BUILD_DIR = build)
@@ -130,6 +132,7 @@ config_args() {
     fast-untangle-retry) echo "--mode fast --iterations 3 --register-untangle-retry both" ;;
     fast-no-average) echo "--mode fast --iterations 3 --register-average off" ;;
     x[0-9]) v="GT_ARGS_$1"; echo "--mode fast --iterations 3 ${!v:?set $v to the options of configuration $1}" ;;
+    fast-relax) echo "--mode fast --iterations 3 --register-relax on" ;;
     *) echo "ground_truth.sh: unknown configuration '$1'" >&2; exit 2 ;;
   esac
 }
@@ -209,7 +212,8 @@ labels = {"lo": "landmarks only", "paper": "paper", "fastnr": "fast, no registra
           "fast-no-untangle": "fast, no region untangle",
           "fast-consistency": "fast, two-sided consistency",
           "fast-untangle-retry": "fast, untangle retry (both pairings)",
-          "fast-no-average": "fast without the averaging pass"}
+          "fast-no-average": "fast without the averaging pass",
+          "fast-relax": "fast, surface relaxation"}
 
 
 def last_line(path):

@@ -116,6 +116,21 @@ nlohmann::json registration_json(const SideRegistration& side) {
             {"disagreement_before", st.average_disagreement_before},
             {"disagreement_after", st.average_disagreement_after},
             {"seconds", st.average_seconds}}},
+          {"relax",
+           {{"kept", side.relaxed},
+            {"flipped_faces_before", st.relax_flipped_before},
+            {"flipped_faces_after", st.relax_flipped_after},
+            {"folded_faces_before", st.relax_folded_before},
+            {"folded_faces_after", st.relax_folded_after},
+            {"flipped_by_region_size",
+             {{"1", st.relax_single},
+              {"2", st.relax_pair},
+              {"3-20", st.relax_small},
+              {"21-200", st.relax_medium},
+              {"over_200", st.relax_large}}},
+            {"parts", st.relax_parts},
+            {"parts_kept", st.relax_kept},
+            {"seconds", st.relax_seconds}}},
           {"mean_distance", st.mean_distance},
           {"accepted_share", st.accepted_share}};
 }
@@ -206,6 +221,7 @@ int run_map(const MapArgs& a) {
         {"register_untangle", used.registration.untangle_regions},
         {"register_consistency", used.registration.consistency_pass},
         {"register_average", used.registration.average_pass},
+        {"register_relax", used.registration.relax_flips},
         {"register_untangle_retry", !used.registration.untangle.retry_rejected ? "off"
                                     : used.registration.untangle.best_of_both  ? "both"
                                                                                : "rejected"},

@@ -21,6 +21,7 @@ MapOptions MappingArgs::map_options() const {
   if (!register_consistency.empty())
     opt.registration.consistency_pass = register_consistency == "on";
   if (!register_average.empty()) opt.registration.average_pass = register_average == "on";
+  if (!register_relax.empty()) opt.registration.relax_flips = register_relax == "on";
   if (!register_untangle_retry.empty()) {
     opt.registration.untangle.retry_rejected = register_untangle_retry != "off";
     opt.registration.untangle.best_of_both = register_untangle_retry == "both";
@@ -84,6 +85,11 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
                  "rejected (the regions the guard rejects are solved again with pairs searched "
                  "along the normal) or both (every region solved both ways, the better kept)")
       ->check(CLI::IsMember({"off", "rejected", "both"}));
+  app.add_option("--register-relax", a.register_relax,
+                 "Surface relaxation after the consistency step: off (default) or on: the "
+                 "vertices of the faces still flipped or folded, plus rings, moved toward their "
+                 "neighbours on the other surface, kept where they flip less")
+      ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--component-policy", a.policy,
                  "A component without landmarks: require (error, default) or pin (kept in "
                  "place)")

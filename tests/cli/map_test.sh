@@ -176,6 +176,24 @@ for d in ("m1_as_m2", "m2_as_m1"):
     assert u["regions_kept"] <= u["regions"], u
 PY
 expect_exit 2 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --register-untangle-retry sometimes
+# --register-relax: off by default (nothing reported), on it reports what it did on each side and
+# never leaves a side flipping more.
+expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/relax" --threads 1 --progress none --iterations 0 --register-start enriched --register-relax on
+python3 - "$tmp/relax" "$tmp/start" <<'PY' || fail "report: --register-relax wrong"
+import json, sys
+on = json.load(open(sys.argv[1] + "/report.json"))
+off = json.load(open(sys.argv[2] + "/report.json"))
+assert on["options"]["register_relax"] is True, on["options"]
+assert off["options"]["register_relax"] is False, off["options"]
+for d in ("m1_as_m2", "m2_as_m1"):
+    x0 = off["registration"][d]["relax"]
+    assert not x0["kept"] and x0["parts"] == 0 and x0["seconds"] == 0, x0
+    x = on["registration"][d]["relax"]
+    assert x["parts_kept"] <= x["parts"] and x["seconds"] >= 0, x
+    assert sum(x["flipped_by_region_size"].values()) == x["flipped_faces_before"], x
+    assert on["registration"][d]["flipped_after"] <= off["registration"][d]["flipped_after"], d
+PY
+expect_exit 2 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --register-relax sometimes
 expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/nountangle" --threads 1 --progress none --iterations 0 --register-start enriched --register-untangle off
 python3 - "$tmp/nountangle/report.json" <<'PY' || fail "report: --register-untangle off wrong"
 import json, sys

@@ -77,6 +77,22 @@ struct FoldedStrip {
   }
 };
 
+// A flat 21 x 21 grid over [0, 2]^2 (spacing 0.1), and a copy of it in which the vertices
+// within `radius` of the centre are mirrored about the line x = 1: the patch lies on the plane
+// in the wrong order (its faces face down against the up-facing grid), an inversion on the
+// surface with the identity around it. The surface relaxation's planted flipped region.
+struct MirroredPatch {
+  Mesh grid = test::grid(21, 21, 2, 2);
+  Points mirrored;
+  Scalar radius;
+  explicit MirroredPatch(Scalar r = 0.35) : mirrored(grid.vertices()), radius(r) {
+    for (Index i = 0; i < mirrored.rows(); ++i) {
+      const Scalar dx = mirrored(i, 0) - 1, dy = mirrored(i, 1) - 1;
+      if (dx * dx + dy * dy < r * r) mirrored(i, 0) = 1 - dx;
+    }
+  }
+};
+
 // The number of set flags (flipped_faces(), folded faces, ...).
 inline Index count(const std::vector<std::uint8_t>& flags) {
   Index c = 0;

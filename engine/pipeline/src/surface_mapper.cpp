@@ -642,6 +642,17 @@ void SurfaceMapper::register_sides() {
       }
     });
   }
+  // The surface relaxation (RegistrationOptions::relax_flips) of what is still flipped, kept
+  // only where it flips less and the keep rule's error bound still holds.
+  if (ro.relax_flips)
+    timed_both_sides(s.parallel(), s.times.side.registration, [&](Side i) {
+      if (!refined(i)) return;
+      Timer rt;
+      Points p = s.sides[i].mapped;
+      const RelaxResult r = work[i].system->relax(p);
+      if (r.parts_kept > 0 && adopt_if_better(i, p, false)) s.registration[i].relaxed = true;
+      record_relax(r, rt.seconds(), s.registration[i].stats);
+    });
   s.times.registration += t.seconds();
   s.registered = true;
 }

@@ -34,6 +34,21 @@ void record_average(const ConsistencyResult& c, double seconds, RegistrationStat
   stats.average_seconds = seconds;
 }
 
+void record_relax(const RelaxResult& r, double seconds, RegistrationStats& stats) {
+  stats.relax_flipped_before = r.flipped_before;
+  stats.relax_flipped_after = r.flipped_after;
+  stats.relax_folded_before = r.folded_before;
+  stats.relax_folded_after = r.folded_after;
+  stats.relax_single = r.flipped_single;
+  stats.relax_pair = r.flipped_pair;
+  stats.relax_small = r.flipped_small;
+  stats.relax_medium = r.flipped_medium;
+  stats.relax_large = r.flipped_large;
+  stats.relax_parts = r.parts;
+  stats.relax_kept = r.parts_kept;
+  stats.relax_seconds = seconds;
+}
+
 void record_untangle(const UntangleResult& u, double seconds, RegistrationStats& stats) {
   stats.untangle_flipped_before = u.flipped_before;
   stats.untangle_flipped_after = u.flipped_after;
@@ -762,6 +777,13 @@ UntangleResult RegistrationSystem::untangle(Points& positions) const {
   uo.fold_repair = m.o.fold_repair;
   return untangle_flipped_regions(m.source, m.topo, m.surface, m.model, positions, m.locked,
                                   m.o.correspondences, uo);
+}
+
+RelaxResult RegistrationSystem::relax(Points& positions) const {
+  if (!impl_) throw UsageError("RegistrationSystem: used after a move");
+  const Impl& m = *impl_;
+  check_positions(m.source, positions);
+  return relax_flipped_faces(m.source, m.topo, m.surface, m.model, positions, m.locked, m.o.relax);
 }
 
 ConsistencyResult RegistrationSystem::make_consistent(

@@ -82,6 +82,9 @@ struct SideRegistration {
   /// The averaging pass (RegistrationOptions::average_pass) ran on the kept M' and its result
   /// was kept (no more flips, within the error bound); `stats` holds its figures either way.
   bool averaged = false;
+  /// The surface relaxation (RegistrationOptions::relax_flips) ran on the kept M' and its result
+  /// was kept (it flipped less, within the error bound); `stats` holds its counts either way.
+  bool relaxed = false;
   /// Approximation error mean (diagonals) and flipped share of the enriched
   /// least-squares M' (before), of the landmarks-only one, and of the
   /// registered M' (after).

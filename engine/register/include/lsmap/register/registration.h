@@ -26,6 +26,7 @@
 #include "lsmap/register/correspondences.h"
 #include "lsmap/register/folds.h"
 #include "lsmap/register/on_sheet.h"
+#include "lsmap/register/relax.h"
 #include "lsmap/register/untangle.h"
 #include "lsmap/spatial/surface_index.h"
 
@@ -135,6 +136,13 @@ struct RegistrationOptions {
   /// (docs/registration.md, "Averaging both maps"). register_surface() never runs it.
   bool average_pass = true;
   Scalar average_weight = 0.5;  ///< the fraction of the way to the inverse estimate
+  /// The surface relaxation (relax.h) at the very end of the pipeline's registration, after the
+  /// consistency step: the flipped and folded faces' vertices plus rings relaxed toward their
+  /// neighbours on the target's surface, kept per part by a guard and per side under the keep
+  /// rule (flipped share must drop). Off by default (docs/registration.md, "Flips: surface
+  /// relaxation (engineer A)"). register_surface() (one side) never runs it.
+  bool relax_flips = false;
+  RelaxOptions relax;  ///< used when relax_flips
   CorrespondenceOptions correspondences;
   ArapWeightOptions weights;
   FoldRepairOptions fold_repair;
@@ -228,6 +236,14 @@ struct RegistrationStats {
   bool average_guarded = false;
   Scalar average_disagreement_before = 0, average_disagreement_after = 0;
   double average_seconds = 0;
+  /// The surface relaxation (RegistrationOptions::relax_flips; all 0 when off): flipped and
+  /// folded faces before / after it, the flipped faces before it by region size (single, 2,
+  /// 3-20, 21-200, over 200 faces), parts relaxed and kept, its wall seconds.
+  Index relax_flipped_before = 0, relax_flipped_after = 0;
+  Index relax_folded_before = 0, relax_folded_after = 0;
+  Index relax_single = 0, relax_pair = 0, relax_small = 0, relax_medium = 0, relax_large = 0;
+  Index relax_parts = 0, relax_kept = 0;
+  double relax_seconds = 0;
   /// Data vertices of the coarse stages (RegistrationOptions::coarse_stages; equal to
   /// data_vertices when there are none), and how many coarse stages ran.
   Index coarse_data_vertices = 0;
@@ -239,6 +255,8 @@ struct RegistrationStats {
 
 /// Copies an untangle's figures (and its wall seconds) into `stats`' untangle_* fields.
 void record_untangle(const UntangleResult& u, double seconds, RegistrationStats& stats);
+/// Copies a surface relaxation's figures (and its wall seconds) into `stats`' relax_* fields.
+void record_relax(const RelaxResult& r, double seconds, RegistrationStats& stats);
 /// Copies a consistency step's figures (and its wall seconds) into `stats`' consistency_* fields.
 void record_consistency(const ConsistencyResult& c, double seconds, RegistrationStats& stats);
 /// Copies an averaging pass's figures (and its wall seconds) into `stats`' average_* fields.
@@ -346,6 +364,10 @@ class RegistrationSystem {
   /// says: the caller decides.
   /// @throws InputError if positions does not have one finite row per source vertex.
   UntangleResult untangle(Points& positions) const;
+  /// The surface relaxation (relax.h, options().relax) of `positions` (a registered M' of this
+  /// system's source), on this system's model, target and locked vertices.
+  /// @throws UsageError after a move; InputError if positions has the wrong row count.
+  RelaxResult relax(Points& positions) const;
   /// The two-sided consistency step (consistency.h, options().consistency with the system's
   /// parallelism and fold repair options) of `positions` (a registered M' of this system's
   /// source) towards `inverse` (inverse_estimate(): one point on the target per source vertex),
