@@ -20,7 +20,7 @@
 #           fast with --register-untangle-retry both (each region also solved
 #           with pairs along the normal, the better kept; docs/registration.md)
 #   fast-relax
-#           fast with --register-relax on (surface relaxation of what stays flipped)
+#           fast with --register-relax on (surface relaxation of what stays flipped; the default)
 # Collects perf-reports/ground-truth.{json,md}.
 #
 # Usage: bench/ground_truth.sh [BUILD_DIR]   (from anywhere; default BUILD_DIR = build)

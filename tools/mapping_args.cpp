@@ -86,7 +86,7 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
                  "along the normal) or both (every region solved both ways, the better kept)")
       ->check(CLI::IsMember({"off", "rejected", "both"}));
   app.add_option("--register-relax", a.register_relax,
-                 "Surface relaxation after the consistency step: off (default) or on: the "
+                 "Surface relaxation after the consistency step: on (default) or off: the "
                  "vertices of the faces still flipped or folded, plus rings, moved toward their "
                  "neighbours on the other surface, kept where they flip less")
       ->check(CLI::IsMember({"on", "off"}));

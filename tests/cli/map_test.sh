@@ -176,10 +176,10 @@ for d in ("m1_as_m2", "m2_as_m1"):
     assert u["regions_kept"] <= u["regions"], u
 PY
 expect_exit 2 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --register-untangle-retry sometimes
-# --register-relax: off by default (nothing reported), on it reports what it did on each side and
-# never leaves a side flipping more.
-expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/relax" --threads 1 --progress none --iterations 0 --register-start enriched --register-relax on
-python3 - "$tmp/relax" "$tmp/start" <<'PY' || fail "report: --register-relax wrong"
+# --register-relax: on by default, it reports what it did on each side and never leaves a side
+# flipping more; off, it reports nothing.
+expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/relax" --threads 1 --progress none --iterations 0 --register-start enriched --register-relax off
+python3 - "$tmp/start" "$tmp/relax" <<'PY' || fail "report: --register-relax wrong"
 import json, sys
 on = json.load(open(sys.argv[1] + "/report.json"))
 off = json.load(open(sys.argv[2] + "/report.json"))

@@ -139,9 +139,10 @@ struct RegistrationOptions {
   /// The surface relaxation (relax.h) at the very end of the pipeline's registration, after the
   /// consistency step: the flipped and folded faces' vertices plus rings relaxed toward their
   /// neighbours on the target's surface, kept per part by a guard and per side under the keep
-  /// rule (flipped share must drop). Off by default (docs/registration.md, "Flips: surface
-  /// relaxation (engineer A)"). register_surface() (one side) never runs it.
-  bool relax_flips = false;
+  /// rule (flipped share must drop). On by default: fewer flipped faces on every side of the
+  /// training and held-out pairs and E1 at a GT mean within 0.0002 (docs/registration.md, "Flips:
+  /// surface relaxation (engineer A)"). register_surface() (one side) never runs it.
+  bool relax_flips = true;
   RelaxOptions relax;  ///< used when relax_flips
   CorrespondenceOptions correspondences;
   ArapWeightOptions weights;
