@@ -10,6 +10,7 @@
 #include "lsmap/metrics/map_metrics.h"
 #include "lsmap/metrics/quality.h"
 #include "lsmap/metrics/transfer_error.h"
+#include "lsmap/spatial/surface_index.h"
 
 namespace lsmap {
 namespace {
@@ -203,6 +204,32 @@ TEST(FlippedShare, SameFlippedAndDegenerate) {
   EXPECT_DOUBLE_EQ(flipped_share(Mesh(grid.vertices(), g), grid), 1.0 / (grid.num_faces() + 1));
   EXPECT_EQ(flipped_share(Mesh(), grid), 0.0);
   EXPECT_THROW(flipped_share(grid, Mesh()), InputError);
+}
+
+TEST(FlippedShare, FromTheCentroidsClosestFacesAndTheirUpdateAfterAMove) {
+  // flipped_share() through its queries kept (centroid_closest_faces()): the same value; after
+  // some vertices move, querying only the faces around them gives the full answer.
+  const Mesh s = icosphere(3);
+  const SurfaceIndex index(s);
+  Points p = s.vertices() * 1.01;
+  std::vector<Index> closest;
+  centroid_closest_faces(s.with_vertices(p), index, closest);
+  ASSERT_EQ(closest.size(), static_cast<std::size_t>(s.num_faces()));
+  EXPECT_EQ(flipped_share(s.with_vertices(p), s, closest), 0.0);
+  // Push vertex 5 through the sphere's centre: its faces turn over.
+  p.row(5) *= -0.2;
+  std::vector<Index> around;
+  for (Index f = 0; f < s.num_faces(); ++f)
+    if (s.faces()(f, 0) == 5 || s.faces()(f, 1) == 5 || s.faces()(f, 2) == 5) around.push_back(f);
+  centroid_closest_faces(s.with_vertices(p), index, closest, &around);
+  std::vector<Index> full;
+  centroid_closest_faces(s.with_vertices(p), index, full);
+  EXPECT_EQ(closest, full);
+  EXPECT_EQ(flipped_share(s.with_vertices(p), s, closest), flipped_share(s.with_vertices(p), s));
+  EXPECT_GT(flipped_share(s.with_vertices(p), s, closest), 0.0);
+  std::vector<Index> wrong(3, 0);
+  EXPECT_THROW(flipped_share(s, s, wrong), InputError);
+  EXPECT_THROW(centroid_closest_faces(s, index, wrong, &around), InputError);
 }
 
 TEST(TransferError, KnownRatios) {

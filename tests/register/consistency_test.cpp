@@ -79,6 +79,16 @@ TEST(Consistency, ATurnedOverRegionIsPulledToTheInverseEstimateAndPutBack) {
   }
   EXPECT_LT(worst, 1e-2);
   EXPECT_EQ(P.row(0), s.folded.row(0));
+  // Given the faces nearest the centroids (the pipeline's measure has them), the same step with
+  // fewer queries: the same result, bit for bit.
+  const std::vector<Index> centroid_faces = test::centroid_faces(s.strip, s.folded, index);
+  Points Q = s.folded;
+  const ConsistencyResult rq =
+      make_consistent(s.strip, topo, target, model, Q, locked, inv, {}, o, &centroid_faces);
+  EXPECT_TRUE((Q.array() == P.array()).all());
+  EXPECT_EQ(rq.flipped_after, r.flipped_after);
+  EXPECT_EQ(rq.parts_kept, r.parts_kept);
+  EXPECT_EQ(rq.disagreement_after, r.disagreement_after);
   // Over the budget (a quarter of the vertices by default) it is left as it is.
   P = s.folded;
   EXPECT_EQ(make_consistent(s.strip, topo, target, model, P, locked, inv, {}).parts, 0);

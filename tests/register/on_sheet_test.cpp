@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "lsmap/core/error.h"
+#include "lsmap/solve/cholesky.h"
 #include "procedural.h"
 
 namespace lsmap {
@@ -100,6 +101,20 @@ TEST(OnSheet, VerticesOfAThinPartNearerTheOppositeSheetGoOntoTheirOwn) {
   EXPECT_TRUE((Q0.array() == Q.array()).all());
   EXPECT_TRUE((Q1.array() == R1.array()).all());
   EXPECT_FALSE((Q1.array() == Q0.array()).all());
+  // The stiff stage's matrix analyzed through a SharedAnalysis (the region untangle's solves of
+  // the same free vertices share one ordering): the analysis is reused by a second pass, and the
+  // results are those without it, bit for bit.
+  SharedAnalysis analysis;
+  Points S0 = P, S1 = P;
+  S1.col(2).array() *= 0.5;
+  move_onto_own_sheet(slab, edges(slab), target, S0, &model, locked, CorrespondenceOptions{}, {},
+                      true, nullptr, &analysis);
+  move_onto_own_sheet(slab, edges(slab), target, S1, &model, locked, CorrespondenceOptions{}, {},
+                      true, nullptr, &analysis);
+  EXPECT_EQ(analysis.analyses(), 1);
+  EXPECT_EQ(analysis.reuses(), 1);
+  EXPECT_TRUE((S0.array() == Q.array()).all());
+  EXPECT_TRUE((S1.array() == R1.array()).all());
   std::vector<std::uint8_t> fewer = locked;
   fewer[static_cast<std::size_t>(pinned)] = 0;  // another set of free vertices
   EXPECT_THROW(move_onto_own_sheet(slab, edges(slab), target, Q, &model, fewer,

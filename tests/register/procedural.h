@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "lsmap/mesh/mesh.h"
+#include "lsmap/spatial/surface_index.h"
 
 namespace lsmap::test {
 
@@ -98,6 +99,19 @@ inline Index count(const std::vector<std::uint8_t>& flags) {
   Index c = 0;
   for (std::uint8_t x : flags) c += x != 0;
   return c;
+}
+
+// For each face of `mesh` at positions P, the face of `index`'s mesh closest to its centroid (-1:
+// none), as flipped_share()'s queries (centroid_closest_faces(), lsmap/metrics/quality.h) find it.
+inline std::vector<Index> centroid_faces(const Mesh& mesh, const Points& P,
+                                         const SurfaceIndex& index) {
+  const Triangles& F = mesh.faces();
+  Points c(F.rows(), 3);
+  for (Index f = 0; f < F.rows(); ++f)
+    c.row(f) = (P.row(F(f, 0)) + P.row(F(f, 1)) + P.row(F(f, 2))) / 3;
+  std::vector<Index> out;
+  for (const SurfacePoint& h : index.closest_points(c)) out.push_back(h.face);
+  return out;
 }
 
 }  // namespace lsmap::test

@@ -23,6 +23,17 @@ TEST(Untangle, FlippedFacesAreThoseFacingAgainstTheTargetAtTheirClosestPoint) {
   Points up = s.strip.vertices();
   up.col(2).array() += 1e-3;
   EXPECT_EQ(count(flipped_faces(s.strip.faces(), up, target)), 0);
+  // From the faces nearest the centroids (flipped_share()'s queries, centroid_closest_faces()):
+  // the same flags; retested on some faces after a move, those faces' full-test flags.
+  const std::vector<Index> centroid_faces = test::centroid_faces(s.strip, s.folded, index);
+  EXPECT_EQ(flipped_faces(s.strip.faces(), s.folded, target, centroid_faces),
+            flipped_faces(s.strip.faces(), s.folded, target));
+  std::vector<std::uint8_t> flags = flipped_faces(s.strip.faces(), s.folded, target);
+  std::vector<Index> all(static_cast<std::size_t>(s.strip.num_faces()));
+  for (Index f = 0; f < s.strip.num_faces(); ++f) all[static_cast<std::size_t>(f)] = f;
+  retest_flipped_faces(s.strip.faces(), up, target, all, flags);
+  EXPECT_EQ(count(flags), 0);
+  EXPECT_THROW(flipped_faces(s.strip.faces(), up, target, std::vector<Index>(3, 0)), InputError);
 }
 
 TEST(Untangle, ATurnedOverRegionIsRestartedFromItsRestShapeAndPutBack) {
@@ -56,6 +67,16 @@ TEST(Untangle, ATurnedOverRegionIsRestartedFromItsRestShapeAndPutBack) {
   EXPECT_EQ(P.row(0), s.folded.row(0));
   EXPECT_GT(r.vertices_moved, 0);
   EXPECT_LT(r.vertices_moved, n / 2);
+  // Given the faces nearest the centroids (the pipeline's measure has them), the same untangle
+  // with fewer queries: the same result, bit for bit.
+  const std::vector<Index> centroid_faces = test::centroid_faces(s.strip, s.folded, index);
+  Points Q = s.folded;
+  const UntangleResult rq =
+      untangle_flipped_regions(s.strip, topo, target, model, Q, locked, {}, o, &centroid_faces);
+  EXPECT_TRUE((Q.array() == P.array()).all());
+  EXPECT_EQ(rq.flipped_before, r.flipped_before);
+  EXPECT_EQ(rq.flipped_after, r.flipped_after);
+  EXPECT_EQ(rq.regions_kept, r.regions_kept);
   // Over the budget (the default: a quarter of the vertices), nothing is tried.
   P = s.folded;
   EXPECT_EQ(untangle_flipped_regions(s.strip, topo, target, model, P, locked, {}).rounds, 0);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "lsmap/core/error.h"
@@ -98,17 +99,59 @@ Scalar flipped_share(const Mesh& mapped, const Mesh& target, const SurfaceIndex&
   if (target.num_faces() == 0) {
     throw_input_error(target.source(), "", "flipped share: the target mesh has no faces");
   }
+  if (mapped.num_faces() == 0) {
+    return 0;
+  }
+  std::vector<Index> closest;
+  centroid_closest_faces(mapped, index, closest);
+  return flipped_share(mapped, target, closest);
+}
+
+void centroid_closest_faces(const Mesh& mapped, const SurfaceIndex& index,
+                            std::vector<Index>& closest, const std::vector<Index>* faces) {
+  const Index n = mapped.num_faces();
+  const Points& v = mapped.vertices();
+  const Triangles& f = mapped.faces();
+  if (faces != nullptr && static_cast<Index>(closest.size()) != n) {
+    throw_input_error(mapped.source(), "",
+                      "centroid_closest_faces: an update needs one closest face per face (" +
+                          std::to_string(n) + ")");
+  }
+  const Index m = faces != nullptr ? static_cast<Index>(faces->size()) : n;
+  auto face_at = [&](Index k) {
+    const Index i = faces != nullptr ? (*faces)[static_cast<std::size_t>(k)] : k;
+    if (i < 0 || i >= n) {
+      throw_input_error(mapped.source(), "",
+                        "centroid_closest_faces: face " + std::to_string(i) + " out of range");
+    }
+    return i;
+  };
+  Points centroids(m, 3);
+  for (Index k = 0; k < m; ++k) {
+    const Index i = face_at(k);
+    centroids.row(k) = (v.row(f(i, 0)) + v.row(f(i, 1)) + v.row(f(i, 2))) / 3;
+  }
+  const std::vector<SurfacePoint> hits = index.closest_points(centroids);
+  if (faces == nullptr) closest.assign(static_cast<std::size_t>(n), -1);
+  for (Index k = 0; k < m; ++k)
+    closest[static_cast<std::size_t>(face_at(k))] = hits[static_cast<std::size_t>(k)].face;
+}
+
+Scalar flipped_share(const Mesh& mapped, const Mesh& target, const std::vector<Index>& closest) {
+  if (target.num_faces() == 0) {
+    throw_input_error(target.source(), "", "flipped share: the target mesh has no faces");
+  }
   const Index n = mapped.num_faces();
   if (n == 0) {
     return 0;
   }
+  if (static_cast<Index>(closest.size()) != n) {
+    throw_input_error(mapped.source(), "",
+                      "flipped share: expected one closest face per face (" + std::to_string(n) +
+                          "), got " + std::to_string(closest.size()));
+  }
   const Points& v = mapped.vertices();
   const Triangles& f = mapped.faces();
-  Points centroids(n, 3);
-  for (Index i = 0; i < n; ++i) {
-    centroids.row(i) = (v.row(f(i, 0)) + v.row(f(i, 1)) + v.row(f(i, 2))) / 3;
-  }
-  const std::vector<SurfacePoint> closest = index.closest_points(centroids);
   // Meshes wound in opposite directions (one facing inwards) are compared with
   // the target's normals reversed, so a global winding difference is not
   // counted as flips; only folds are.
@@ -118,12 +161,12 @@ Scalar flipped_share(const Mesh& mapped, const Mesh& target, const SurfaceIndex&
   const Scalar orientation = opposite ? -1 : 1;
   Index flipped = 0;
   for (Index i = 0; i < n; ++i) {
-    const SurfacePoint& p = closest[static_cast<std::size_t>(i)];
-    if (!p.found()) {
+    const Index face = closest[static_cast<std::size_t>(i)];
+    if (face < 0) {
       continue;
     }
     const Vec3 mine = face_normal(v, f, i);
-    const Vec3 theirs = face_normal(target.vertices(), target.faces(), p.face);
+    const Vec3 theirs = face_normal(target.vertices(), target.faces(), face);
     // A degenerate face on either side has a zero normal, so a zero dot product: not flipped.
     if (orientation * mine.dot(theirs) < 0) {
       ++flipped;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <optional>
 
@@ -356,6 +357,7 @@ void SurfaceMapper::register_sides() {
     Scalar error = 0, flipped = 0;
     bool accepted = false;
     std::vector<SurfacePoint> hits;  ///< moved's closest points on the other mesh (measure)
+    std::vector<Index> faces;        ///< its faces' centroids' closest faces there (measure)
   };
   // Per side: what a try needs, and the tries so far. The tries of a side share one
   // RegistrationSystem (model, hard rows, analysis and a factorization per stage: none of
@@ -377,18 +379,55 @@ void SurfaceMapper::register_sides() {
     std::vector<Outcome> tries;
     std::unique_ptr<RegistrationSystem> system;
     std::vector<SurfacePoint> enriched_hits;  ///< the enriched M''s closest points (measure)
+    std::vector<Index> enriched_faces;        ///< its faces' centroids' closest faces (measure)
+    std::vector<Index> faces;  ///< the side's M' as it is now (after the choice): measure's faces
   };
   Sides<SideWork> work;
   // The keep rule's figures of one M' (p); its vertices' closest points on the other mesh go
-  // to `hits`, for the pair rule's and result()'s dense maps (the same query, made once).
+  // to `hits`, for the pair rule's and result()'s dense maps (the same query, made once), its
+  // faces' centroids' closest faces to `faces` (flipped_share()'s queries), for remeasure.
   auto measure = [&](Side i, const Points& p, Scalar& error, Scalar& flipped,
-                     std::vector<SurfacePoint>& hits) {
+                     std::vector<SurfacePoint>& hits, std::vector<Index>& faces) {
     const MappingSide& x = s.sides[i];
     const MappingSide& there = s.sides[other(i)];
     const Mesh m = x.mesh->with_vertices(p);
     hits = there.surface->closest_points(p);
     error = approximation_error(m, *there.mesh, hits).mean;
-    flipped = flipped_share(m, *there.mesh, *there.surface);
+    centroid_closest_faces(m, *there.surface, faces);
+    flipped = flipped_share(m, *there.mesh, faces);
+  };
+  // measure() of p, given `hits` and `faces` measured at `was`: only the vertices p moved
+  // (any bit of a coordinate) and the faces around them are queried again, so the figures are
+  // measure()'s own (each query depends on its point alone). The post-passes move a few regions.
+  auto remeasure = [&](Side i, const Points& p, const Points& was, Scalar& error, Scalar& flipped,
+                       std::vector<SurfacePoint>& hits, std::vector<Index>& faces) {
+    const MappingSide& x = s.sides[i];
+    const MappingSide& there = s.sides[other(i)];
+    const Mesh m = x.mesh->with_vertices(p);
+    const Index n = p.rows();
+    std::vector<Index> moved;
+    for (Index v = 0; v < n; ++v)
+      if (std::memcmp(p.row(v).data(), was.row(v).data(), 3 * sizeof(Scalar)) != 0)
+        moved.push_back(v);
+    if (!moved.empty()) {
+      Points q(static_cast<Index>(moved.size()), 3);
+      for (std::size_t k = 0; k < moved.size(); ++k) q.row(static_cast<Index>(k)) = p.row(moved[k]);
+      const std::vector<SurfacePoint> h = there.surface->closest_points(q);
+      for (std::size_t k = 0; k < moved.size(); ++k)
+        hits[static_cast<std::size_t>(moved[k])] = h[k];
+      std::vector<std::uint8_t> is_moved(static_cast<std::size_t>(n), 0);
+      for (Index v : moved) is_moved[static_cast<std::size_t>(v)] = 1;
+      const Triangles& F = m.faces();
+      std::vector<Index> around;
+      for (Index f = 0; f < F.rows(); ++f)
+        if (is_moved[static_cast<std::size_t>(F(f, 0))] ||
+            is_moved[static_cast<std::size_t>(F(f, 1))] ||
+            is_moved[static_cast<std::size_t>(F(f, 2))])
+          around.push_back(f);
+      centroid_closest_faces(m, *there.surface, faces, &around);
+    }
+    error = approximation_error(m, *there.mesh, hits).mean;
+    flipped = flipped_share(m, *there.mesh, faces);
   };
   // Tries of one side from these starts, registered together (stage by stage on one factor);
   // `defer`: stopped after the stages (RegistrationStart::defer_finish), measured there.
@@ -422,7 +461,7 @@ void SurfaceMapper::register_sides() {
     for (std::size_t k = 0; k < froms.size(); ++k) {
       Outcome& r = rs[k];
       r.stats = std::move(stats[k]);
-      measure(i, r.moved, r.error, r.flipped, r.hits);
+      measure(i, r.moved, r.error, r.flipped, r.hits, r.faces);
       r.accepted = w.keeps(r.flipped, r.error);
       s.registration[i].tries.push_back(
           {r.start, r.accepted, r.error, r.flipped, r.stats.seconds, 0});
@@ -442,7 +481,7 @@ void SurfaceMapper::register_sides() {
     out.start = start;
     // Both least-squares maps are measured: the keep rule compares the
     // registered M' with the better of the two, whichever it started from.
-    measure(i, x.mapped, out.error_before, out.flipped_before, w.enriched_hits);
+    measure(i, x.mapped, out.error_before, out.flipped_before, w.enriched_hits, w.enriched_faces);
     // Early-out: nothing to unfold and already on the surface (kSkipRegistrationError).
     if (out.error_before <= kSkipRegistrationError &&
         out.flipped_before <= kSkipRegistrationFlippedShare) {
@@ -453,7 +492,9 @@ void SurfaceMapper::register_sides() {
     }
     if (s.iterations > 0) {
       std::vector<SurfacePoint> unused;
-      measure(i, s.landmarks_only[i], out.error_landmarks_only, out.flipped_landmarks_only, unused);
+      std::vector<Index> unused_faces;
+      measure(i, s.landmarks_only[i], out.error_landmarks_only, out.flipped_landmarks_only, unused,
+              unused_faces);
     } else {  // no enrichment ran: the two are the same map
       out.error_landmarks_only = out.error_before;
       out.flipped_landmarks_only = out.flipped_before;
@@ -530,6 +571,7 @@ void SurfaceMapper::register_sides() {
     if (out.skipped) {
       s.mapped_hits[i] = std::move(w.enriched_hits);
       s.mapped_flipped[i] = out.flipped_before;
+      w.faces = std::move(w.enriched_faces);
       return;
     }
     int k = compared ? chosen[i] : 0;
@@ -539,7 +581,7 @@ void SurfaceMapper::register_sides() {
       c.stats = naming_numerical_errors(s.sides[i].mesh->source(),
                                         [&] { return w.system->finish_deferred(k, c.moved); });
       w.system->discard_deferred();
-      measure(i, c.moved, c.error, c.flipped, c.hits);
+      measure(i, c.moved, c.error, c.flipped, c.hits, c.faces);
       c.accepted = w.keeps(c.flipped, c.error);
       shown.accepted = c.accepted;
       shown.error_after = c.error;
@@ -567,9 +609,11 @@ void SurfaceMapper::register_sides() {
       s.sides[i].mapped = std::move(c.moved);
       s.mapped_hits[i] = std::move(c.hits);
       s.mapped_flipped[i] = c.flipped;
+      w.faces = std::move(c.faces);
     } else {
       s.mapped_hits[i] = std::move(w.enriched_hits);
       s.mapped_flipped[i] = out.flipped_before;
+      w.faces = std::move(w.enriched_faces);
     }
   });
   // The sides the post-passes below work on: registered, kept, with a registration system.
@@ -582,14 +626,16 @@ void SurfaceMapper::register_sides() {
   auto adopt_if_better = [&](Side i, Points& p, bool allow_equal_flips) {
     SideRegistration& out = s.registration[i];
     Scalar error = 0, flipped = 0;
-    std::vector<SurfacePoint> hits;
-    measure(i, p, error, flipped, hits);
+    std::vector<SurfacePoint> hits = s.mapped_hits[i];  // of the M' that p started from
+    std::vector<Index> faces = work[i].faces;
+    remeasure(i, p, s.sides[i].mapped, error, flipped, hits, faces);
     const bool fewer =
         allow_equal_flips ? flipped <= out.flipped_after : flipped < out.flipped_after;
     if (!fewer || error > work[i].error_limit()) return false;
     s.sides[i].mapped = std::move(p);
     s.mapped_hits[i] = std::move(hits);
     s.mapped_flipped[i] = flipped;
+    work[i].faces = std::move(faces);
     out.error_after = error;
     out.flipped_after = flipped;
     return true;
@@ -601,7 +647,7 @@ void SurfaceMapper::register_sides() {
       if (!refined(i)) return;
       Timer ut;
       Points p = s.sides[i].mapped;
-      const UntangleResult u = work[i].system->untangle(p);
+      const UntangleResult u = work[i].system->untangle(p, &work[i].faces);
       if (adopt_if_better(i, p, false)) s.registration[i].untangled = true;
       record_untangle(u, ut.seconds(), s.registration[i].stats);
     });
@@ -630,8 +676,9 @@ void SurfaceMapper::register_sides() {
       if (!works_on(i)) return;
       Timer ct;
       Points p = s.sides[i].mapped;
-      const ConsistencyResult c = averaging ? work[i].system->average_with(p, inverse[i])
-                                            : work[i].system->make_consistent(p, inverse[i]);
+      const ConsistencyResult c =
+          averaging ? work[i].system->average_with(p, inverse[i], &work[i].faces)
+                    : work[i].system->make_consistent(p, inverse[i], &work[i].faces);
       const bool kept = c.parts_kept > 0 && adopt_if_better(i, p, true);
       if (averaging) {
         s.registration[i].averaged = kept;

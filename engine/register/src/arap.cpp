@@ -228,13 +228,24 @@ void fit_rotations_at(const ArapModel& model, const Points& positions,
     rotations[static_cast<std::size_t>(i)] =
         closed_form ? closed_form_rotation(model, positions, i) : fit_rotation(model, positions, i);
   };
-  if (parallel && na > 4096) {
-    tbb::parallel_for(tbb::blocked_range<Index>(0, na, 1024),
+  if (parallel && na > 512) {
+    tbb::parallel_for(tbb::blocked_range<Index>(0, na, 256),
                       [&](const tbb::blocked_range<Index>& r) {
                         for (Index a = r.begin(); a < r.end(); ++a) fit(a);
                       });
   } else {
     for (Index a = 0; a < na; ++a) fit(a);
+  }
+}
+
+void for_each_row(Index m, bool parallel, const std::function<void(Index)>& body) {
+  if (parallel && m > 512) {
+    tbb::parallel_for(tbb::blocked_range<Index>(0, m, 256),
+                      [&](const tbb::blocked_range<Index>& r) {
+                        for (Index k = r.begin(); k < r.end(); ++k) body(k);
+                      });
+  } else {
+    for (Index k = 0; k < m; ++k) body(k);
   }
 }
 

@@ -54,7 +54,8 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
                                   const std::vector<std::uint8_t>& locked,
                                   const std::vector<SurfacePoint>& inverse,
                                   const CorrespondenceOptions& copts,
-                                  const ConsistencyOptions& options) {
+                                  const ConsistencyOptions& options,
+                                  const std::vector<Index>* centroid_faces) {
   const Index n = source.num_vertices();
   const Triangles& F = source.faces();
   const Index nf = F.rows();
@@ -74,7 +75,9 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
   for (Index i = 0; i < n; ++i)
     if (inverse[static_cast<std::size_t>(i)].found())
       B.row(i) = inverse[static_cast<std::size_t>(i)].point;
-  std::vector<std::uint8_t> flipped = flipped_faces(F, P, target);
+  std::vector<std::uint8_t> flipped = centroid_faces != nullptr
+                                          ? flipped_faces(F, P, target, *centroid_faces)
+                                          : flipped_faces(F, P, target);
   auto count = [](const std::vector<std::uint8_t>& v) {
     Index c = 0;
     for (std::uint8_t x : v) c += x != 0;
@@ -180,6 +183,9 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
   auto fit_all = [&] { fit_rotations_at(model, P, active, true, options.parallel, R); };
   const Points before = P;
   Matrix rhs(m, 3), x(m, 3);
+  // Every solve below (3a, the stages of 3b, the on-sheet pass) factorizes a matrix of the same
+  // free vertices, i.e. one pattern: one ordering for all of them.
+  SharedAnalysis analysis;
   // 3a. Soft targets: the disagreeing vertices towards their inverse estimates.
   if (options.target_iterations > 0) {
     Vector extra(m);
@@ -188,16 +194,16 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
       extra[k] = (pulled[static_cast<std::size_t>(i)] ? options.target_weight * share[i] : 0) + tie;
     }
     CholeskySolver solver;
-    solver.compute(arap_free_matrix(model, free, local, extra));
+    solver.compute(arap_free_matrix(model, free, local, extra), analysis);
     for (int it = 0; it < options.target_iterations; ++it) {
       fit_all();
-      for (Index k = 0; k < m; ++k) {
+      for_each_row(m, options.parallel, [&](Index k) {
         const Index i = free[static_cast<std::size_t>(k)];
         Vec3 b = arap_rhs_at(model, R, i) + tie * P.row(i).transpose();
         if (pulled[static_cast<std::size_t>(i)])
           b += options.target_weight * share[i] * B.row(i).transpose();
         rhs.row(k) = minus_held_neighbours(model, P, local, i, b).transpose();
-      }
+      });
       solver.solve(rhs, x);
       for (Index k = 0; k < m; ++k) P.row(free[static_cast<std::size_t>(k)]) = x.row(k);
     }
@@ -220,14 +226,14 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
     for (Index k = 0; k < m; ++k)
       extra[k] = lambda * share[free[static_cast<std::size_t>(k)]] + tie;
     CholeskySolver solver;
-    solver.compute(arap_free_matrix(model, free, local, extra));
+    solver.compute(arap_free_matrix(model, free, local, extra), analysis);
     const int iters = per_stage + (stage < extra_iterations ? 1 : 0);
     for (int it = 0; it < iters; ++it) {
       const Points normals = vertex_normals(P, F);
       const Correspondences corr =
           find_correspondences(target, P, normals, copts, flags, options.parallel);
       fit_all();
-      for (Index k = 0; k < m; ++k) {
+      for_each_row(m, options.parallel, [&](Index k) {
         const Index i = free[static_cast<std::size_t>(k)];
         // The first inverse_stages stages pull the trusted vertices to their inverse estimates.
         const bool to_inverse =
@@ -237,7 +243,7 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
         const Vec3 b =
             arap_rhs_at(model, R, i) + tie * P.row(i).transpose() + lambda * share[i] * c;
         rhs.row(k) = minus_held_neighbours(model, P, local, i, b).transpose();
-      }
+      });
       solver.solve(rhs, x);
       for (Index k = 0; k < m; ++k) P.row(free[static_cast<std::size_t>(k)]) = x.row(k);
     }
@@ -255,10 +261,21 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
   }
   if (options.on_sheet_pass)
     move_onto_own_sheet(source, topo, target, P, &model, held, copts, options.on_sheet,
-                        options.parallel);
+                        options.parallel, nullptr, &analysis);
 
   // 4. The guard, part by part.
-  const std::vector<std::uint8_t> flipped_now = flipped_faces(F, P, target);
+  // Only the faces around the free vertices are read below (a face has at most one part's
+  // vertices), so only they are tested again; the others keep the flags from the start.
+  std::vector<std::uint8_t> flipped_now = flipped;
+  {
+    std::vector<Index> around;
+    ++stamp;
+    for (Index i : free)
+      for (Index f : faces_of.row(i))
+        if (face_stamp[static_cast<std::size_t>(f)] != stamp)
+          face_stamp[static_cast<std::size_t>(f)] = stamp, around.push_back(f);
+    retest_flipped_faces(F, P, target, around, flipped_now);
+  }
   const std::vector<std::uint8_t> folds_was = folded_face_flags(source, topo, before);
   const std::vector<std::uint8_t> folds_now = folded_face_flags(source, topo, P);
   const Vector d1 = disagreement(P, inverse, T);

@@ -135,11 +135,11 @@ FoldRepairResult repair_folds(const Mesh& source, const EdgeTopology& topo, cons
     Matrix rhs(m, 3), x(m, 3);
     for (int it = 0; it < options.iterations; ++it) {
       fit_rotations_at(model, P, active, false, options.parallel, R);
-      for (Index k = 0; k < m; ++k) {
+      for_each_row(m, options.parallel, [&](Index k) {
         const Index i = free[static_cast<std::size_t>(k)];
         const Vec3 b = arap_rhs_at(model, R, i) + tie * P.row(i).transpose();
         rhs.row(k) = minus_held_neighbours(model, P, local, i, b).transpose();
-      }
+      });
       solver.solve(rhs, x);
       for (Index k = 0; k < m; ++k) P.row(free[static_cast<std::size_t>(k)]) = x.row(k);
     }

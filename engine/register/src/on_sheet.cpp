@@ -39,7 +39,7 @@ Points face_normals(const Points& V, const Triangles& F) {
 Points solve_stage(const Mesh& source, const ArapModel& model, const TargetSurface& target,
                    const Points& P0, const std::vector<std::uint8_t>& flags,
                    const CorrespondenceOptions& copts, const OnSheetOptions& options, bool parallel,
-                   OnSheetCache* cache) {
+                   OnSheetCache* cache, SharedAnalysis* analysis) {
   const Index n = source.num_vertices();
   Vector area = vertex_areas(source);
   area /= std::max(area.sum(), 1e-300);
@@ -59,7 +59,11 @@ Points solve_stage(const Mesh& source, const ArapModel& model, const TargetSurfa
     for (Index k = 0; k < m; ++k)
       extra[k] = options.data_weight * area[free[static_cast<std::size_t>(k)]] + tie;
     own = std::make_unique<CholeskySolver>();
-    own->compute(arap_free_matrix(model, free, local, extra));
+    const SparseMatrix A = arap_free_matrix(model, free, local, extra);
+    if (analysis != nullptr)
+      own->compute(A, *analysis);
+    else
+      own->compute(A);
     if (cache != nullptr) {
       cache->solver = std::move(own);
       ++cache->factorizations;
@@ -88,14 +92,14 @@ Points solve_stage(const Mesh& source, const ArapModel& model, const TargetSurfa
       R = fit_rotations(model, P, parallel);
     } else {
       R.assign(static_cast<std::size_t>(n), Eigen::Matrix3d::Identity());
-      for (Index i : needed) R[static_cast<std::size_t>(i)] = fit_rotation(model, P, i);
+      fit_rotations_at(model, P, needed, false, parallel, R);  // fit_rotation()'s, in parallel
     }
-    for (Index k = 0; k < m; ++k) {
+    for_each_row(m, parallel, [&](Index k) {
       const Index i = free[static_cast<std::size_t>(k)];
       const Vec3 b = arap_rhs_at(model, R, i) + tie * P.row(i).transpose() +
                      options.data_weight * area[i] * corr.targets.row(i).transpose();
       rhs.row(k) = minus_held_neighbours(model, P, local, i, b).transpose();
-    }
+    });
     solver.solve(rhs, x);
     for (Index k = 0; k < m; ++k) P.row(free[static_cast<std::size_t>(k)]) = x.row(k);
   }
@@ -108,7 +112,7 @@ OnSheetResult move_onto_own_sheet(const Mesh& source, const EdgeTopology& topo,
                                   const TargetSurface& target, Points& P, const ArapModel* model,
                                   const std::vector<std::uint8_t>& locked,
                                   const CorrespondenceOptions& copts, const OnSheetOptions& options,
-                                  bool parallel, OnSheetCache* cache) {
+                                  bool parallel, OnSheetCache* cache, SharedAnalysis* analysis) {
   const Index n = source.num_vertices();
   if (P.rows() != n || (!locked.empty() && static_cast<Index>(locked.size()) != n) ||
       (model != nullptr && model->rest.rows() != n))
@@ -235,7 +239,7 @@ OnSheetResult move_onto_own_sheet(const Mesh& source, const EdgeTopology& topo,
   if (model != nullptr && options.solve_iterations > 0 && options.data_weight > 0) {
     // A last stiff stage: ARAP with the data term at data_weight, the locked vertices fixed.
     const Points goal =
-        solve_stage(source, *model, target, P, flags, copts, options, parallel, cache);
+        solve_stage(source, *model, target, P, flags, copts, options, parallel, cache, analysis);
     for (Index i = 0; i < n; ++i)
       go[static_cast<std::size_t>(i)] = !(flags[static_cast<std::size_t>(i)] & kSkipVertex);
     result.undone += guarded_move(goal, go);

@@ -765,7 +765,8 @@ int RegistrationSystem::deferred() const {
   return impl_ ? static_cast<int>(impl_->deferred.size()) : 0;
 }
 
-UntangleResult RegistrationSystem::untangle(Points& positions) const {
+UntangleResult RegistrationSystem::untangle(Points& positions,
+                                            const std::vector<Index>* centroid_faces) const {
   if (!impl_) throw UsageError("RegistrationSystem: used after a move");
   const Impl& m = *impl_;
   check_positions(m.source, positions);
@@ -776,7 +777,7 @@ UntangleResult RegistrationSystem::untangle(Points& positions) const {
   uo.repair_folds = m.o.repair_folds;
   uo.fold_repair = m.o.fold_repair;
   return untangle_flipped_regions(m.source, m.topo, m.surface, m.model, positions, m.locked,
-                                  m.o.correspondences, uo);
+                                  m.o.correspondences, uo, centroid_faces);
 }
 
 RelaxResult RegistrationSystem::relax(Points& positions) const {
@@ -787,19 +788,22 @@ RelaxResult RegistrationSystem::relax(Points& positions) const {
 }
 
 ConsistencyResult RegistrationSystem::make_consistent(
-    Points& positions, const std::vector<SurfacePoint>& inverse) const {
-  return consistent(positions, inverse, 0);
+    Points& positions, const std::vector<SurfacePoint>& inverse,
+    const std::vector<Index>* centroid_faces) const {
+  return consistent(positions, inverse, 0, centroid_faces);
 }
 
 ConsistencyResult RegistrationSystem::average_with(Points& positions,
-                                                   const std::vector<SurfacePoint>& inverse) const {
+                                                   const std::vector<SurfacePoint>& inverse,
+                                                   const std::vector<Index>* centroid_faces) const {
   if (!impl_) throw UsageError("RegistrationSystem: used after a move");
-  return consistent(positions, inverse, impl_->o.average_weight);
+  return consistent(positions, inverse, impl_->o.average_weight, centroid_faces);
 }
 
 ConsistencyResult RegistrationSystem::consistent(Points& positions,
                                                  const std::vector<SurfacePoint>& inverse,
-                                                 Scalar average) const {
+                                                 Scalar average,
+                                                 const std::vector<Index>* centroid_faces) const {
   if (!impl_) throw UsageError("RegistrationSystem: used after a move");
   const Impl& m = *impl_;
   check_positions(m.source, positions);
@@ -811,7 +815,7 @@ ConsistencyResult RegistrationSystem::consistent(Points& positions,
   co.on_sheet = m.o.on_sheet;
   co.average = average;
   return lsmap::make_consistent(m.source, m.topo, m.surface, m.model, positions, m.locked, inverse,
-                                m.o.correspondences, co);
+                                m.o.correspondences, co, centroid_faces);
 }
 
 int RegistrationSystem::analyses() const { return impl_ ? impl_->analyses : 0; }

@@ -78,6 +78,28 @@ std::vector<std::uint8_t> flipped_faces(const Triangles& F, const Points& P,
   return out;
 }
 
+std::vector<std::uint8_t> flipped_faces(const Triangles& F, const Points& P,
+                                        const TargetSurface& target,
+                                        const std::vector<Index>& centroid_faces) {
+  if (static_cast<Index>(centroid_faces.size()) != F.rows())
+    throw_input_error("flipped_faces", "",
+                      "expected one centroid face per face (" + std::to_string(F.rows()) + ")");
+  const Scalar orientation = orientation_of(F, P, target);
+  const Mesh& t = *target.mesh;
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(F.rows()), 0);
+  for (Index f = 0; f < F.rows(); ++f) {
+    const Index g = centroid_faces[static_cast<std::size_t>(f)];
+    const Vec3 theirs = g >= 0 ? face_normal(t.vertices(), t.faces(), g) : Vec3(Vec3::Zero());
+    out[static_cast<std::size_t>(f)] = orientation * face_normal(P, F, f).dot(theirs) < 0;
+  }
+  return out;
+}
+
+void retest_flipped_faces(const Triangles& F, const Points& P, const TargetSurface& target,
+                          const std::vector<Index>& listed, std::vector<std::uint8_t>& flags) {
+  test_faces(F, P, target, orientation_of(F, P, target), listed, flags);
+}
+
 namespace {
 
 // A connected part of a round's free vertices (in W's graph), with the held vertices its restart
@@ -100,6 +122,9 @@ struct Solve {
   Scalar tie;                            // keeps a part touching no held vertex definite
   std::vector<Eigen::Matrix3d> R;        // rotations, one per vertex
   std::vector<Index> local;              // a free vertex's row, -1 when held
+  // The ordering of a round's free-vertex matrix: its warm-up, stages and on-sheet pass all
+  // factorize one pattern (arap_free_matrix of the same free vertices), so it is analyzed once.
+  SharedAnalysis analysis;
 };
 
 // The pairs of the listed free vertices searched along their normals only (search_along_normal,
@@ -165,14 +190,15 @@ bool solve_parts(Solve& s, const std::vector<const Part*>& parts, bool along_nor
   // Pure ARAP: the restarted parts bend onto their rims.
   if (o.warmup_iterations > 0) {
     CholeskySolver solver;
-    solver.compute(arap_free_matrix(s.model, free, s.local, Vector::Constant(m, s.tie)));
+    solver.compute(arap_free_matrix(s.model, free, s.local, Vector::Constant(m, s.tie)),
+                   s.analysis);
     for (int it = 0; it < o.warmup_iterations; ++it) {
       fit_all();
-      for (Index k = 0; k < m; ++k) {
+      for_each_row(m, o.parallel, [&](Index k) {
         const Index i = free[static_cast<std::size_t>(k)];
         const Vec3 b = arap_rhs_at(s.model, s.R, i) + s.tie * P.row(i).transpose();
         rhs.row(k) = minus_held_neighbours(s.model, P, s.local, i, b).transpose();
-      }
+      });
       solver.solve(rhs, x);
       for (Index k = 0; k < m; ++k) P.row(free[static_cast<std::size_t>(k)]) = x.row(k);
     }
@@ -193,7 +219,7 @@ bool solve_parts(Solve& s, const std::vector<const Part*>& parts, bool along_nor
     for (Index k = 0; k < m; ++k)
       extra_diag[k] = lambda * s.share[free[static_cast<std::size_t>(k)]] + s.tie;
     CholeskySolver solver;
-    solver.compute(arap_free_matrix(s.model, free, s.local, extra_diag));
+    solver.compute(arap_free_matrix(s.model, free, s.local, extra_diag), s.analysis);
     const int iters = per_stage + (stage < extra ? 1 : 0);
     for (int it = 0; it < iters; ++it) {
       const Points normals = vertex_normals(P, s.source.faces());
@@ -203,12 +229,12 @@ bool solve_parts(Solve& s, const std::vector<const Part*>& parts, bool along_nor
         targets = find_correspondences(s.target, P, normals, s.copts, flags, o.parallel).targets;
       }
       fit_all();
-      for (Index k = 0; k < m; ++k) {
+      for_each_row(m, o.parallel, [&](Index k) {
         const Index i = free[static_cast<std::size_t>(k)];
         const Vec3 b = arap_rhs_at(s.model, s.R, i) + s.tie * P.row(i).transpose() +
                        lambda * s.share[i] * targets.row(i).transpose();
         rhs.row(k) = minus_held_neighbours(s.model, P, s.local, i, b).transpose();
-      }
+      });
       solver.solve(rhs, x);
       for (Index k = 0; k < m; ++k) P.row(free[static_cast<std::size_t>(k)]) = x.row(k);
     }
@@ -229,7 +255,7 @@ bool solve_parts(Solve& s, const std::vector<const Part*>& parts, bool along_nor
   }
   if (o.on_sheet_pass)
     move_onto_own_sheet(s.source, s.topo, s.target, P, &s.model, held, s.copts, o.on_sheet,
-                        o.parallel);
+                        o.parallel, nullptr, &s.analysis);
   return true;
 }
 
@@ -239,7 +265,8 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
                                         const TargetSurface& target, const ArapModel& model,
                                         Points& P, const std::vector<std::uint8_t>& locked,
                                         const CorrespondenceOptions& copts,
-                                        const UntangleOptions& options) {
+                                        const UntangleOptions& options,
+                                        const std::vector<Index>* centroid_faces) {
   const Index n = source.num_vertices();
   if (P.rows() != n || model.rest.rows() != n ||
       (!locked.empty() && static_cast<Index>(locked.size()) != n))
@@ -251,7 +278,9 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
   const Index nf = F.rows();
   if (nf == 0 || n == 0) return result;
 
-  std::vector<std::uint8_t> flipped = flipped_faces(F, P, target);
+  std::vector<std::uint8_t> flipped = centroid_faces != nullptr
+                                          ? flipped_faces(F, P, target, *centroid_faces)
+                                          : flipped_faces(F, P, target);
   // Kept for the whole untangle (a region's moves do not change how the meshes are wound), and
   // only the faces around a round's free vertices are tested again.
   const Scalar orientation = orientation_of(F, P, target);
@@ -274,7 +303,8 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
           {},
           1e-8 * model.mean_weight,
           std::vector<Eigen::Matrix3d>(static_cast<std::size_t>(n), Eigen::Matrix3d::Identity()),
-          std::vector<Index>(static_cast<std::size_t>(n), -1)};
+          std::vector<Index>(static_cast<std::size_t>(n), -1),
+          {}};
   s.share /= std::max(s.share.sum(), 1e-300);
   s.base_flags.assign(static_cast<std::size_t>(n), 0);
   for (Index e = 0; e < topo.num_edges(); ++e)

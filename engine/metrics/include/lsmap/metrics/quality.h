@@ -2,6 +2,8 @@
 /// @file quality.h
 /// Triangle shape quality and flipped-triangle share (DESIGN §4).
 
+#include <vector>
+
 #include "lsmap/mesh/mesh.h"
 
 namespace lsmap {
@@ -53,5 +55,19 @@ Scalar flipped_share(const Mesh& mapped, const Mesh& target);
 /// per side). `target_index` must index `target`.
 /// @throws InputError as flipped_share().
 Scalar flipped_share(const Mesh& mapped, const Mesh& target, const SurfaceIndex& target_index);
+
+/// flipped_share()'s queries: for every face of `mapped`, the face of `target_index`'s mesh
+/// closest to the face's centroid (-1 where none is found). With `faces`, only those entries of
+/// `closest` (which must then have one per face of `mapped` already) are queried again, the
+/// others kept: after a change of some vertices, the faces around them are all that can differ
+/// (each query depends on its centroid alone), so the answer is the full one.
+/// @throws InputError if `closest` has the wrong size for an update or a face is out of range.
+void centroid_closest_faces(const Mesh& mapped, const SurfaceIndex& target_index,
+                            std::vector<Index>& closest, const std::vector<Index>* faces = nullptr);
+
+/// flipped_share() from centroid_closest_faces()' answer for `mapped` (the same test and the
+/// same value as flipped_share(mapped, target, index), without its queries).
+/// @throws InputError as flipped_share(), or if `closest` does not have one entry per face.
+Scalar flipped_share(const Mesh& mapped, const Mesh& target, const std::vector<Index>& closest);
 
 }  // namespace lsmap

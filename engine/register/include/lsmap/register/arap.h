@@ -6,6 +6,7 @@
 /// The global step's matrix is the weighted graph Laplacian W (W_ii = sum_j w_ij, W_ij = -w_ij);
 /// its right-hand side is arap_rhs(). Used by register_surface() and the fold repair.
 
+#include <functional>
 #include <vector>
 
 #include "lsmap/mesh/mesh.h"
@@ -67,6 +68,11 @@ std::vector<Eigen::Matrix3d> closed_form_rotations(const ArapModel& model, const
 void fit_rotations_at(const ArapModel& model, const Points& positions,
                       const std::vector<Index>& vertices, bool closed_form, bool parallel,
                       std::vector<Eigen::Matrix3d>& rotations);
+
+/// Calls body(k) for every k in [0, m): in parallel (TBB) when `parallel` and m is long enough to
+/// pay for it (more than 512), else in order. For per-row work whose rows do not depend on each
+/// other (the local re-solves' right-hand sides), so the result is the same either way.
+void for_each_row(Index m, bool parallel, const std::function<void(Index)>& body);
 
 /// Global step's right-hand side: b_i = sum_j w_ij / 2 (R_i + R_j)(x_i - x_j), so that
 /// W p = b minimises E for fixed rotations (with whatever other terms the caller adds).

@@ -107,6 +107,9 @@ struct ConsistencyResult {
 ///    together, its mean disagreement drops and its distance to the target does not grow beyond
 ///    the slack; else its vertices go back exactly.
 /// A map that agrees with the inverse everywhere (no region) is left bit-identical.
+/// `centroid_faces` (optional): the target faces nearest the face centroids of `positions` as
+/// given (centroid_closest_faces(), lsmap/metrics/quality.h), so that its flipped faces are not
+/// queried again; the result is the same.
 /// @throws InputError if positions, locked or inverse do not have one entry per source vertex.
 /// @throws NumericalError if a region's system cannot be factorized.
 ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topology,
@@ -114,6 +117,7 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topolo
                                   Points& positions, const std::vector<std::uint8_t>& locked,
                                   const std::vector<SurfacePoint>& inverse,
                                   const CorrespondenceOptions& correspondences,
-                                  const ConsistencyOptions& options = {});
+                                  const ConsistencyOptions& options = {},
+                                  const std::vector<Index>* centroid_faces = nullptr);
 
 }  // namespace lsmap

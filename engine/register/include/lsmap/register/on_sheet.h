@@ -62,6 +62,7 @@ struct OnSheetResult {
 };
 
 class CholeskySolver;
+class SharedAnalysis;
 
 /// The factorization of the pass's stiff stage (the free vertices' ARAP matrix plus the data
 /// term at `data_weight`), which depends on the source, the model, the locked vertices and
@@ -84,13 +85,17 @@ struct OnSheetCache {
 /// vertices that never move. Source boundary vertices may land on the target's rim. `model`
 /// (optional: the registration's ARAP model of source) is needed for solve_iterations.
 /// `cache` (optional): the stiff stage's factorization, reused when it holds one, else filled
-/// (OnSheetCache); the result is the same bit for bit either way.
+/// (OnSheetCache); the result is the same bit for bit either way. `analysis` (optional): the
+/// stiff stage's matrix is analyzed through it (CholeskySolver::compute(A, shared)), so a caller
+/// that factorizes other matrices of the same free vertices (the region untangle's solves) orders
+/// that pattern once; the same factor, and the same result, as without it.
 /// @throws InputError if positions or locked do not have one row per source vertex.
 OnSheetResult move_onto_own_sheet(const Mesh& source, const EdgeTopology& topology,
                                   const TargetSurface& target, Points& positions,
                                   const ArapModel* model, const std::vector<std::uint8_t>& locked,
                                   const CorrespondenceOptions& correspondences,
                                   const OnSheetOptions& options = {}, bool parallel = true,
-                                  OnSheetCache* cache = nullptr);
+                                  OnSheetCache* cache = nullptr,
+                                  SharedAnalysis* analysis = nullptr);
 
 }  // namespace lsmap

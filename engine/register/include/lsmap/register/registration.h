@@ -363,8 +363,11 @@ class RegistrationSystem {
   /// repair options) of `positions` (a registered M' of this system's source), on this system's
   /// model, target and locked vertices (the landmarks never move). Whatever untangle_regions
   /// says: the caller decides.
+  /// `centroid_faces` (optional): the target faces nearest the face centroids of `positions`
+  /// (untangle_flipped_regions()'s, the same result).
   /// @throws InputError if positions does not have one finite row per source vertex.
-  UntangleResult untangle(Points& positions) const;
+  UntangleResult untangle(Points& positions,
+                          const std::vector<Index>* centroid_faces = nullptr) const;
   /// The surface relaxation (relax.h, options().relax) of `positions` (a registered M' of this
   /// system's source), on this system's model, target and locked vertices.
   /// @throws UsageError after a move; InputError if positions has the wrong row count.
@@ -373,18 +376,20 @@ class RegistrationSystem {
   /// parallelism and fold repair options) of `positions` (a registered M' of this system's
   /// source) towards `inverse` (inverse_estimate(): one point on the target per source vertex),
   /// on this system's model, target and locked vertices. Whatever consistency_pass says.
+  /// `centroid_faces` (optional): as untangle()'s (make_consistent()'s, the same result).
   /// @throws InputError if positions or inverse do not have one entry per source vertex.
-  ConsistencyResult make_consistent(Points& positions,
-                                    const std::vector<SurfacePoint>& inverse) const;
+  ConsistencyResult make_consistent(Points& positions, const std::vector<SurfacePoint>& inverse,
+                                    const std::vector<Index>* centroid_faces = nullptr) const;
   /// The averaging pass (make_consistent() with ConsistencyOptions::average =
   /// options().average_weight): `positions` re-solved towards the midpoint of itself and
   /// `inverse`. Whatever average_pass says.
   /// @throws InputError if positions or inverse do not have one entry per source vertex.
-  ConsistencyResult average_with(Points& positions, const std::vector<SurfacePoint>& inverse) const;
+  ConsistencyResult average_with(Points& positions, const std::vector<SurfacePoint>& inverse,
+                                 const std::vector<Index>* centroid_faces = nullptr) const;
 
  private:
   ConsistencyResult consistent(Points& positions, const std::vector<SurfacePoint>& inverse,
-                               Scalar average) const;
+                               Scalar average, const std::vector<Index>* centroid_faces) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
   double setup_seconds_ = 0;  ///< the constructor's, until a start has been charged with it

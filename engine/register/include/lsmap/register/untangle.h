@@ -104,16 +104,33 @@ struct UntangleResult {
 std::vector<std::uint8_t> flipped_faces(const Triangles& faces, const Points& positions,
                                         const TargetSurface& target);
 
+/// flipped_faces() from the target faces nearest the centroids, already found (one per face, -1
+/// for none: centroid_closest_faces() of lsmap/metrics/quality.h through target.index): the same
+/// flags, without the queries.
+/// @throws InputError if centroid_faces does not have one entry per face.
+std::vector<std::uint8_t> flipped_faces(const Triangles& faces, const Points& positions,
+                                        const TargetSurface& target,
+                                        const std::vector<Index>& centroid_faces);
+
+/// flipped_faces()' test (with the orientation of `positions` as they are) on the listed faces
+/// only, into their entries of `flags` (one per face); the other entries are left as they are.
+void retest_flipped_faces(const Triangles& faces, const Points& positions,
+                          const TargetSurface& target, const std::vector<Index>& listed,
+                          std::vector<std::uint8_t>& flags);
+
 /// The region untangle (see the file comment) on `positions` (one row per vertex of `source`,
 /// `topology` = edges(source), `model` the registration's ARAP model of source). `locked`
 /// (one entry per vertex, or empty): 1 = never moved. Pairs with `correspondences` (the
-/// registration's), the normals of the current positions.
+/// registration's), the normals of the current positions. `centroid_faces` (optional): the
+/// target faces nearest the face centroids of `positions` as given (centroid_closest_faces()),
+/// so that the flipped faces are not queried again; the result is the same.
 /// @throws InputError if positions, locked or the model do not have one row per source vertex.
 /// @throws NumericalError if a region's system cannot be factorized.
 UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& topology,
                                         const TargetSurface& target, const ArapModel& model,
                                         Points& positions, const std::vector<std::uint8_t>& locked,
                                         const CorrespondenceOptions& correspondences,
-                                        const UntangleOptions& options = {});
+                                        const UntangleOptions& options = {},
+                                        const std::vector<Index>* centroid_faces = nullptr);
 
 }  // namespace lsmap
