@@ -387,6 +387,34 @@ bool same_bits(const Points& a, const Points& b) {
   return a.rows() == b.rows() && a.cols() == b.cols() && (a.array() == b.array()).all();
 }
 
+TEST(RegistrationSystem, StartsSideBySideGiveExactlyWhatStartsInTurnGive) {
+  // With `parallel` the starts of a stage run side by side (each its own state and scratch, the
+  // stage's factor shared and only read); without it one after the other. The maps and the
+  // counts must be the same to the last bit.
+  const BentStrip s;
+  const SurfaceIndex index(s.target);
+  RegistrationOptions o;
+  o.iterations = 10;
+  const Points ls = s.ls_start(), flat = s.source.vertices();
+  std::vector<Points> maps[2];
+  std::vector<RegistrationStats> stats[2];
+  for (int k = 0; k < 2; ++k) {
+    o.parallel = k == 1;
+    RegistrationSystem system(s.source, s.target, index, s.fixed, s.fixed_targets, o);
+    maps[k] = {ls, flat};
+    stats[k] = system.register_starts({{&maps[k][0], -1}, {&maps[k][1], 12}});
+    EXPECT_EQ(system.factorizations(), 4 + 1);
+  }
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_TRUE(same_bits(maps[0][j], maps[1][j])) << j;
+    EXPECT_EQ(stats[0][j].iterations, stats[1][j].iterations);
+    EXPECT_EQ(stats[0][j].queries, stats[1][j].queries);
+    EXPECT_EQ(stats[0][j].folds_after, stats[1][j].folds_after);
+    EXPECT_EQ(stats[0][j].mean_distance, stats[1][j].mean_distance);
+  }
+  EXPECT_FALSE(same_bits(maps[1][0], maps[1][1]));
+}
+
 TEST(RegistrationSystem, StartsTogetherGiveExactlyWhatSeparateRegistrationsGive) {
   // The pipeline's `best` start: one side registered from a least-squares map and from the mesh
   // itself with a warm-up, then a retry from a third start. Through one system the analysis is

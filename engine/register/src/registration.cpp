@@ -1,5 +1,9 @@
 #include "lsmap/register/registration.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -355,11 +359,13 @@ struct RegistrationSystem::Impl {
     std::vector<std::uint8_t> frozen;
     Correspondences corr;
     int done = 0;
+    Matrix rhs, x;  // scratch of an iteration (each start its own: the starts of a stage may run
+                    // side by side)
   };
 
   void factorize_stage(int stage);
   void warm_up(Run& r, bool proximal);
-  void iterate(Run& r, const std::vector<std::uint8_t>& members, int count);
+  void iterate(Run& r, const std::vector<std::uint8_t>& members, int count, bool report);
   void finish(Run& r);
   std::vector<RegistrationStats> run(const std::vector<RegistrationStart>& starts,
                                      double shared_seconds);
@@ -384,13 +390,14 @@ struct RegistrationSystem::Impl {
   CholeskySolver solver;
   std::vector<Run> deferred;    // starts after their stages, waiting for finish_deferred()
   OnSheetCache on_sheet_cache;  // the on-sheet pass's stiff stage, the same for every start
-  Matrix rhs, x;                // scratch of an iteration
   int analyses = 0, factorizations = 0;
 };
 
 // `count` iterations of one start in the current stage (whose factor the solver holds).
-void RegistrationSystem::Impl::iterate(Run& r, const std::vector<std::uint8_t>& members,
-                                       int count) {
+void RegistrationSystem::Impl::iterate(Run& r, const std::vector<std::uint8_t>& members, int count,
+                                       bool report) {
+  Matrix& rhs = r.rhs;
+  Matrix& x = r.x;
   const Triangles& F = source.faces();
   RegistrationStats& stats = r.stats;
   Points& positions = *r.P;
@@ -469,7 +476,7 @@ void RegistrationSystem::Impl::iterate(Run& r, const std::vector<std::uint8_t>& 
     stats.solve_seconds += part.seconds();
     stats.iteration_seconds.push_back(it.seconds());
     ++r.done;
-    report_progress(o.progress, "register", r.done, o.iterations);
+    if (report) report_progress(o.progress, "register", r.done, o.iterations);
     // Converged within this stage: the remaining iterations would move nothing that matters.
     if (o.stop_displacement > 0 && moved <= r.stop_length) {
       stats.stopped_early += count - 1 - k;
@@ -497,6 +504,8 @@ void RegistrationSystem::Impl::factorize_stage(int stage) {
 // until warmup_stop_displacement or r.warmup iterations.
 void RegistrationSystem::Impl::warm_up(Run& r, bool proximal) {
   Points& positions = *r.P;
+  Matrix& rhs = r.rhs;
+  Matrix& x = r.x;
   Scalar mean_edge = 0;  // of the start: the stop rule's unit
   for (Index e = 0; e < topo.num_edges(); ++e)
     mean_edge += (positions.row(topo.endpoints(e, 0)) - positions.row(topo.endpoints(e, 1))).norm();
@@ -620,8 +629,10 @@ std::vector<RegistrationStats> RegistrationSystem::Impl::run(
     }
     own[s] += own_t.seconds();
   }
-  rhs.resize(n, 3);
-  x.resize(n, 3);
+  for (Run& r : runs) {
+    r.rhs.resize(n, 3);
+    r.x.resize(n, 3);
+  }
 
   // The warm-ups (ARAP with the landmarks alone), all on one factor: W + hard, or, with
   // warmup_shares_stage_factor, the first stage's (made here and kept for the first stage).
@@ -681,10 +692,24 @@ std::vector<RegistrationStats> RegistrationSystem::Impl::run(
     }
     const std::vector<std::uint8_t>& members = stage < o.coarse_stages ? coarse_flags : fine_flags;
     const int count = per_stage + (stage < extra ? 1 : 0);
-    for (std::size_t s = 0; s < runs.size(); ++s) {
+    // The starts' iterations of a stage are independent (each its own state and scratch, the
+    // factor only read): with `parallel` they run side by side, so that one start's serial parts
+    // (the solve, the normals) overlap the other's parallel ones; the same results either way.
+    const bool side_by_side = o.parallel && runs.size() > 1;
+    auto one = [&](std::size_t s) {
       Timer own_t;
-      iterate(runs[s], members, count);
+      iterate(runs[s], members, count, !side_by_side || s == 0);
       own[s] += own_t.seconds();
+    };
+    if (side_by_side) {
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, runs.size(), 1),
+          [&](const tbb::blocked_range<std::size_t>& b) {
+            for (std::size_t s = b.begin(); s < b.end(); ++s) one(s);
+          },
+          tbb::simple_partitioner());
+    } else {
+      for (std::size_t s = 0; s < runs.size(); ++s) one(s);
     }
   }
   for (std::size_t s = 0; s < runs.size(); ++s) {
@@ -706,6 +731,8 @@ std::vector<RegistrationStats> RegistrationSystem::Impl::run(
     stats.push_back(st);
     if (starts[s].defer_finish) {
       runs[s].P = nullptr;  // the caller's object may move; finish_deferred() is told where
+      runs[s].rhs.resize(0, 3);
+      runs[s].x.resize(0, 3);
       deferred.push_back(std::move(runs[s]));
     }
   }
