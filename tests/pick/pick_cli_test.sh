@@ -35,8 +35,9 @@ start() {
     --save-dir "$tmp/saves" \
     --threads 2 >"$tmp/stdout" 2>"$tmp/stderr" &
   pid=$!
-  for _ in $(seq 100); do
-    [[ -s "$tmp/stdout" ]] && break
+  # Up to 30 s for the whole first line (a loaded 2-core CI machine runs other tests beside it).
+  for _ in $(seq 300); do
+    [[ "$(wc -l <"$tmp/stdout")" -ge 1 ]] && break
     sleep 0.1
   done
   line="$(head -n1 "$tmp/stdout")"
