@@ -193,25 +193,19 @@ void evaluate_side(const char* name, const Mesh& S, const Mesh& T, const Points&
       }
       return sum / counted;
     };
-    // The midpoint of both candidates in every region (not projected onto T).
-    Scalar mid = 0;
+    // Blends of both candidates (not projected onto T): the midpoint in every region and at
+    // every vertex, and a quarter of the way towards the inverse in every region.
+    auto blended = [&](Index v, Scalar t) {
+      const Index u = truth_of[static_cast<std::size_t>(v)];
+      return ((1 - t) * forward.row(v) + t * B.row(v) - T.vertices().row(u)).norm() * scale;
+    };
+    Scalar mid = 0, mid_all = 0, w25 = 0;
     for (Index v = 0; v < n; ++v) {
       if (errA[v] < 0) continue;
-      if (!dis[static_cast<std::size_t>(v)]) {
-        mid += errA[v];
-        continue;
-      }
-      const Index u = truth_of[static_cast<std::size_t>(v)];
-      mid += (0.5 * (forward.row(v) + B.row(v)) - T.vertices().row(u)).norm() * scale;
-    }
-    Scalar mid_all = 0, w25 = 0;
-    for (Index v = 0; v < n; ++v) {
-      if (errA[v] < 0) continue;
-      const Index u = truth_of[static_cast<std::size_t>(v)];
-      mid_all += (0.5 * (forward.row(v) + B.row(v)) - T.vertices().row(u)).norm() * scale;
-      w25 += dis[static_cast<std::size_t>(v)]
-                 ? (0.75 * forward.row(v) + 0.25 * B.row(v) - T.vertices().row(u)).norm() * scale
-                 : errA[v];
+      const bool in_region = dis[static_cast<std::size_t>(v)];
+      mid += in_region ? blended(v, 0.5) : errA[v];
+      mid_all += blended(v, 0.5);
+      w25 += in_region ? blended(v, 0.25) : errA[v];
     }
     std::printf(
         "    midpoint in every region: whole-map err %.5f; at every vertex %.5f; 1/4 towards the "

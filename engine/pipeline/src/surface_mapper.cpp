@@ -684,7 +684,7 @@ void SurfaceMapper::register_sides() {
         s.registration[i].averaged = kept;
         record_average(c, ct.seconds(), s.registration[i].stats);
       } else {
-        s.registration[i].consistent = s.registration[i].consistent || kept;
+        s.registration[i].consistent = kept;
         record_consistency(c, ct.seconds(), s.registration[i].stats);
       }
     });

@@ -91,13 +91,13 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
   for (Index i = 0; i < n; ++i)
     if (d0[i] > options.tolerance && !is_locked(i))
       dis[static_cast<std::size_t>(i)] = 1, ++result.disagreeing;
+  if (result.disagreeing == 0) return result;
   const Adjacency faces_of = vertex_faces(source);
   std::vector<int> face_stamp(static_cast<std::size_t>(nf), -1);
   int stamp = 0;
   std::vector<std::uint8_t> pulled(static_cast<std::size_t>(n), 0);
   std::vector<std::vector<Index>> parts;  // global vertex ids
   if (options.average > 0) {
-    if (result.disagreeing == 0) return result;
     // The average of both maps: every unlocked vertex pulled towards the point `average` of the
     // way from M'(v) to its inverse estimate, projected onto the target; one part, the mesh.
     Points C = P;
@@ -120,7 +120,6 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
     if (all.empty()) return result;
     parts.push_back(std::move(all));
   } else {
-    if (result.disagreeing == 0) return result;
     const std::vector<std::uint8_t> flipped_inverse = flipped_faces(F, B, target);
     std::vector<Index> region(static_cast<std::size_t>(n), -1);
     std::vector<std::uint8_t> in(static_cast<std::size_t>(n), 0);

@@ -1,13 +1,11 @@
 #include "lsmap/register/relax.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "lsmap/core/error.h"
+#include "lsmap/register/arap.h"
 #include "lsmap/register/folds.h"
 #include "lsmap/register/normal_search.h"
 #include "lsmap/register/untangle.h"
@@ -72,17 +70,6 @@ Vec3 sheet_normal(const TargetSurface& target, const SurfacePoint& h) {
   for (int c = 0; c < 3; ++c) nt += h.weights[c] * target.normals.row(TF(h.face, c)).transpose();
   const Scalar len = nt.norm();
   return len > 0 ? Vec3(nt / len) : Vec3(Vec3::Zero());
-}
-
-template <class Body>
-void for_each_index(Index m, const Body& body) {
-  if (m > 256) {
-    tbb::parallel_for(tbb::blocked_range<Index>(0, m, 64), [&](const tbb::blocked_range<Index>& r) {
-      for (Index k = r.begin(); k < r.end(); ++k) body(k);
-    });
-  } else {
-    for (Index k = 0; k < m; ++k) body(k);
-  }
 }
 
 // The flipped faces by the size of their edge-connected region (RelaxResult's classes).
@@ -248,8 +235,9 @@ RelaxResult relax_flipped_faces(const Mesh& source, const EdgeTopology& topo,
       // Jacobi: all the tangent steps, then one batch of closest points.
       for (Index k = 0; k < m; ++k) q.row(k) = tangent_step(k).transpose();
       hits = target.index->closest_points(q);
-      for_each_index(
-          m, [&](Index k) { land(k, q.row(k).transpose(), hits[static_cast<std::size_t>(k)]); });
+      for_each_row(m, true, [&](Index k) {
+        land(k, q.row(k).transpose(), hits[static_cast<std::size_t>(k)]);
+      });
     }
 
     // The guard, part by part (the parts are separated by held vertices, so a face touches at
