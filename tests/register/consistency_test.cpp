@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include "lsmap/core/error.h"
+#include "lsmap/register/on_sheet.h"
 #include "lsmap/register/untangle.h"
+#include "lsmap/solve/cholesky.h"
 #include "procedural.h"
 
 namespace lsmap {
@@ -161,6 +163,45 @@ TEST(Consistency, AveragingPullsASlidRegionHalfwayToTheInverseEstimate) {
     EXPECT_LT(error(P), 0.7 * error(slid));
     EXPECT_EQ(count(flipped_faces(s.strip.faces(), P, target)), 0);
     EXPECT_EQ(P.row(0), slid.row(0));  // locked
+  }
+  {
+    // With what the registration's on-sheet pass left (its ordering of the unlocked vertices
+    // and its stiff-stage factor, ConsistencyReuse): the same result bit for bit, the ordering
+    // reused by every solve and the factor by the pass's own on-sheet pass.
+    ConsistencyOptions o;
+    o.average = 0.5;
+    Points P = slid;
+    const ConsistencyResult r =
+        make_consistent(s.strip, topo, target, model, P, locked, inv, {}, o);
+    SharedAnalysis analysis;
+    OnSheetCache cache;
+    Points before_pass = slid;
+    move_onto_own_sheet(s.strip, topo, target, before_pass, &model, locked, {}, o.on_sheet, true,
+                        &cache, &analysis);
+    ASSERT_EQ(cache.factorizations, 1);
+    ASSERT_EQ(analysis.analyses(), 1);
+    const ConsistencyReuse reuse{&analysis, &cache};
+    Points Q = slid;
+    const ConsistencyResult rq =
+        make_consistent(s.strip, topo, target, model, Q, locked, inv, {}, o, nullptr, &reuse);
+    EXPECT_TRUE((Q.array() == P.array()).all());
+    EXPECT_EQ(rq.parts_kept, r.parts_kept);
+    EXPECT_EQ(rq.flipped_after, r.flipped_after);
+    EXPECT_EQ(rq.disagreement_after, r.disagreement_after);
+    EXPECT_EQ(analysis.analyses(), 1);           // no new ordering ...
+    EXPECT_EQ(analysis.reuses(), 1 + o.stages);  // ... for the soft targets and each ICP stage
+    EXPECT_EQ(cache.factorizations, 1);          // the on-sheet pass took the cached factor
+    // A cache of another free set is refused.
+    std::vector<std::uint8_t> more = locked;
+    more[1] = 1;
+    OnSheetCache other;
+    Points R = slid;
+    move_onto_own_sheet(s.strip, topo, target, R, &model, more, {}, o.on_sheet, true, &other);
+    const ConsistencyReuse wrong{nullptr, &other};
+    R = slid;
+    EXPECT_THROW(
+        make_consistent(s.strip, topo, target, model, R, locked, inv, {}, o, nullptr, &wrong),
+        UsageError);
   }
   // Maps that agree are left bit-identical by the averaging too.
   ConsistencyOptions o;

@@ -55,7 +55,8 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
                                   const std::vector<SurfacePoint>& inverse,
                                   const CorrespondenceOptions& copts,
                                   const ConsistencyOptions& options,
-                                  const std::vector<Index>* centroid_faces) {
+                                  const std::vector<Index>* centroid_faces,
+                                  const ConsistencyReuse* reuse) {
   const Index n = source.num_vertices();
   const Triangles& F = source.faces();
   const Index nf = F.rows();
@@ -184,7 +185,10 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
   Matrix rhs(m, 3), x(m, 3);
   // Every solve below (3a, the stages of 3b, the on-sheet pass) factorizes a matrix of the same
   // free vertices, i.e. one pattern: one ordering for all of them.
-  SharedAnalysis analysis;
+  SharedAnalysis own_analysis;
+  const bool whole = options.average > 0 && reuse != nullptr;  // all unlocked vertices free
+  SharedAnalysis& analysis = whole && reuse->analysis != nullptr ? *reuse->analysis : own_analysis;
+  OnSheetCache* on_sheet_cache = whole ? reuse->on_sheet : nullptr;
   // 3a. Soft targets: the disagreeing vertices towards their inverse estimates.
   if (options.target_iterations > 0) {
     Vector extra(m);
@@ -215,6 +219,8 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
         flags[static_cast<std::size_t>(topo.endpoints(e, c))] |= kMayHitBoundary;
   for (Index i = 0; i < n; ++i)
     if (local[static_cast<std::size_t>(i)] < 0) flags[static_cast<std::size_t>(i)] |= kSkipVertex;
+  const bool all_pulled = std::all_of(free.begin(), free.end(),
+                                      [&](Index i) { return pulled[static_cast<std::size_t>(i)]; });
   const int stages = std::max(1, std::min(options.stages, options.iterations));
   const int per_stage = options.iterations / stages, extra_iterations = options.iterations % stages;
   for (int stage = 0; stage < stages && options.iterations > 0; ++stage) {
@@ -227,10 +233,15 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
     CholeskySolver solver;
     solver.compute(arap_free_matrix(model, free, local, extra), analysis);
     const int iters = per_stage + (stage < extra_iterations ? 1 : 0);
+    // In the first inverse_stages stages the pulled vertices take their inverse estimates, not
+    // their closest points: when every free vertex is pulled (the averaging pass), no closest
+    // point is read, so none is queried.
+    const bool queries = stage >= options.inverse_stages || !all_pulled;
     for (int it = 0; it < iters; ++it) {
-      const Points normals = vertex_normals(P, F);
-      const Correspondences corr =
-          find_correspondences(target, P, normals, copts, flags, options.parallel);
+      Correspondences corr;
+      if (queries)
+        corr =
+            find_correspondences(target, P, vertex_normals(P, F), copts, flags, options.parallel);
       fit_all();
       for_each_row(m, options.parallel, [&](Index k) {
         const Index i = free[static_cast<std::size_t>(k)];
@@ -260,7 +271,7 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
   }
   if (options.on_sheet_pass)
     move_onto_own_sheet(source, topo, target, P, &model, held, copts, options.on_sheet,
-                        options.parallel, nullptr, &analysis);
+                        options.parallel, on_sheet_cache, &analysis);
 
   // 4. The guard, part by part.
   // Only the faces around the free vertices are read below (a face has at most one part's

@@ -388,8 +388,11 @@ struct RegistrationSystem::Impl {
   std::vector<Index> diag_at;
   std::vector<Index> target_samples;
   CholeskySolver solver;
-  std::vector<Run> deferred;    // starts after their stages, waiting for finish_deferred()
-  OnSheetCache on_sheet_cache;  // the on-sheet pass's stiff stage, the same for every start
+  std::vector<Run> deferred;  // starts after their stages, waiting for finish_deferred()
+  // The on-sheet pass's stiff stage, the same for every start, and the ordering of its free
+  // vertices (all the unlocked ones); the averaging pass's solves reuse both (ConsistencyReuse).
+  mutable OnSheetCache on_sheet_cache;
+  mutable SharedAnalysis unlocked_analysis;
   int analyses = 0, factorizations = 0;
 };
 
@@ -564,7 +567,7 @@ void RegistrationSystem::Impl::finish(Run& r) {
     Timer os;
     const OnSheetResult s =
         move_onto_own_sheet(source, topo, surface, positions, &model, locked, o.correspondences,
-                            o.on_sheet, o.parallel, &on_sheet_cache);
+                            o.on_sheet, o.parallel, &on_sheet_cache, &unlocked_analysis);
     stats.on_sheet_candidates = s.candidates;
     stats.on_sheet_moved = s.moved;
     stats.on_sheet_undone = s.undone;
@@ -841,8 +844,9 @@ ConsistencyResult RegistrationSystem::consistent(Points& positions,
   co.on_sheet_pass = co.on_sheet_pass && m.o.on_sheet_pass;
   co.on_sheet = m.o.on_sheet;
   co.average = average;
+  const ConsistencyReuse reuse{&m.unlocked_analysis, &m.on_sheet_cache};
   return lsmap::make_consistent(m.source, m.topo, m.surface, m.model, positions, m.locked, inverse,
-                                m.o.correspondences, co, centroid_faces);
+                                m.o.correspondences, co, centroid_faces, &reuse);
 }
 
 int RegistrationSystem::analyses() const { return impl_ ? impl_->analyses : 0; }

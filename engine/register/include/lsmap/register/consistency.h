@@ -38,6 +38,18 @@ std::vector<SurfacePoint> inverse_estimate(const Mesh& source, const Mesh& targe
 Vector disagreement(const Points& forward, const std::vector<SurfacePoint>& inverse,
                     const Mesh& target);
 
+/// What the averaging form of make_consistent() (ConsistencyOptions::average > 0) may reuse
+/// from the registration of the same source, model and locked vertices: its free vertices are
+/// all the unlocked ones, the same free set as the registration's on-sheet pass. `analysis`
+/// orders that set's pattern once for every solve of the pass (and keeps the ordering for the
+/// next); `on_sheet` holds the on-sheet pass's stiff-stage factorization (OnSheetCache), which
+/// the pass's own on-sheet pass then reuses. Either may be null. The result is the same bit
+/// for bit as without them.
+struct ConsistencyReuse {
+  SharedAnalysis* analysis = nullptr;
+  OnSheetCache* on_sheet = nullptr;
+};
+
 /// Options of make_consistent().
 struct ConsistencyOptions {
   /// A vertex disagrees when disagreement() exceeds this (over sqrt(area(target))).
@@ -109,15 +121,18 @@ struct ConsistencyResult {
 /// A map that agrees with the inverse everywhere (no region) is left bit-identical.
 /// `centroid_faces` (optional): the target faces nearest the face centroids of `positions` as
 /// given (centroid_closest_faces(), lsmap/metrics/quality.h), so that its flipped faces are not
-/// queried again; the result is the same.
+/// queried again; the result is the same. `reuse` (optional, the averaging form only; ignored
+/// by the trust rule): see ConsistencyReuse.
 /// @throws InputError if positions, locked or inverse do not have one entry per source vertex.
 /// @throws NumericalError if a region's system cannot be factorized.
+/// @throws UsageError if reuse->on_sheet holds a factorization of another free set.
 ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topology,
                                   const TargetSurface& target, const ArapModel& model,
                                   Points& positions, const std::vector<std::uint8_t>& locked,
                                   const std::vector<SurfacePoint>& inverse,
                                   const CorrespondenceOptions& correspondences,
                                   const ConsistencyOptions& options = {},
-                                  const std::vector<Index>* centroid_faces = nullptr);
+                                  const std::vector<Index>* centroid_faces = nullptr,
+                                  const ConsistencyReuse* reuse = nullptr);
 
 }  // namespace lsmap
