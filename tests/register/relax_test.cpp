@@ -38,6 +38,17 @@ TEST(Relax, AnInvertedPatchOnTheSurfaceIsUntangledAndStaysOnIt) {
     EXPECT_EQ(count(folded_face_flags(s.grid, topo, P)), 0);
     EXPECT_GE(r.parts_kept, 1);
     EXPECT_GT(r.vertices_moved, 0);
+    // Given the faces nearest the centroids (the pipeline's measure has them): the same result,
+    // bit for bit, and its count of what is left agrees with a full test.
+    const std::vector<Index> centroid_faces = test::centroid_faces(s.grid, s.mirrored, index);
+    Points Q = s.mirrored;
+    const RelaxResult rq =
+        relax_flipped_faces(s.grid, topo, target, model, Q, locked, o, &centroid_faces);
+    EXPECT_TRUE((Q.array() == P.array()).all());
+    EXPECT_EQ(rq.flipped_before, r.flipped_before);
+    EXPECT_EQ(rq.flipped_after, r.flipped_after);
+    EXPECT_EQ(rq.parts_kept, r.parts_kept);
+    EXPECT_EQ(rq.rounds, r.rounds);
     // Every vertex still on the plane; the vertices beyond the patch's rings (at most 4 rings of
     // 0.1 in the two rounds) and the locked one bit-identical.
     for (Index i = 0; i < n; ++i) {

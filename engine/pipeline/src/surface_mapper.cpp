@@ -696,7 +696,7 @@ void SurfaceMapper::register_sides() {
       if (!refined(i)) return;
       Timer rt;
       Points p = s.sides[i].mapped;
-      const RelaxResult r = work[i].system->relax(p);
+      const RelaxResult r = work[i].system->relax(p, &work[i].faces);
       if (r.parts_kept > 0 && adopt_if_better(i, p, false)) s.registration[i].relaxed = true;
       record_relax(r, rt.seconds(), s.registration[i].stats);
     });

@@ -810,11 +810,13 @@ UntangleResult RegistrationSystem::untangle(Points& positions,
                                   m.o.correspondences, uo, centroid_faces);
 }
 
-RelaxResult RegistrationSystem::relax(Points& positions) const {
+RelaxResult RegistrationSystem::relax(Points& positions,
+                                      const std::vector<Index>* centroid_faces) const {
   if (!impl_) throw UsageError("RegistrationSystem: used after a move");
   const Impl& m = *impl_;
   check_positions(m.source, positions);
-  return relax_flipped_faces(m.source, m.topo, m.surface, m.model, positions, m.locked, m.o.relax);
+  return relax_flipped_faces(m.source, m.topo, m.surface, m.model, positions, m.locked, m.o.relax,
+                             centroid_faces);
 }
 
 ConsistencyResult RegistrationSystem::make_consistent(

@@ -104,7 +104,8 @@ void classify(const EdgeTopology& topo, const std::vector<std::uint8_t>& flipped
 
 RelaxResult relax_flipped_faces(const Mesh& source, const EdgeTopology& topo,
                                 const TargetSurface& target, const ArapModel& model, Points& P,
-                                const std::vector<std::uint8_t>& locked, const RelaxOptions& o) {
+                                const std::vector<std::uint8_t>& locked, const RelaxOptions& o,
+                                const std::vector<Index>* centroid_faces) {
   const Index n = source.num_vertices();
   if (P.rows() != n || (!locked.empty() && static_cast<Index>(locked.size()) != n) ||
       model.rest.rows() != n)
@@ -130,7 +131,9 @@ RelaxResult relax_flipped_faces(const Mesh& source, const EdgeTopology& topo,
   const Scalar reach = o.reach_edges * target.mean_edge_length;
   const Scalar floor = o.distance_floor_edges * target.mean_edge_length;
 
-  std::vector<std::uint8_t> flipped = flipped_faces(F, P, target);
+  std::vector<std::uint8_t> flipped = centroid_faces != nullptr
+                                          ? flipped_faces(F, P, target, *centroid_faces)
+                                          : flipped_faces(F, P, target);
   std::vector<std::uint8_t> folded = folded_face_flags(source, topo, P);
   auto count = [](const std::vector<std::uint8_t>& flags) {
     Index c = 0;
@@ -242,7 +245,15 @@ RelaxResult relax_flipped_faces(const Mesh& source, const EdgeTopology& topo,
 
     // The guard, part by part (the parts are separated by held vertices, so a face touches at
     // most one part).
-    const std::vector<std::uint8_t> flipped_now = flipped_faces(F, P, target);
+    // Only the faces around the free vertices can have changed: only they are tested again.
+    std::vector<Index> around;
+    ++visit;
+    for (Index i : free)
+      for (Index f : faces_of.row(i))
+        if (stamp[static_cast<std::size_t>(f)] != visit)
+          stamp[static_cast<std::size_t>(f)] = visit, around.push_back(f);
+    std::vector<std::uint8_t> flipped_now = flipped;
+    retest_flipped_faces(F, P, target, around, flipped_now);
     const std::vector<std::uint8_t> folded_now = folded_face_flags(source, topo, P);
     for (Index k = 0; k < m; ++k) q.row(k) = P.row(free[static_cast<std::size_t>(k)]);
     hits = target.index->closest_points(q);
@@ -273,11 +284,13 @@ RelaxResult relax_flipped_faces(const Mesh& source, const EdgeTopology& topo,
         ++result.parts_kept;
         ++kept_here;
         result.vertices_moved += static_cast<Index>(part.size());
+        for (Index v : part)
+          for (Index f : faces_of.row(v))
+            flipped[static_cast<std::size_t>(f)] = flipped_now[static_cast<std::size_t>(f)];
       } else {
         for (Index v : part) P.row(v) = start.row(v);
       }
     }
-    flipped = flipped_faces(F, P, target);
     folded = folded_face_flags(source, topo, P);
     if (kept_here == 0) break;
   }

@@ -369,9 +369,11 @@ class RegistrationSystem {
   UntangleResult untangle(Points& positions,
                           const std::vector<Index>* centroid_faces = nullptr) const;
   /// The surface relaxation (relax.h, options().relax) of `positions` (a registered M' of this
-  /// system's source), on this system's model, target and locked vertices.
+  /// system's source), on this system's model, target and locked vertices. `centroid_faces`
+  /// (optional): the target faces nearest the face centroids of `positions`
+  /// (relax_flipped_faces()'s, the same result).
   /// @throws UsageError after a move; InputError if positions has the wrong row count.
-  RelaxResult relax(Points& positions) const;
+  RelaxResult relax(Points& positions, const std::vector<Index>* centroid_faces = nullptr) const;
   /// The two-sided consistency step (consistency.h, options().consistency with the system's
   /// parallelism and fold repair options) of `positions` (a registered M' of this system's
   /// source) towards `inverse` (inverse_estimate(): one point on the target per source vertex),
