@@ -658,14 +658,18 @@ void SurfaceMapper::register_sides() {
   // re-solved as a whole towards the midpoint of itself and the other side's inverse, under the
   // same guard and keep rule; only when both sides are kept registrations (a least-squares M'
   // on the other side is no estimate to meet halfway).
+  // The inverse estimates of the last pass, and whether each side's M' changed since: an
+  // estimate for side i depends only on the other side's M', so one whose source did not change
+  // is the same query's answer and is kept.
+  Sides<std::vector<SurfacePoint>> inverse;
+  Sides<bool> changed{{false, false}};
   for (const bool averaging : {false, true}) {
     if (!(averaging ? ro.average_pass : ro.consistency_pass)) continue;
     auto works_on = [&](Side i) { return refined(i) && (!averaging || refined(other(i))); };
-    Sides<std::vector<SurfacePoint>> inverse;
     // Both estimates from the M' as they are before either side changes (only for the sides
     // the step works on).
     timed_both_sides(s.parallel(), s.times.side.registration, [&](Side i) {
-      if (!works_on(i)) return;
+      if (!works_on(i) || (!inverse[i].empty() && !changed[other(i)])) return;
       const MappingSide& x = s.sides[i];
       const MappingSide& there = s.sides[other(i)];
       const Mesh reverse = there.mesh->with_vertices(there.mapped);
@@ -680,6 +684,7 @@ void SurfaceMapper::register_sides() {
           averaging ? work[i].system->average_with(p, inverse[i], &work[i].faces)
                     : work[i].system->make_consistent(p, inverse[i], &work[i].faces);
       const bool kept = c.parts_kept > 0 && adopt_if_better(i, p, true);
+      changed[i] = kept;
       if (averaging) {
         s.registration[i].averaged = kept;
         record_average(c, ct.seconds(), s.registration[i].stats);
