@@ -131,6 +131,17 @@ nlohmann::json registration_json(const SideRegistration& side) {
             {"parts", st.relax_parts},
             {"parts_kept", st.relax_kept},
             {"seconds", st.relax_seconds}}},
+          {"reembed",
+           {{"kept", side.reembedded},
+            {"flipped_faces_before", st.reembed_flipped_before},
+            {"flipped_faces_after", st.reembed_flipped_after},
+            {"folded_faces_before", st.reembed_folded_before},
+            {"folded_faces_after", st.reembed_folded_after},
+            {"parts", st.reembed_parts},
+            {"parts_curved", st.reembed_curved},
+            {"parts_injective", st.reembed_injective},
+            {"parts_kept", st.reembed_kept},
+            {"seconds", st.reembed_seconds}}},
           {"mean_distance", st.mean_distance},
           {"accepted_share", st.accepted_share}};
 }
@@ -222,6 +233,7 @@ int run_map(const MapArgs& a) {
         {"register_consistency", used.registration.consistency_pass},
         {"register_average", used.registration.average_pass},
         {"register_relax", used.registration.relax_flips},
+        {"register_reembed", used.registration.reembed_flips},
         {"register_untangle_retry", !used.registration.untangle.retry_rejected ? "off"
                                     : used.registration.untangle.best_of_both  ? "both"
                                                                                : "rejected"},

@@ -22,6 +22,7 @@ MapOptions MappingArgs::map_options() const {
     opt.registration.consistency_pass = register_consistency == "on";
   if (!register_average.empty()) opt.registration.average_pass = register_average == "on";
   if (!register_relax.empty()) opt.registration.relax_flips = register_relax == "on";
+  if (!register_reembed.empty()) opt.registration.reembed_flips = register_reembed == "on";
   if (!register_untangle_retry.empty()) {
     opt.registration.untangle.retry_rejected = register_untangle_retry != "off";
     opt.registration.untangle.best_of_both = register_untangle_retry == "both";
@@ -89,6 +90,11 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
                  "Surface relaxation after the consistency step: on (default) or off: the "
                  "vertices of the faces still flipped or folded, plus rings, moved toward their "
                  "neighbours on the other surface, kept where they flip less")
+      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--register-reembed", a.register_reembed,
+                 "Local re-embedding after the relaxation: off (default) or on: each part still "
+                 "flipped or folded, plus rings, embedded in a plane with its rim fixed (Tutte) "
+                 "and lifted back onto the other surface, kept where it flips less")
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--component-policy", a.policy,
                  "A component without landmarks: require (error, default) or pin (kept in "

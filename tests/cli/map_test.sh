@@ -194,6 +194,25 @@ for d in ("m1_as_m2", "m2_as_m1"):
     assert on["registration"][d]["flipped_after"] <= off["registration"][d]["flipped_after"], d
 PY
 expect_exit 2 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --register-relax sometimes
+# --register-reembed: off by default (reports nothing); on, it reports what it did on each side
+# and never leaves a side flipping more.
+expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/reembed" --threads 1 --progress none --iterations 0 --register-start enriched --register-reembed on
+python3 - "$tmp/start" "$tmp/reembed" <<'PY' || fail "report: --register-reembed wrong"
+import json, sys
+off = json.load(open(sys.argv[1] + "/report.json"))
+on = json.load(open(sys.argv[2] + "/report.json"))
+assert off["options"]["register_reembed"] is False, off["options"]
+assert on["options"]["register_reembed"] is True, on["options"]
+for d in ("m1_as_m2", "m2_as_m1"):
+    x0 = off["registration"][d]["reembed"]
+    assert not x0["kept"] and x0["parts"] == 0 and x0["seconds"] == 0, x0
+    x = on["registration"][d]["reembed"]
+    assert x["parts_kept"] <= x["parts"] and x["parts_curved"] <= x["parts"], x
+    assert x["parts_injective"] + x["parts_curved"] <= x["parts"] and x["seconds"] >= 0, x
+    assert x["flipped_faces_before"] == on["registration"][d]["relax"]["flipped_faces_after"] or not on["registration"][d]["relax"]["kept"], x
+    assert on["registration"][d]["flipped_after"] <= off["registration"][d]["flipped_after"], d
+PY
+expect_exit 2 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --register-reembed sometimes
 expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/nountangle" --threads 1 --progress none --iterations 0 --register-start enriched --register-untangle off
 python3 - "$tmp/nountangle/report.json" <<'PY' || fail "report: --register-untangle off wrong"
 import json, sys

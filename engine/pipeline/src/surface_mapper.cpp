@@ -700,6 +700,17 @@ void SurfaceMapper::register_sides() {
       if (r.parts_kept > 0 && adopt_if_better(i, p, false)) s.registration[i].relaxed = true;
       record_relax(r, rt.seconds(), s.registration[i].stats);
     });
+  // The local re-embedding (RegistrationOptions::reembed_flips) of what the relaxation left,
+  // under the same rule.
+  if (ro.reembed_flips)
+    timed_both_sides(s.parallel(), s.times.side.registration, [&](Side i) {
+      if (!refined(i)) return;
+      Timer et;
+      Points p = s.sides[i].mapped;
+      const ReembedResult r = work[i].system->reembed(p);
+      if (r.parts_kept > 0 && adopt_if_better(i, p, false)) s.registration[i].reembedded = true;
+      record_reembed(r, et.seconds(), s.registration[i].stats);
+    });
   s.times.registration += t.seconds();
   s.registered = true;
 }

@@ -53,6 +53,18 @@ void record_relax(const RelaxResult& r, double seconds, RegistrationStats& stats
   stats.relax_seconds = seconds;
 }
 
+void record_reembed(const ReembedResult& r, double seconds, RegistrationStats& stats) {
+  stats.reembed_flipped_before = r.flipped_before;
+  stats.reembed_flipped_after = r.flipped_after;
+  stats.reembed_folded_before = r.folded_before;
+  stats.reembed_folded_after = r.folded_after;
+  stats.reembed_parts = r.parts;
+  stats.reembed_curved = r.parts_curved;
+  stats.reembed_injective = r.parts_injective;
+  stats.reembed_kept = r.parts_kept;
+  stats.reembed_seconds = seconds;
+}
+
 void record_untangle(const UntangleResult& u, double seconds, RegistrationStats& stats) {
   stats.untangle_flipped_before = u.flipped_before;
   stats.untangle_flipped_after = u.flipped_after;
@@ -812,6 +824,15 @@ RelaxResult RegistrationSystem::relax(Points& positions) const {
   const Impl& m = *impl_;
   check_positions(m.source, positions);
   return relax_flipped_faces(m.source, m.topo, m.surface, m.model, positions, m.locked, m.o.relax);
+}
+
+ReembedResult RegistrationSystem::reembed(Points& positions) const {
+  if (!impl_) throw UsageError("RegistrationSystem: used after a move");
+  const Impl& m = *impl_;
+  check_positions(m.source, positions);
+  ReembedOptions eo = m.o.reembed;
+  eo.parallel = m.o.parallel;
+  return reembed_flipped_regions(m.source, m.topo, m.surface, m.model, positions, m.locked, eo);
 }
 
 ConsistencyResult RegistrationSystem::make_consistent(

@@ -85,6 +85,9 @@ struct SideRegistration {
   /// The surface relaxation (RegistrationOptions::relax_flips) ran on the kept M' and its result
   /// was kept (it flipped less, within the error bound); `stats` holds its counts either way.
   bool relaxed = false;
+  /// The local re-embedding (RegistrationOptions::reembed_flips) ran on the kept M' and its
+  /// result was kept (it flipped less, within the error bound); `stats` holds its counts.
+  bool reembedded = false;
   /// Approximation error mean (diagonals) and flipped share of the enriched
   /// least-squares M' (before), of the landmarks-only one, and of the
   /// registered M' (after).

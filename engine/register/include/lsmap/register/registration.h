@@ -26,6 +26,7 @@
 #include "lsmap/register/correspondences.h"
 #include "lsmap/register/folds.h"
 #include "lsmap/register/on_sheet.h"
+#include "lsmap/register/reembed.h"
 #include "lsmap/register/relax.h"
 #include "lsmap/register/untangle.h"
 #include "lsmap/spatial/surface_index.h"
@@ -144,6 +145,14 @@ struct RegistrationOptions {
   /// surface relaxation (engineer A)"). register_surface() (one side) never runs it.
   bool relax_flips = true;
   RelaxOptions relax;  ///< used when relax_flips
+  /// The local re-embedding (reembed.h) after the surface relaxation: each part of what is still
+  /// flipped or folded, plus rings, flattened onto a plane, embedded there by a Tutte solve with
+  /// its rim fixed and lifted back onto the target along the plane's normal; kept per part by a
+  /// guard and per side under the keep rule (flipped share must drop). Off by default
+  /// (docs/registration.md, "Flips: local re-embedding (engineer A)"). register_surface() never
+  /// runs it.
+  bool reembed_flips = false;
+  ReembedOptions reembed;  ///< used when reembed_flips
   CorrespondenceOptions correspondences;
   ArapWeightOptions weights;
   FoldRepairOptions fold_repair;
@@ -245,6 +254,13 @@ struct RegistrationStats {
   Index relax_single = 0, relax_pair = 0, relax_small = 0, relax_medium = 0, relax_large = 0;
   Index relax_parts = 0, relax_kept = 0;
   double relax_seconds = 0;
+  /// The local re-embedding (RegistrationOptions::reembed_flips; all 0 when off): flipped and
+  /// folded faces before / after it, parts found, left out as curved, embedded injectively in
+  /// their plane, kept; its wall seconds.
+  Index reembed_flipped_before = 0, reembed_flipped_after = 0;
+  Index reembed_folded_before = 0, reembed_folded_after = 0;
+  Index reembed_parts = 0, reembed_curved = 0, reembed_injective = 0, reembed_kept = 0;
+  double reembed_seconds = 0;
   /// Data vertices of the coarse stages (RegistrationOptions::coarse_stages; equal to
   /// data_vertices when there are none), and how many coarse stages ran.
   Index coarse_data_vertices = 0;
@@ -258,6 +274,8 @@ struct RegistrationStats {
 void record_untangle(const UntangleResult& u, double seconds, RegistrationStats& stats);
 /// Copies a surface relaxation's figures (and its wall seconds) into `stats`' relax_* fields.
 void record_relax(const RelaxResult& r, double seconds, RegistrationStats& stats);
+/// Copies a local re-embedding's figures (and its wall seconds) into `stats`' reembed_* fields.
+void record_reembed(const ReembedResult& r, double seconds, RegistrationStats& stats);
 /// Copies a consistency step's figures (and its wall seconds) into `stats`' consistency_* fields.
 void record_consistency(const ConsistencyResult& c, double seconds, RegistrationStats& stats);
 /// Copies an averaging pass's figures (and its wall seconds) into `stats`' average_* fields.
@@ -372,6 +390,11 @@ class RegistrationSystem {
   /// system's source), on this system's model, target and locked vertices.
   /// @throws UsageError after a move; InputError if positions has the wrong row count.
   RelaxResult relax(Points& positions) const;
+  /// The local re-embedding (reembed.h, options().reembed with the system's parallelism) of
+  /// `positions` (a registered M' of this system's source), on this system's model, target and
+  /// locked vertices.
+  /// @throws UsageError after a move; InputError if positions has the wrong row count.
+  ReembedResult reembed(Points& positions) const;
   /// The two-sided consistency step (consistency.h, options().consistency with the system's
   /// parallelism and fold repair options) of `positions` (a registered M' of this system's
   /// source) towards `inverse` (inverse_estimate(): one point on the target per source vertex),
