@@ -85,6 +85,33 @@ TEST(Reembed, AWidePatchIsUntangledByOneSolve) {
   EXPECT_EQ(r.rounds, 1);
 }
 
+TEST(Reembed, APatchTooCurvedForAPlaneIsUntangledByTheMembrane) {
+  // Every rim counts as curved (normals within half a degree): each part is solved in space with
+  // its rim fixed and lifted onto the cylinder along the membrane's normals.
+  const BentPatch s;
+  const SurfaceIndex index(s.target);
+  const TargetSurface target(s.target, index, false);
+  const EdgeTopology topo = edges(s.flat.grid);
+  const ArapModel model = make_arap_model(s.flat.grid);
+  Points P = s.mapped;
+  ReembedOptions o;
+  o.max_region_share = 0.6;
+  o.max_rim_angle_degrees = 0.5;
+  const ReembedResult r = reembed_flipped_regions(s.flat.grid, topo, target, model, P, {}, o);
+  EXPECT_GT(r.flipped_before, 20);
+  EXPECT_EQ(r.parts_curved, r.parts);
+  EXPECT_EQ(r.parts_injective, 0);
+  EXPECT_GE(r.parts_kept, 1);
+  EXPECT_EQ(r.flipped_after, 0);
+  EXPECT_EQ(r.folded_after, 0);
+  for (Index i = 0; i < P.rows(); ++i) {
+    EXPECT_NEAR(std::hypot(P(i, 0), P(i, 2) - 2), 2, 1e-3) << i;
+    if (s.beyond(i)) {
+      EXPECT_EQ(P.row(i), s.mapped.row(i)) << i;
+    }
+  }
+}
+
 TEST(Reembed, LeavesFlipFreeMapsHeldVerticesAndCurvedRimsAlone) {
   const BentPatch s;
   const SurfaceIndex index(s.target);
@@ -106,8 +133,10 @@ TEST(Reembed, LeavesFlipFreeMapsHeldVerticesAndCurvedRimsAlone) {
   EXPECT_GT(r.flipped_before, 0);
   EXPECT_EQ(r.parts, 0);
   EXPECT_EQ(P, s.mapped);
-  // A rim whose normals must agree within half a degree: every part is too curved.
+  // A rim whose normals must agree within half a degree, and no membrane: every part is too
+  // curved for a plane and is left as it is.
   o.max_rim_angle_degrees = 0.5;
+  o.curved_membrane = false;
   P = s.mapped;
   r = reembed_flipped_regions(s.flat.grid, topo, target, model, P, {}, o);
   EXPECT_GT(r.parts, 0);

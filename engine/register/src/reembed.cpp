@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 
 #include "lsmap/core/error.h"
@@ -149,6 +150,33 @@ ReembedResult reembed_flipped_regions(const Mesh& source, const EdgeTopology& to
         clear_local();
         continue;
       }
+      // The Tutte system of the part: sum_j w_ij (x_i - x_j) = 0, the rim's x_j = fixed(j) given
+      // (d coordinates each).
+      auto tutte = [&](int d, const std::function<Eigen::VectorXd(Index)>& fixed) {
+        std::vector<Eigen::Triplet<Scalar, Index>> entries;
+        Matrix rhs = Matrix::Zero(pm, d);
+        for (Index k = 0; k < pm; ++k) {
+          const Index i = part[static_cast<std::size_t>(k)];
+          Scalar diag = 0;
+          for (SparseMatrix::InnerIterator it(Wmv, i); it; ++it) {
+            const Index j = it.row();
+            if (j == i) continue;
+            const Scalar w = it.value();
+            diag += w;
+            const Index lj = local[static_cast<std::size_t>(j)];
+            if (lj >= 0)
+              entries.emplace_back(k, lj, -w);
+            else
+              rhs.row(k) += w * fixed(j).transpose();
+          }
+          entries.emplace_back(k, k, diag * (1 + 1e-12));
+        }
+        SparseMatrix L(pm, pm);
+        L.setFromTriplets(entries.begin(), entries.end());
+        CholeskySolver solver;
+        solver.compute(L);
+        return Matrix(solver.solve(rhs));
+      };
       // The plane: through the rim's mean, normal to the mean target normal at the rim.
       Points rq(static_cast<Index>(rim.size()), 3);
       for (std::size_t r = 0; r < rim.size(); ++r) rq.row(static_cast<Index>(r)) = P.row(rim[r]);
@@ -166,6 +194,47 @@ ReembedResult reembed_flipped_regions(const Mesh& source, const EdgeTopology& to
       for (const Vec3& x : rn) flat = flat && x.dot(nrm) >= rim_cos;
       if (!flat) {
         ++result.parts_curved;
+        if (!o.curved_membrane) {
+          clear_local();
+          continue;
+        }
+        // The membrane: the part solved in space with its rim fixed, each vertex then lifted
+        // onto the target along the membrane's normal there.
+        const Matrix X = tutte(3, [&](Index j) { return Eigen::VectorXd(P.row(j).transpose()); });
+        auto at = [&](Index vtx) -> Vec3 {
+          const Index lk = local[static_cast<std::size_t>(vtx)];
+          return lk >= 0 ? Vec3(X.row(lk).transpose()) : Vec3(P.row(vtx).transpose());
+        };
+        Scalar radius = 0;
+        for (std::size_t r = 0; r < rim.size(); ++r)
+          radius = std::max(radius, (rq.row(static_cast<Index>(r)).transpose() - origin).norm());
+        const Scalar reach = radius + o.reach_edges * target.mean_edge_length;
+        std::vector<Vec3> lifted_to(static_cast<std::size_t>(pm));
+        for_each_row(pm, o.parallel, [&](Index k) {
+          const Index i = part[static_cast<std::size_t>(k)];
+          Vec3 nv = Vec3::Zero();
+          for (Index f : faces_of.row(i)) {
+            const Vec3 a = at(F(f, 0)), b = at(F(f, 1)), c = at(F(f, 2));
+            nv += (b - a).cross(c - a);
+          }
+          const Vec3 p = X.row(k).transpose();
+          Vec3 to = p;
+          if (nv.norm() > 0) {
+            const Vec3 nn = nv.normalized();
+            const SurfacePoint a = search_along_normal(target, p, nn, min_cos, reach);
+            if (a.found()) {
+              to = a.point;
+            } else {
+              const SurfacePoint h = target.index->closest_point(p);
+              if (h.found() && normal_at(target, h).dot(nn) >= min_cos) to = h.point;
+            }
+          }
+          lifted_to[static_cast<std::size_t>(k)] = to;
+        });
+        for (Index k = 0; k < pm; ++k)
+          P.row(part[static_cast<std::size_t>(k)]) =
+              lifted_to[static_cast<std::size_t>(k)].transpose();
+        tried[pi] = 1;
         clear_local();
         continue;
       }
@@ -181,30 +250,8 @@ ReembedResult reembed_flipped_regions(const Mesh& source, const EdgeTopology& to
         height = std::max(height,
                           std::abs((rq.row(static_cast<Index>(r)).transpose() - origin).dot(nrm)));
 
-      // The Tutte system of the part: sum_j w_ij (x_i - x_j) = 0, the rim's x_j given.
-      std::vector<Eigen::Triplet<Scalar, Index>> entries;
-      Matrix rhs = Matrix::Zero(pm, 2);
-      for (Index k = 0; k < pm; ++k) {
-        const Index i = part[static_cast<std::size_t>(k)];
-        Scalar diag = 0;
-        for (SparseMatrix::InnerIterator it(Wmv, i); it; ++it) {
-          const Index j = it.row();
-          if (j == i) continue;
-          const Scalar w = it.value();
-          diag += w;
-          const Index lj = local[static_cast<std::size_t>(j)];
-          if (lj >= 0)
-            entries.emplace_back(k, lj, -w);
-          else
-            rhs.row(k) += w * flat_of(P.row(j).transpose()).transpose();
-        }
-        entries.emplace_back(k, k, diag * (1 + 1e-12));
-      }
-      SparseMatrix L(pm, pm);
-      L.setFromTriplets(entries.begin(), entries.end());
-      CholeskySolver solver;
-      solver.compute(L);
-      const Matrix x = solver.solve(rhs);
+      const Matrix x =
+          tutte(2, [&](Index j) { return Eigen::VectorXd(flat_of(P.row(j).transpose())); });
 
       // Orientation of the embedding, face by face (the rim's faces included).
       ++visit;

@@ -11,8 +11,10 @@
 /// corners and the source's boundary held), and each connected part is
 /// 1. *flattened*: its rim (the fixed vertices next to it) is projected into the plane through
 ///    the rim's mean position, normal to the mean target normal at the rim's closest points; a
-///    part whose rim's target normals spread more than max_rim_angle_degrees from that mean is
-///    left as it is (its target patch is no height field over the plane);
+///    part whose rim's target normals spread more than max_rim_angle_degrees from that mean (its
+///    target patch is no height field over the plane) is solved in space instead, with its rim
+///    fixed where it is, and lifted along that membrane's normals (curved_membrane), or left as
+///    it is;
 /// 2. *embedded*: the free vertices solve the Tutte system with symmetrized mean-value weights of
 ///    the source (positive, so injective when the projected rim is convex; CHOLMOD), and the
 ///    embedding's orientation is checked face by face;
@@ -41,6 +43,11 @@ struct ReembedOptions {
   /// A part is flattened only if every rim vertex's target normal is within this many degrees
   /// of the rim's mean normal.
   Scalar max_rim_angle_degrees = 75;
+  /// A part whose rim is too curved for a plane is solved in space instead (the Tutte system
+  /// with its rim fixed where it is: a membrane across it), each vertex then lifted onto the
+  /// target along the membrane's normal (the nearest point within sheet_angle_degrees, reach
+  /// the rim's radius plus reach_edges); false: such a part is left as it is.
+  bool curved_membrane = true;
   /// The lift accepts a target point whose normal is within this many degrees of the plane's.
   Scalar sheet_angle_degrees = 60;
   /// How far the lift searches along the plane's normal, in mean target edges, on top of twice

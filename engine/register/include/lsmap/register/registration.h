@@ -147,7 +147,8 @@ struct RegistrationOptions {
   RelaxOptions relax;  ///< used when relax_flips
   /// The local re-embedding (reembed.h) after the surface relaxation: each part of what is still
   /// flipped or folded, plus rings, flattened onto a plane, embedded there by a Tutte solve with
-  /// its rim fixed and lifted back onto the target along the plane's normal; kept per part by a
+  /// its rim fixed and lifted back onto the target along the plane's normal (a part too curved
+  /// for a plane: solved in space and lifted along that membrane's normals); kept per part by a
   /// guard and per side under the keep rule (flipped share must drop). Off by default
   /// (docs/registration.md, "Flips: local re-embedding (engineer A)"). register_surface() never
   /// runs it.
