@@ -57,6 +57,17 @@ TEST(Reembed, AnInvertedPatchOnACurvedTargetIsUntangledOntoIt) {
   EXPECT_GE(r.parts_injective, 1);
   EXPECT_EQ(r.parts_curved, 0);
   EXPECT_GT(r.vertices_moved, 0);
+  // Given the faces nearest the centroids (the pipeline's measure has them): the same result,
+  // bit for bit.
+  const std::vector<Index> centroid_faces = test::centroid_faces(s.flat.grid, s.mapped, index);
+  Points Q = s.mapped;
+  const ReembedResult rq =
+      reembed_flipped_regions(s.flat.grid, topo, target, model, Q, locked, o, &centroid_faces);
+  EXPECT_TRUE((Q.array() == P.array()).all());
+  EXPECT_EQ(rq.flipped_before, r.flipped_before);
+  EXPECT_EQ(rq.flipped_after, r.flipped_after);
+  EXPECT_EQ(rq.parts_kept, r.parts_kept);
+  EXPECT_EQ(rq.rounds, r.rounds);
   // Every vertex on the target (the bent cylinder of radius 2 about the line x = 0, z = 2);
   // the vertices beyond the rings and the locked one bit-identical.
   for (Index i = 0; i < n; ++i) {

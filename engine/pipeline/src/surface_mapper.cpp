@@ -712,7 +712,7 @@ void SurfaceMapper::register_sides() {
       if (!refined(i)) return;
       Timer et;
       Points p = s.sides[i].mapped;
-      const ReembedResult r = work[i].system->reembed(p);
+      const ReembedResult r = work[i].system->reembed(p, &work[i].faces);
       if (r.parts_kept > 0 && adopt_if_better(i, p, false)) s.registration[i].reembedded = true;
       record_reembed(r, et.seconds(), s.registration[i].stats);
     });

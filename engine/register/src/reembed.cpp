@@ -61,7 +61,8 @@ Index count(const std::vector<std::uint8_t>& flags) {
 ReembedResult reembed_flipped_regions(const Mesh& source, const EdgeTopology& topo,
                                       const TargetSurface& target, const ArapModel& model,
                                       Points& P, const std::vector<std::uint8_t>& locked,
-                                      const ReembedOptions& o) {
+                                      const ReembedOptions& o,
+                                      const std::vector<Index>* centroid_faces) {
   const Index n = source.num_vertices();
   if (P.rows() != n || (!locked.empty() && static_cast<Index>(locked.size()) != n) ||
       model.rest.rows() != n)
@@ -80,7 +81,9 @@ ReembedResult reembed_flipped_regions(const Mesh& source, const EdgeTopology& to
     if (topo.face_count[e] != 2)
       for (int c = 0; c < 2; ++c) held[static_cast<std::size_t>(topo.endpoints(e, c))] = 1;
 
-  std::vector<std::uint8_t> flipped = flipped_faces(F, P, target);
+  std::vector<std::uint8_t> flipped = centroid_faces != nullptr
+                                          ? flipped_faces(F, P, target, *centroid_faces)
+                                          : flipped_faces(F, P, target);
   std::vector<std::uint8_t> folded = folded_face_flags(source, topo, P);
   result.flipped_before = count(flipped);
   result.folded_before = count(folded);
@@ -294,7 +297,15 @@ ReembedResult reembed_flipped_regions(const Mesh& source, const EdgeTopology& to
     }
 
     // The guard, part by part (a face touches at most one part).
-    const std::vector<std::uint8_t> flipped_now = flipped_faces(F, P, target);
+    // Only the faces around the free vertices can have changed: only they are tested again.
+    std::vector<Index> around;
+    ++visit;
+    for (Index i : free)
+      for (Index f : faces_of.row(i))
+        if (stamp[static_cast<std::size_t>(f)] != visit)
+          stamp[static_cast<std::size_t>(f)] = visit, around.push_back(f);
+    std::vector<std::uint8_t> flipped_now = flipped;
+    retest_flipped_faces(F, P, target, around, flipped_now);
     const std::vector<std::uint8_t> folded_now = folded_face_flags(source, topo, P);
     for (Index k = 0; k < m; ++k) q.row(k) = P.row(free[static_cast<std::size_t>(k)]);
     hits = target.index->closest_points(q);
@@ -325,11 +336,13 @@ ReembedResult reembed_flipped_regions(const Mesh& source, const EdgeTopology& to
         ++result.parts_kept;
         ++kept_here;
         result.vertices_moved += static_cast<Index>(part.size());
+        for (Index i : part)
+          for (Index f : faces_of.row(i))
+            flipped[static_cast<std::size_t>(f)] = flipped_now[static_cast<std::size_t>(f)];
       } else {
         for (Index i : part) P.row(i) = start.row(i);
       }
     }
-    flipped = flipped_faces(F, P, target);
     folded = folded_face_flags(source, topo, P);
     if (kept_here == 0) break;
   }

@@ -831,13 +831,15 @@ RelaxResult RegistrationSystem::relax(Points& positions,
                              centroid_faces);
 }
 
-ReembedResult RegistrationSystem::reembed(Points& positions) const {
+ReembedResult RegistrationSystem::reembed(Points& positions,
+                                          const std::vector<Index>* centroid_faces) const {
   if (!impl_) throw UsageError("RegistrationSystem: used after a move");
   const Impl& m = *impl_;
   check_positions(m.source, positions);
   ReembedOptions eo = m.o.reembed;
   eo.parallel = m.o.parallel;
-  return reembed_flipped_regions(m.source, m.topo, m.surface, m.model, positions, m.locked, eo);
+  return reembed_flipped_regions(m.source, m.topo, m.surface, m.model, positions, m.locked, eo,
+                                 centroid_faces);
 }
 
 ConsistencyResult RegistrationSystem::make_consistent(

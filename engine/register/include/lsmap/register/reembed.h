@@ -77,11 +77,16 @@ struct ReembedResult {
 /// The re-embedding (see the file comment) of `positions` (one row per vertex of `source`;
 /// `topology` = edges(source), `model` the registration's ARAP model of source: its W gives the
 /// rings and the parts). `locked` (one entry per vertex, or empty): 1 = never moved.
+/// `centroid_faces` (optional): the target faces nearest the face centroids of `positions` as
+/// given (centroid_closest_faces(), lsmap/metrics/quality.h), so that its first flipped faces are
+/// not queried again; after a round only the faces around its free vertices are tested again.
+/// The result is the same either way.
 /// @throws InputError if positions, locked or the model do not have one row per source vertex.
 /// @throws NumericalError if a part's system cannot be factorized.
 ReembedResult reembed_flipped_regions(const Mesh& source, const EdgeTopology& topology,
                                       const TargetSurface& target, const ArapModel& model,
                                       Points& positions, const std::vector<std::uint8_t>& locked,
-                                      const ReembedOptions& options = {});
+                                      const ReembedOptions& options = {},
+                                      const std::vector<Index>* centroid_faces = nullptr);
 
 }  // namespace lsmap

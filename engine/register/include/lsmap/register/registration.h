@@ -395,9 +395,11 @@ class RegistrationSystem {
   RelaxResult relax(Points& positions, const std::vector<Index>* centroid_faces = nullptr) const;
   /// The local re-embedding (reembed.h, options().reembed with the system's parallelism) of
   /// `positions` (a registered M' of this system's source), on this system's model, target and
-  /// locked vertices.
+  /// locked vertices. `centroid_faces` (optional): the target faces nearest the face centroids
+  /// of `positions` (reembed_flipped_regions()'s, the same result).
   /// @throws UsageError after a move; InputError if positions has the wrong row count.
-  ReembedResult reembed(Points& positions) const;
+  ReembedResult reembed(Points& positions,
+                        const std::vector<Index>* centroid_faces = nullptr) const;
   /// The two-sided consistency step (consistency.h, options().consistency with the system's
   /// parallelism and fold repair options) of `positions` (a registered M' of this system's
   /// source) towards `inverse` (inverse_estimate(): one point on the target per source vertex),
