@@ -21,8 +21,8 @@
 #           with pairs along the normal, the better kept; docs/registration.md)
 #   fast-relax
 #           fast with --register-relax on (surface relaxation of what stays flipped; the default)
-#   fast-reembed
-#           fast with --register-reembed on (local re-embedding of what the relaxation leaves)
+#   fast-no-reembed
+#           fast with --register-reembed off (no local re-embedding of what the relaxation leaves)
 # Collects perf-reports/ground-truth.{json,md}.
 #
 # Usage: bench/ground_truth.sh [BUILD_DIR]   (from anywhere; default BUILD_DIR = build)
@@ -135,7 +135,7 @@ config_args() {
     fast-no-average) echo "--mode fast --iterations 3 --register-average off" ;;
     x[0-9]) v="GT_ARGS_$1"; echo "--mode fast --iterations 3 ${!v:?set $v to the options of configuration $1}" ;;
     fast-relax) echo "--mode fast --iterations 3 --register-relax on" ;;
-    fast-reembed) echo "--mode fast --iterations 3 --register-reembed on" ;;
+    fast-no-reembed) echo "--mode fast --iterations 3 --register-reembed off" ;;
     *) echo "ground_truth.sh: unknown configuration '$1'" >&2; exit 2 ;;
   esac
 }
@@ -217,7 +217,7 @@ labels = {"lo": "landmarks only", "paper": "paper", "fastnr": "fast, no registra
           "fast-untangle-retry": "fast, untangle retry (both pairings)",
           "fast-no-average": "fast without the averaging pass",
           "fast-relax": "fast, surface relaxation",
-          "fast-reembed": "fast, local re-embedding"}
+          "fast-no-reembed": "fast, no local re-embedding"}
 
 
 def last_line(path):

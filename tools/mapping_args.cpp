@@ -92,7 +92,7 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
                  "neighbours on the other surface, kept where they flip less")
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--register-reembed", a.register_reembed,
-                 "Local re-embedding after the relaxation: off (default) or on: each part still "
+                 "Local re-embedding after the relaxation: on (default) or off: each part still "
                  "flipped or folded, plus rings, embedded in a plane with its rim fixed (Tutte) "
                  "and lifted back onto the other surface, kept where it flips less")
       ->check(CLI::IsMember({"on", "off"}));

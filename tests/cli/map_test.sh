@@ -194,10 +194,10 @@ for d in ("m1_as_m2", "m2_as_m1"):
     assert on["registration"][d]["flipped_after"] <= off["registration"][d]["flipped_after"], d
 PY
 expect_exit 2 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --register-relax sometimes
-# --register-reembed: off by default (reports nothing); on, it reports what it did on each side
-# and never leaves a side flipping more.
-expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/reembed" --threads 1 --progress none --iterations 0 --register-start enriched --register-reembed on
-python3 - "$tmp/start" "$tmp/reembed" <<'PY' || fail "report: --register-reembed wrong"
+# --register-reembed: on by default, it reports what it did on each side and never leaves a side
+# flipping more than with it off (which reports nothing).
+expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/noreembed" --threads 1 --progress none --iterations 0 --register-start enriched --register-reembed off
+python3 - "$tmp/noreembed" "$tmp/start" <<'PY' || fail "report: --register-reembed wrong"
 import json, sys
 off = json.load(open(sys.argv[1] + "/report.json"))
 on = json.load(open(sys.argv[2] + "/report.json"))

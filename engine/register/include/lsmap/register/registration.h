@@ -149,10 +149,10 @@ struct RegistrationOptions {
   /// flipped or folded, plus rings, flattened onto a plane, embedded there by a Tutte solve with
   /// its rim fixed and lifted back onto the target along the plane's normal (a part too curved
   /// for a plane: solved in space and lifted along that membrane's normals); kept per part by a
-  /// guard and per side under the keep rule (flipped share must drop). Off by default
-  /// (docs/registration.md, "Flips: local re-embedding (engineer A)"). register_surface() never
-  /// runs it.
-  bool reembed_flips = false;
+  /// guard and per side under the keep rule (flipped share must drop). On by default since the
+  /// lead's check on the fresh set (docs/registration.md, "Flips: local re-embedding (engineer
+  /// A)"). register_surface() never runs it.
+  bool reembed_flips = true;
   ReembedOptions reembed;  ///< used when reembed_flips
   CorrespondenceOptions correspondences;
   ArapWeightOptions weights;
