@@ -245,5 +245,59 @@ TEST(Untangle, ARejectedRegionIsRetriedOnceWithThePairsAlongTheNormalAndGoesBack
   EXPECT_EQ(P, c.s.folded);
 }
 
+// The measure of P (UntangleMeasure) as new queries give it.
+UntangleMeasure measure_of(const Mesh& mesh, const Points& P, const SurfaceIndex& index) {
+  return {index.closest_points(P), test::centroid_faces(mesh, P, index)};
+}
+
+// a == b entry for entry, bit for bit.
+void expect_same_measure(const UntangleMeasure& a, const UntangleMeasure& b, const char* what) {
+  ASSERT_EQ(a.hits.size(), b.hits.size()) << what;
+  for (std::size_t v = 0; v < a.hits.size(); ++v) {
+    EXPECT_EQ(a.hits[v].face, b.hits[v].face) << what << " " << v;
+    EXPECT_EQ(a.hits[v].distance, b.hits[v].distance) << what << " " << v;
+    EXPECT_TRUE(a.hits[v].point == b.hits[v].point) << what << " " << v;
+    EXPECT_TRUE(a.hits[v].weights == b.hits[v].weights) << what << " " << v;
+  }
+  EXPECT_EQ(a.centroid_faces, b.centroid_faces) << what;
+}
+
+TEST(Untangle, GivenTheMeasureItQueriesLessAndLeavesTheMeasureOfItsResult) {
+  const CurvedTarget c;
+  const SurfaceIndex index(c.target);
+  const TargetSurface target(c.target, index, false);
+  const EdgeTopology topo = edges(c.s.strip);
+  const ArapModel model = make_arap_model(c.s.strip);
+  UntangleOptions kept;  // the region kept (one round)
+  kept.max_region_share = 0.6;
+  UntangleOptions rejected = kept;  // a guard that rejects everything, over three rounds
+  rejected.distance_floor_edges = -1e9;
+  UntangleOptions both = kept;  // each part solved with both pairings, the better one kept
+  both.retry_rejected = both.best_of_both = true;
+  const std::pair<const char*, UntangleOptions> cases[] = {
+      {"kept", kept}, {"rejected", rejected}, {"both", both}};
+  for (const auto& [what, o] : cases) {
+    Points P = c.s.folded;
+    const UntangleResult r = untangle_flipped_regions(c.s.strip, topo, target, model, P, {}, {}, o);
+    // With the measure of the start: the same result bit for bit, and the measure of the result.
+    Points Q = c.s.folded;
+    UntangleMeasure measure = measure_of(c.s.strip, Q, index);
+    const UntangleResult rm =
+        untangle_flipped_regions(c.s.strip, topo, target, model, Q, {}, {}, o, nullptr, &measure);
+    EXPECT_TRUE((Q.array() == P.array()).all()) << what;
+    EXPECT_EQ(rm.flipped_after, r.flipped_after) << what;
+    EXPECT_EQ(rm.regions_kept, r.regions_kept) << what;
+    EXPECT_EQ(rm.retries_kept, r.retries_kept) << what;
+    EXPECT_EQ(rm.rounds, r.rounds) << what;
+    expect_same_measure(measure, measure_of(c.s.strip, Q, index), what);
+  }
+  Points P = c.s.folded;
+  UntangleMeasure wrong = measure_of(c.s.strip, P, index);
+  wrong.centroid_faces.pop_back();
+  EXPECT_THROW(
+      untangle_flipped_regions(c.s.strip, topo, target, model, P, {}, {}, kept, nullptr, &wrong),
+      InputError);
+}
+
 }  // namespace
 }  // namespace lsmap

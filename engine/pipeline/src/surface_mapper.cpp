@@ -623,12 +623,25 @@ void SurfaceMapper::register_sides() {
   };
   // Side i's M' becomes `p` if p flips less (or, with `allow_equal_flips`, no more) and the keep
   // rule's error bound still holds; result()'s dense map and flipped share follow it.
-  auto adopt_if_better = [&](Side i, Points& p, bool allow_equal_flips) {
+  // `measured` (optional): p's measure, already made (UntangleMeasure), so nothing is queried.
+  auto adopt_if_better = [&](Side i, Points& p, bool allow_equal_flips,
+                             UntangleMeasure* measured = nullptr) {
     SideRegistration& out = s.registration[i];
     Scalar error = 0, flipped = 0;
-    std::vector<SurfacePoint> hits = s.mapped_hits[i];  // of the M' that p started from
-    std::vector<Index> faces = work[i].faces;
-    remeasure(i, p, s.sides[i].mapped, error, flipped, hits, faces);
+    std::vector<SurfacePoint> hits;
+    std::vector<Index> faces;
+    if (measured != nullptr) {
+      hits = std::move(measured->hits);
+      faces = std::move(measured->centroid_faces);
+      const Mesh m = s.sides[i].mesh->with_vertices(p);
+      const Mesh& there = *s.sides[other(i)].mesh;
+      error = approximation_error(m, there, hits).mean;
+      flipped = flipped_share(m, there, faces);
+    } else {
+      hits = s.mapped_hits[i];  // of the M' that p started from
+      faces = work[i].faces;
+      remeasure(i, p, s.sides[i].mapped, error, flipped, hits, faces);
+    }
     const bool fewer =
         allow_equal_flips ? flipped <= out.flipped_after : flipped < out.flipped_after;
     if (!fewer || error > work[i].error_limit()) return false;
@@ -647,8 +660,9 @@ void SurfaceMapper::register_sides() {
       if (!refined(i)) return;
       Timer ut;
       Points p = s.sides[i].mapped;
-      const UntangleResult u = work[i].system->untangle(p, &work[i].faces);
-      if (adopt_if_better(i, p, false)) s.registration[i].untangled = true;
+      UntangleMeasure measured{s.mapped_hits[i], work[i].faces};  // updated by the untangle
+      const UntangleResult u = work[i].system->untangle(p, nullptr, &measured);
+      if (adopt_if_better(i, p, false, &measured)) s.registration[i].untangled = true;
       record_untangle(u, ut.seconds(), s.registration[i].stats);
     });
   // The two-sided consistency step (RegistrationOptions::consistency_pass): each kept M' against

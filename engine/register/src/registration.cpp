@@ -808,7 +808,8 @@ int RegistrationSystem::deferred() const {
 }
 
 UntangleResult RegistrationSystem::untangle(Points& positions,
-                                            const std::vector<Index>* centroid_faces) const {
+                                            const std::vector<Index>* centroid_faces,
+                                            UntangleMeasure* measure) const {
   if (!impl_) throw UsageError("RegistrationSystem: used after a move");
   const Impl& m = *impl_;
   check_positions(m.source, positions);
@@ -819,7 +820,7 @@ UntangleResult RegistrationSystem::untangle(Points& positions,
   uo.repair_folds = m.o.repair_folds;
   uo.fold_repair = m.o.fold_repair;
   return untangle_flipped_regions(m.source, m.topo, m.surface, m.model, positions, m.locked,
-                                  m.o.correspondences, uo, centroid_faces);
+                                  m.o.correspondences, uo, centroid_faces, measure);
 }
 
 RelaxResult RegistrationSystem::relax(Points& positions,

@@ -24,17 +24,17 @@ Vec3 face_normal(const Points& V, const Triangles& F, Index f) {
   return (b - a).cross(c - a);
 }
 
-// Distance of each listed vertex to its closest point on the target.
-std::vector<Scalar> distances(const TargetSurface& target, const Points& P,
-                              const std::vector<Index>& vertices) {
+// The closest point on the target of each listed vertex.
+std::vector<SurfacePoint> closest_hits(const TargetSurface& target, const Points& P,
+                                       const std::vector<Index>& vertices) {
   Points q(static_cast<Index>(vertices.size()), 3);
   for (std::size_t k = 0; k < vertices.size(); ++k)
     q.row(static_cast<Index>(k)) = P.row(vertices[k]);
-  const std::vector<SurfacePoint> hits = target.index->closest_points(q);
-  std::vector<Scalar> d(vertices.size(), 0);
-  for (std::size_t k = 0; k < vertices.size(); ++k) d[k] = hits[k].found() ? hits[k].distance : 0;
-  return d;
+  return target.index->closest_points(q);
 }
+
+// The guard's distance of a vertex to the target (0 when no closest point was found).
+Scalar distance_of(const SurfacePoint& h) { return h.found() ? h.distance : 0; }
 
 }  // namespace
 
@@ -47,9 +47,11 @@ Scalar orientation_of(const Triangles& F, const Points& P, const TargetSurface& 
 }
 
 // flipped_faces()' test on the listed faces only, into their entries of `out`.
+// `closest` (optional): the target face nearest each listed face's centroid, in list order.
 void test_faces(const Triangles& F, const Points& P, const TargetSurface& target,
-                Scalar orientation, const std::vector<Index>& faces,
-                std::vector<std::uint8_t>& out) {
+                Scalar orientation, const std::vector<Index>& faces, std::vector<std::uint8_t>& out,
+                std::vector<Index>* closest_faces = nullptr) {
+  if (closest_faces != nullptr) closest_faces->assign(faces.size(), -1);
   if (faces.empty()) return;
   Points centroids(static_cast<Index>(faces.size()), 3);
   for (std::size_t k = 0; k < faces.size(); ++k) {
@@ -64,6 +66,7 @@ void test_faces(const Triangles& F, const Points& P, const TargetSurface& target
     const Vec3 theirs =
         p.found() ? face_normal(t.vertices(), t.faces(), p.face) : Vec3(Vec3::Zero());
     out[static_cast<std::size_t>(f)] = orientation * face_normal(P, F, f).dot(theirs) < 0;
+    if (closest_faces != nullptr) (*closest_faces)[k] = p.face;
   }
 }
 
@@ -266,7 +269,8 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
                                         Points& P, const std::vector<std::uint8_t>& locked,
                                         const CorrespondenceOptions& copts,
                                         const UntangleOptions& options,
-                                        const std::vector<Index>* centroid_faces) {
+                                        const std::vector<Index>* centroid_faces,
+                                        UntangleMeasure* measure) {
   const Index n = source.num_vertices();
   if (P.rows() != n || model.rest.rows() != n ||
       (!locked.empty() && static_cast<Index>(locked.size()) != n))
@@ -276,6 +280,14 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
   UntangleResult result;
   const Triangles& F = source.faces();
   const Index nf = F.rows();
+  if (measure != nullptr) {
+    if (static_cast<Index>(measure->hits.size()) != n ||
+        static_cast<Index>(measure->centroid_faces.size()) != nf)
+      throw_input_error(source.source(), "",
+                        "untangle_flipped_regions: the measure needs one closest point per vertex "
+                        "and one closest face per face");
+    centroid_faces = &measure->centroid_faces;
+  }
   if (nf == 0 || n == 0) return result;
 
   std::vector<std::uint8_t> flipped = centroid_faces != nullptr
@@ -315,6 +327,7 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
   std::vector<std::uint8_t> moved(static_cast<std::size_t>(n), 0);
   std::vector<int> face_stamp(static_cast<std::size_t>(nf), -1);
   std::vector<Scalar> dist_was(static_cast<std::size_t>(n), 0);
+  std::vector<Index> face_slot(measure != nullptr ? static_cast<std::size_t>(nf) : 0, -1);
   int stamp = 0;
 
   for (int round = 0; round < options.rounds; ++round) {
@@ -386,10 +399,14 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
 
     const Points before = P;
     const std::vector<std::uint8_t> folds_was = folded_face_flags(source, topo, before);
-    {
-      const std::vector<Scalar> d = distances(target, before, free);
+    if (measure != nullptr) {  // the measure is of P as it is: no query
+      for (Index i : free)
+        dist_was[static_cast<std::size_t>(i)] =
+            distance_of(measure->hits[static_cast<std::size_t>(i)]);
+    } else {
+      const std::vector<SurfacePoint> h = closest_hits(target, before, free);
       for (std::size_t k = 0; k < free.size(); ++k)
-        dist_was[static_cast<std::size_t>(free[k])] = d[k];
+        dist_was[static_cast<std::size_t>(free[k])] = distance_of(h[k]);
     }
     // The tries: all parts with the first pairing (closest points, or along the normal with
     // pairs_along_normal); with retry_rejected the parts the guard rejected once more with the
@@ -425,9 +442,14 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
               face_stamp[static_cast<std::size_t>(f)] = stamp, touched.push_back(f);
       }
       std::vector<std::uint8_t> flipped_now = flipped;
-      test_faces(F, P, target, orientation, touched, flipped_now);
+      std::vector<Index> touched_closest;  // with a measure: its entries for the kept parts
+      test_faces(F, P, target, orientation, touched, flipped_now,
+                 measure != nullptr ? &touched_closest : nullptr);
+      if (measure != nullptr)
+        for (std::size_t k = 0; k < touched.size(); ++k)
+          face_slot[static_cast<std::size_t>(touched[k])] = static_cast<Index>(k);
       const std::vector<std::uint8_t> folds_now = folded_face_flags(source, topo, P);
-      const std::vector<Scalar> d_now = distances(target, P, tried);
+      const std::vector<SurfacePoint> h_now = closest_hits(target, P, tried);
       std::size_t at = 0;
       for (std::size_t p = 0, t = 0; p < parts.size(); ++p) {
         if (kept[p] && !options.best_of_both) continue;
@@ -435,9 +457,10 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
         ++stamp;
         Index flip0 = 0, flip1 = 0, fold0 = 0, fold1 = 0;
         Scalar dist0 = 0, dist1 = 0;
+        const std::size_t first_hit = at;
         for (Index i : part.vertices) {
           dist0 += dist_was[static_cast<std::size_t>(i)];
-          dist1 += d_now[at++];
+          dist1 += distance_of(h_now[at++]);
           for (Index f : faces_of.row(i)) {
             const std::size_t sf = static_cast<std::size_t>(f);
             if (face_stamp[sf] == stamp) continue;
@@ -468,6 +491,16 @@ UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& 
             moved[static_cast<std::size_t>(i)] = 1;
             for (Index f : faces_of.row(i))
               flipped[static_cast<std::size_t>(f)] = flipped_now[static_cast<std::size_t>(f)];
+          }
+          if (measure != nullptr) {  // the guard's queries are the measure of the part's state
+            std::size_t k = first_hit;
+            for (Index i : part.vertices) {
+              measure->hits[static_cast<std::size_t>(i)] = h_now[k++];
+              for (Index f : faces_of.row(i))
+                measure->centroid_faces[static_cast<std::size_t>(f)] =
+                    touched_closest[static_cast<std::size_t>(
+                        face_slot[static_cast<std::size_t>(f)])];
+            }
           }
         } else if (kept[p]) {
           for (Index i : part.vertices) P.row(i) = first.row(i);

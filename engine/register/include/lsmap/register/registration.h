@@ -383,10 +383,12 @@ class RegistrationSystem {
   /// model, target and locked vertices (the landmarks never move). Whatever untangle_regions
   /// says: the caller decides.
   /// `centroid_faces` (optional): the target faces nearest the face centroids of `positions`
-  /// (untangle_flipped_regions()'s, the same result).
+  /// (untangle_flipped_regions()'s, the same result). `measure` (optional): the measure of
+  /// `positions` through this system's target index, read and kept up to date
+  /// (UntangleMeasure; the same result).
   /// @throws InputError if positions does not have one finite row per source vertex.
-  UntangleResult untangle(Points& positions,
-                          const std::vector<Index>* centroid_faces = nullptr) const;
+  UntangleResult untangle(Points& positions, const std::vector<Index>* centroid_faces = nullptr,
+                          UntangleMeasure* measure = nullptr) const;
   /// The surface relaxation (relax.h, options().relax) of `positions` (a registered M' of this
   /// system's source), on this system's model, target and locked vertices. `centroid_faces`
   /// (optional): the target faces nearest the face centroids of `positions`

@@ -118,19 +118,35 @@ void retest_flipped_faces(const Triangles& faces, const Points& positions,
                           const TargetSurface& target, const std::vector<Index>& listed,
                           std::vector<std::uint8_t>& flags);
 
+/// The measure of the positions that a caller holds (the pipeline's keep rule): each vertex's
+/// closest point on the target (target.index->closest_points()) and the target face nearest each
+/// face centroid (centroid_closest_faces() through target.index). Given to
+/// untangle_flipped_regions(), it is read instead of querying the first flipped faces and the
+/// distances before a round, and the guard's queries of each part it keeps are written into it,
+/// so that on return it is the measure of the positions the untangle leaves, entry for entry the
+/// values that querying them anew would give (each query depends on its point alone).
+struct UntangleMeasure {
+  std::vector<SurfacePoint> hits;     ///< one per vertex
+  std::vector<Index> centroid_faces;  ///< one per face, -1 for none
+};
+
 /// The region untangle (see the file comment) on `positions` (one row per vertex of `source`,
 /// `topology` = edges(source), `model` the registration's ARAP model of source). `locked`
 /// (one entry per vertex, or empty): 1 = never moved. Pairs with `correspondences` (the
 /// registration's), the normals of the current positions. `centroid_faces` (optional): the
 /// target faces nearest the face centroids of `positions` as given (centroid_closest_faces()),
-/// so that the flipped faces are not queried again; the result is the same.
-/// @throws InputError if positions, locked or the model do not have one row per source vertex.
+/// so that the flipped faces are not queried again; the result is the same. `measure`
+/// (optional, in place of centroid_faces): the measure of `positions` as given, read and kept up
+/// to date (UntangleMeasure); the result is the same.
+/// @throws InputError if positions, locked or the model do not have one row per source vertex,
+/// or a measure does not have one entry per vertex and per face.
 /// @throws NumericalError if a region's system cannot be factorized.
 UntangleResult untangle_flipped_regions(const Mesh& source, const EdgeTopology& topology,
                                         const TargetSurface& target, const ArapModel& model,
                                         Points& positions, const std::vector<std::uint8_t>& locked,
                                         const CorrespondenceOptions& correspondences,
                                         const UntangleOptions& options = {},
-                                        const std::vector<Index>* centroid_faces = nullptr);
+                                        const std::vector<Index>* centroid_faces = nullptr,
+                                        UntangleMeasure* measure = nullptr);
 
 }  // namespace lsmap
