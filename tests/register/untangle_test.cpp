@@ -33,6 +33,22 @@ TEST(Untangle, FlippedFacesAreThoseFacingAgainstTheTargetAtTheirClosestPoint) {
   for (Index f = 0; f < s.strip.num_faces(); ++f) all[static_cast<std::size_t>(f)] = f;
   retest_flipped_faces(s.strip.faces(), up, target, all, flags);
   EXPECT_EQ(count(flags), 0);
+  // Retested around the vertices that moved (every other folded vertex put back): the full
+  // test's flags of the new positions.
+  const Adjacency faces_of = vertex_faces(s.strip);
+  Points half = s.folded;
+  std::vector<Index> moved;
+  Index folded_vertices = 0;
+  for (Index i = 0; i < s.strip.num_vertices(); ++i)
+    if (s.folded.row(i) != s.strip.vertices().row(i) && folded_vertices++ % 2 == 0) {
+      half.row(i) = s.strip.vertices().row(i);
+      moved.push_back(i);
+    }
+  ASSERT_GT(moved.size(), 10u);
+  flags = flipped_faces(s.strip.faces(), s.folded, target);
+  retest_flipped_faces_around(s.strip.faces(), half, target, faces_of, moved, flags);
+  EXPECT_EQ(flags, flipped_faces(s.strip.faces(), half, target));
+  EXPECT_NE(flags, flipped_faces(s.strip.faces(), s.folded, target));
   EXPECT_THROW(flipped_faces(s.strip.faces(), up, target, std::vector<Index>(3, 0)), InputError);
 }
 

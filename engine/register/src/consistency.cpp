@@ -277,15 +277,7 @@ ConsistencyResult make_consistent(const Mesh& source, const EdgeTopology& topo,
   // Only the faces around the free vertices are read below (a face has at most one part's
   // vertices), so only they are tested again; the others keep the flags from the start.
   std::vector<std::uint8_t> flipped_now = flipped;
-  {
-    std::vector<Index> around;
-    ++stamp;
-    for (Index i : free)
-      for (Index f : faces_of.row(i))
-        if (face_stamp[static_cast<std::size_t>(f)] != stamp)
-          face_stamp[static_cast<std::size_t>(f)] = stamp, around.push_back(f);
-    retest_flipped_faces(F, P, target, around, flipped_now);
-  }
+  retest_flipped_faces_around(F, P, target, faces_of, free, flipped_now);
   const std::vector<std::uint8_t> folds_was = folded_face_flags(source, topo, before);
   const std::vector<std::uint8_t> folds_now = folded_face_flags(source, topo, P);
   const Vector d1 = disagreement(P, inverse, T);

@@ -298,14 +298,8 @@ ReembedResult reembed_flipped_regions(const Mesh& source, const EdgeTopology& to
 
     // The guard, part by part (a face touches at most one part).
     // Only the faces around the free vertices can have changed: only they are tested again.
-    std::vector<Index> around;
-    ++visit;
-    for (Index i : free)
-      for (Index f : faces_of.row(i))
-        if (stamp[static_cast<std::size_t>(f)] != visit)
-          stamp[static_cast<std::size_t>(f)] = visit, around.push_back(f);
     std::vector<std::uint8_t> flipped_now = flipped;
-    retest_flipped_faces(F, P, target, around, flipped_now);
+    retest_flipped_faces_around(F, P, target, faces_of, free, flipped_now);
     const std::vector<std::uint8_t> folded_now = folded_face_flags(source, topo, P);
     for (Index k = 0; k < m; ++k) q.row(k) = P.row(free[static_cast<std::size_t>(k)]);
     hits = target.index->closest_points(q);

@@ -103,6 +103,18 @@ void retest_flipped_faces(const Triangles& F, const Points& P, const TargetSurfa
   test_faces(F, P, target, orientation_of(F, P, target), listed, flags);
 }
 
+void retest_flipped_faces_around(const Triangles& F, const Points& P, const TargetSurface& target,
+                                 const Adjacency& faces_of, const std::vector<Index>& vertices,
+                                 std::vector<std::uint8_t>& flags) {
+  std::vector<std::uint8_t> seen(static_cast<std::size_t>(F.rows()), 0);
+  std::vector<Index> around;
+  for (Index i : vertices)
+    for (Index f : faces_of.row(i))
+      if (!seen[static_cast<std::size_t>(f)])
+        seen[static_cast<std::size_t>(f)] = 1, around.push_back(f);
+  retest_flipped_faces(F, P, target, around, flags);
+}
+
 namespace {
 
 // A connected part of a round's free vertices (in W's graph), with the held vertices its restart

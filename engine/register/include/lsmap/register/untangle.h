@@ -118,6 +118,14 @@ void retest_flipped_faces(const Triangles& faces, const Points& positions,
                           const TargetSurface& target, const std::vector<Index>& listed,
                           std::vector<std::uint8_t>& flags);
 
+/// retest_flipped_faces() on the faces around `vertices` (each once; `faces_of` =
+/// vertex_faces() of the source): after a step that moved only those vertices, the only faces
+/// whose flags can have changed, so `flags` is then the full test's answer.
+void retest_flipped_faces_around(const Triangles& faces, const Points& positions,
+                                 const TargetSurface& target, const Adjacency& faces_of,
+                                 const std::vector<Index>& vertices,
+                                 std::vector<std::uint8_t>& flags);
+
 /// The measure of the positions that a caller holds (the pipeline's keep rule): each vertex's
 /// closest point on the target (target.index->closest_points()) and the target face nearest each
 /// face centroid (centroid_closest_faces() through target.index). Given to
