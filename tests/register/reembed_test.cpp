@@ -78,6 +78,27 @@ TEST(Reembed, AnInvertedPatchOnACurvedTargetIsUntangledOntoIt) {
   }
 }
 
+// The guard (flipped_parts.h, shared with the relaxation): a part that does not meet its
+// distance rule goes back where it was, bit for bit, and its flags are not taken.
+TEST(Reembed, TheGuardPutsBackEveryPartThatMissesItsDistanceRule) {
+  const BentPatch s;
+  const SurfaceIndex index(s.target);
+  const TargetSurface target(s.target, index, false);
+  const EdgeTopology topo = edges(s.flat.grid);
+  const ArapModel model = make_arap_model(s.flat.grid);
+  Points P = s.mapped;
+  ReembedOptions o;
+  o.max_region_share = 0.6;
+  o.distance_floor_edges = -1;  // a mean distance below minus an edge: no move can meet it
+  const ReembedResult r = reembed_flipped_regions(s.flat.grid, topo, target, model, P, {}, o);
+  EXPECT_GE(r.parts, 1);
+  EXPECT_EQ(r.parts_kept, 0);
+  EXPECT_EQ(r.vertices_moved, 0);
+  EXPECT_EQ(r.rounds, 1);  // nothing kept: no second round
+  EXPECT_EQ(r.flipped_after, r.flipped_before);
+  EXPECT_TRUE((P.array() == s.mapped.array()).all());
+}
+
 TEST(Reembed, AWidePatchIsUntangledByOneSolve) {
   // A patch 13 vertices across, one round: one Tutte solve per part, no sweeps.
   const BentPatch s(0.65);

@@ -61,6 +61,27 @@ TEST(Relax, AnInvertedPatchOnTheSurfaceIsUntangledAndStaysOnIt) {
   }
 }
 
+// The guard (flipped_parts.h, shared with the re-embedding): a part that does not meet its
+// distance rule goes back where it was, bit for bit, and its flags are not taken.
+TEST(Relax, TheGuardPutsBackEveryPartThatMissesItsDistanceRule) {
+  const MirroredPatch s;
+  const SurfaceIndex index(s.grid);
+  const TargetSurface target(s.grid, index, false);
+  const EdgeTopology topo = edges(s.grid);
+  const ArapModel model = make_arap_model(s.grid);
+  Points P = s.mirrored;
+  RelaxOptions o;
+  o.max_region_share = 0.6;
+  o.distance_floor_edges = -1;  // a mean distance below minus an edge: no move can meet it
+  const RelaxResult r = relax_flipped_faces(s.grid, topo, target, model, P, {}, o);
+  EXPECT_GE(r.parts, 1);
+  EXPECT_EQ(r.parts_kept, 0);
+  EXPECT_EQ(r.vertices_moved, 0);
+  EXPECT_EQ(r.rounds, 1);  // nothing kept: no second round
+  EXPECT_EQ(r.flipped_after, r.flipped_before);
+  EXPECT_TRUE((P.array() == s.mirrored.array()).all());
+}
+
 TEST(Relax, LeavesAFlipFreeMapAndHeldVerticesAlone) {
   const MirroredPatch s;
   const SurfaceIndex index(s.grid);

@@ -5,6 +5,7 @@
 #include <functional>
 #include <string>
 
+#include "flipped_parts.h"
 #include "lsmap/core/error.h"
 #include "lsmap/register/folds.h"
 #include "lsmap/register/normal_search.h"
@@ -50,11 +51,7 @@ Vec3 normal_at(const TargetSurface& target, const SurfacePoint& h) {
   return len > 0 ? Vec3(nt / len) : Vec3(Vec3::Zero());
 }
 
-Index count(const std::vector<std::uint8_t>& flags) {
-  Index c = 0;
-  for (std::uint8_t x : flags) c += x != 0;
-  return c;
-}
+using flipped_parts::count;
 
 }  // namespace
 
@@ -74,12 +71,7 @@ ReembedResult reembed_flipped_regions(const Mesh& source, const EdgeTopology& to
   if (n == 0 || F.rows() == 0) return result;
 
   // Held: the locked vertices and the source's boundary (as relax_flipped_faces()).
-  std::vector<std::uint8_t> held(static_cast<std::size_t>(n), 0);
-  for (Index i = 0; i < n; ++i)
-    held[static_cast<std::size_t>(i)] = !locked.empty() && locked[static_cast<std::size_t>(i)];
-  for (Index e = 0; e < topo.num_edges(); ++e)
-    if (topo.face_count[e] != 2)
-      for (int c = 0; c < 2; ++c) held[static_cast<std::size_t>(topo.endpoints(e, c))] = 1;
+  const std::vector<std::uint8_t> held = flipped_parts::held_vertices(n, locked, topo);
 
   std::vector<std::uint8_t> flipped = centroid_faces != nullptr
                                           ? flipped_faces(F, P, target, *centroid_faces)
@@ -103,20 +95,9 @@ ReembedResult reembed_flipped_regions(const Mesh& source, const EdgeTopology& to
   int visit = 0;
 
   for (int round = 0; round < o.rounds; ++round) {
-    std::vector<std::uint8_t> in(static_cast<std::size_t>(n), 0);
-    std::vector<Index> seeds;
-    for (Index f = 0; f < F.rows(); ++f) {
-      if (!flipped[static_cast<std::size_t>(f)] && !folded[static_cast<std::size_t>(f)]) continue;
-      for (int c = 0; c < 3; ++c) {
-        const Index v = F(f, c);
-        if (!in[static_cast<std::size_t>(v)])
-          in[static_cast<std::size_t>(v)] = 1, seeds.push_back(v);
-      }
-    }
-    if (seeds.empty()) break;
-    grow_by_rings(model.W, seeds, o.rings + round * o.ring_growth, in);
-    const std::vector<std::vector<Index>> parts =
-        connected_parts(model.W, seeds, in, held, o.max_region_share * static_cast<Scalar>(n));
+    const std::vector<std::vector<Index>> parts = flipped_parts::bad_face_parts(
+        F, model.W, flipped, folded, held, o.rings + round * o.ring_growth,
+        o.max_region_share * static_cast<Scalar>(n));
     if (parts.empty()) break;
     ++result.rounds;
     const Points start = P;
@@ -303,40 +284,11 @@ ReembedResult reembed_flipped_regions(const Mesh& source, const EdgeTopology& to
     const std::vector<std::uint8_t> folded_now = folded_face_flags(source, topo, P);
     for (Index k = 0; k < m; ++k) q.row(k) = P.row(free[static_cast<std::size_t>(k)]);
     hits = target.index->closest_points(q);
-    Index offset = 0, kept_here = 0;
-    for (std::size_t pi = 0; pi < parts.size(); ++pi) {
-      const std::vector<Index>& part = parts[pi];
-      const Index base = offset;
-      offset += static_cast<Index>(part.size());
-      if (!tried[pi]) continue;
-      ++visit;
-      Index fb = 0, fa = 0, gb = 0, ga = 0;
-      Scalar db = 0, da = 0;
-      for (std::size_t k = 0; k < part.size(); ++k) {
-        const std::size_t lk = static_cast<std::size_t>(base) + k;
-        db += dist_before[lk];
-        da += hits[lk].found() ? hits[lk].distance : 0;
-        for (Index f : faces_of.row(part[k])) {
-          if (stamp[static_cast<std::size_t>(f)] == visit) continue;
-          stamp[static_cast<std::size_t>(f)] = visit;
-          const std::size_t sf = static_cast<std::size_t>(f);
-          fb += flipped[sf], gb += folded[sf], fa += flipped_now[sf], ga += folded_now[sf];
-        }
-      }
-      const Scalar size = static_cast<Scalar>(part.size());
-      const bool keep = fa <= fb && fa + ga < fb + gb &&
-                        da / size <= (1 + o.distance_tolerance) * (db / size) + floor;
-      if (keep) {
-        ++result.parts_kept;
-        ++kept_here;
-        result.vertices_moved += static_cast<Index>(part.size());
-        for (Index i : part)
-          for (Index f : faces_of.row(i))
-            flipped[static_cast<std::size_t>(f)] = flipped_now[static_cast<std::size_t>(f)];
-      } else {
-        for (Index i : part) P.row(i) = start.row(i);
-      }
-    }
+    // The flipped faces may turn into folded ones (folds_may_grow), as long as both drop.
+    const Index kept_here = flipped_parts::guard_parts(
+        parts, tried, dist_before, hits, faces_of, folded, flipped_now, folded_now,
+        {o.distance_tolerance, floor, true}, start, P, flipped, result.vertices_moved);
+    result.parts_kept += kept_here;
     folded = folded_face_flags(source, topo, P);
     if (kept_here == 0) break;
   }

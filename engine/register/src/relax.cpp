@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "flipped_parts.h"
 #include "lsmap/core/error.h"
 #include "lsmap/register/arap.h"
 #include "lsmap/register/folds.h"
@@ -118,12 +119,7 @@ RelaxResult relax_flipped_faces(const Mesh& source, const EdgeTopology& topo,
 
   // Held: the locked vertices and the source's boundary (a free rim would shrink onto its
   // neighbours under the averaging).
-  std::vector<std::uint8_t> held(static_cast<std::size_t>(n), 0);
-  for (Index i = 0; i < n; ++i)
-    held[static_cast<std::size_t>(i)] = !locked.empty() && locked[static_cast<std::size_t>(i)];
-  for (Index e = 0; e < topo.num_edges(); ++e)
-    if (topo.face_count[e] != 2)
-      for (int c = 0; c < 2; ++c) held[static_cast<std::size_t>(topo.endpoints(e, c))] = 1;
+  const std::vector<std::uint8_t> held = flipped_parts::held_vertices(n, locked, topo);
 
   const Neighbours nb = relaxation_weights(source, !o.mean_value_weights);
   const Adjacency faces_of = vertex_faces(source);
@@ -135,33 +131,16 @@ RelaxResult relax_flipped_faces(const Mesh& source, const EdgeTopology& topo,
                                           ? flipped_faces(F, P, target, *centroid_faces)
                                           : flipped_faces(F, P, target);
   std::vector<std::uint8_t> folded = folded_face_flags(source, topo, P);
-  auto count = [](const std::vector<std::uint8_t>& flags) {
-    Index c = 0;
-    for (std::uint8_t x : flags) c += x != 0;
-    return c;
-  };
+  using flipped_parts::count;
   result.flipped_before = count(flipped);
   result.folded_before = count(folded);
   classify(topo, flipped, result);
 
-  std::vector<int> stamp(static_cast<std::size_t>(F.rows()), -1);
-  int visit = 0;
   for (int round = 0; round < o.rounds; ++round) {
     // The free vertices: those of the bad faces plus rings, in connected parts.
-    std::vector<std::uint8_t> in(static_cast<std::size_t>(n), 0);
-    std::vector<Index> seeds;
-    for (Index f = 0; f < F.rows(); ++f) {
-      if (!flipped[static_cast<std::size_t>(f)] && !folded[static_cast<std::size_t>(f)]) continue;
-      for (int c = 0; c < 3; ++c) {
-        const Index v = F(f, c);
-        if (!in[static_cast<std::size_t>(v)])
-          in[static_cast<std::size_t>(v)] = 1, seeds.push_back(v);
-      }
-    }
-    if (seeds.empty()) break;
-    grow_by_rings(model.W, seeds, o.rings + round * o.ring_growth, in);
-    const std::vector<std::vector<Index>> parts =
-        connected_parts(model.W, seeds, in, held, o.max_region_share * static_cast<Scalar>(n));
+    const std::vector<std::vector<Index>> parts = flipped_parts::bad_face_parts(
+        F, model.W, flipped, folded, held, o.rings + round * o.ring_growth,
+        o.max_region_share * static_cast<Scalar>(n));
     if (parts.empty()) break;
     ++result.rounds;
     std::vector<Index> free;
@@ -251,40 +230,11 @@ RelaxResult relax_flipped_faces(const Mesh& source, const EdgeTopology& topo,
     const std::vector<std::uint8_t> folded_now = folded_face_flags(source, topo, P);
     for (Index k = 0; k < m; ++k) q.row(k) = P.row(free[static_cast<std::size_t>(k)]);
     hits = target.index->closest_points(q);
-    std::vector<Index> local(static_cast<std::size_t>(n), -1);
-    for (Index k = 0; k < m; ++k)
-      local[static_cast<std::size_t>(free[static_cast<std::size_t>(k)])] = k;
-    Index kept_here = 0;
-    for (const auto& part : parts) {
-      ++result.parts;
-      ++visit;
-      Index fb = 0, fa = 0, gb = 0, ga = 0;
-      Scalar db = 0, da = 0;
-      for (Index v : part) {
-        const std::size_t lk = static_cast<std::size_t>(local[static_cast<std::size_t>(v)]);
-        db += dist_before[lk];
-        da += hits[lk].found() ? hits[lk].distance : 0;
-        for (Index f : faces_of.row(v)) {
-          if (stamp[static_cast<std::size_t>(f)] == visit) continue;
-          stamp[static_cast<std::size_t>(f)] = visit;
-          const std::size_t sf = static_cast<std::size_t>(f);
-          fb += flipped[sf], gb += folded[sf], fa += flipped_now[sf], ga += folded_now[sf];
-        }
-      }
-      const Scalar size = static_cast<Scalar>(part.size());
-      const bool keep = fa <= fb && fa + ga < fb + gb && (o.folds_may_grow || ga <= gb) &&
-                        da / size <= (1 + o.distance_tolerance) * (db / size) + floor;
-      if (keep) {
-        ++result.parts_kept;
-        ++kept_here;
-        result.vertices_moved += static_cast<Index>(part.size());
-        for (Index v : part)
-          for (Index f : faces_of.row(v))
-            flipped[static_cast<std::size_t>(f)] = flipped_now[static_cast<std::size_t>(f)];
-      } else {
-        for (Index v : part) P.row(v) = start.row(v);
-      }
-    }
+    result.parts += static_cast<Index>(parts.size());
+    const Index kept_here = flipped_parts::guard_parts(
+        parts, {}, dist_before, hits, faces_of, folded, flipped_now, folded_now,
+        {o.distance_tolerance, floor, o.folds_may_grow}, start, P, flipped, result.vertices_moved);
+    result.parts_kept += kept_here;
     folded = folded_face_flags(source, topo, P);
     if (kept_here == 0) break;
   }
