@@ -52,10 +52,7 @@ TEST(Consistency, TheInverseEstimateEvaluatesTheReverseMapsLocationOnTheTarget) 
 
 TEST(Consistency, ATurnedOverRegionIsPulledToTheInverseEstimateAndPutBack) {
   const FoldedStrip s;
-  const SurfaceIndex index(s.strip);
-  const TargetSurface target(s.strip, index, false);
-  const EdgeTopology topo = edges(s.strip);
-  const ArapModel model = make_arap_model(s.strip);
+  const auto& [index, target, topo, model] = test::PassSetup(s.strip, s.strip);
   const Index n = s.strip.num_vertices();
   std::vector<std::uint8_t> locked(static_cast<std::size_t>(n), 0);
   locked[0] = 1;
@@ -99,10 +96,7 @@ TEST(Consistency, ATurnedOverRegionIsPulledToTheInverseEstimateAndPutBack) {
 
 TEST(Consistency, AConsistentMapAndRegionsTheInverseDoesNotImproveAreLeftBitIdentical) {
   const FoldedStrip s;
-  const SurfaceIndex index(s.strip);
-  const TargetSurface target(s.strip, index, false);
-  const EdgeTopology topo = edges(s.strip);
-  const ArapModel model = make_arap_model(s.strip);
+  const auto& [index, target, topo, model] = test::PassSetup(s.strip, s.strip);
   const Index n = s.strip.num_vertices();
   ConsistencyOptions o;
   o.max_region_share = 0.6;
@@ -138,10 +132,7 @@ TEST(Consistency, AveragingPullsASlidRegionHalfwayToTheInverseEstimate) {
   // pulled towards the midpoint of itself and the inverse estimate (here the exact identity),
   // so its disagreement and its error against the identity drop, and nothing folds.
   const FoldedStrip s;
-  const SurfaceIndex index(s.strip);
-  const TargetSurface target(s.strip, index, false);
-  const EdgeTopology topo = edges(s.strip);
-  const ArapModel model = make_arap_model(s.strip);
+  const auto& [index, target, topo, model] = test::PassSetup(s.strip, s.strip);
   const Index n = s.strip.num_vertices();
   const std::vector<SurfacePoint> inv = exact_inverse(s.strip, s.strip);
   Points slid = s.strip.vertices();

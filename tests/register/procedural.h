@@ -5,6 +5,9 @@
 #include <vector>
 
 #include "lsmap/mesh/mesh.h"
+#include "lsmap/mesh/topology.h"
+#include "lsmap/register/arap.h"
+#include "lsmap/register/correspondences.h"
 #include "lsmap/spatial/surface_index.h"
 
 namespace lsmap::test {
@@ -113,5 +116,21 @@ inline std::vector<Index> centroid_faces(const Mesh& mesh, const Points& P,
   for (const SurfacePoint& h : index.closest_points(c)) out.push_back(h.face);
   return out;
 }
+
+// What the passes over a mapped source (relaxation, re-embedding, untangle, consistency) take
+// besides the positions: the target's index and surface, the source's edges and ARAP model.
+// Bind it whole: const auto& [index, target, topo, model] = PassSetup(source, target_mesh);
+struct PassSetup {
+  SurfaceIndex index;
+  TargetSurface target;
+  EdgeTopology topo;
+  ArapModel model;
+  PassSetup(const Mesh& source, const Mesh& target_mesh)
+      : index(target_mesh),
+        target(target_mesh, index, false),
+        topo(edges(source)),
+        model(make_arap_model(source)) {}
+  PassSetup(const PassSetup&) = delete;  // target refers to index
+};
 
 }  // namespace lsmap::test

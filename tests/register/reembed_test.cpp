@@ -36,10 +36,7 @@ struct BentPatch {
 
 TEST(Reembed, AnInvertedPatchOnACurvedTargetIsUntangledOntoIt) {
   const BentPatch s;
-  const SurfaceIndex index(s.target);
-  const TargetSurface target(s.target, index, false);
-  const EdgeTopology topo = edges(s.flat.grid);
-  const ArapModel model = make_arap_model(s.flat.grid);
+  const auto& [index, target, topo, model] = test::PassSetup(s.flat.grid, s.target);
   const Index n = s.flat.grid.num_vertices();
   std::vector<std::uint8_t> locked(static_cast<std::size_t>(n), 0);
   locked[0] = 1;
@@ -82,10 +79,7 @@ TEST(Reembed, AnInvertedPatchOnACurvedTargetIsUntangledOntoIt) {
 // distance rule goes back where it was, bit for bit, and its flags are not taken.
 TEST(Reembed, TheGuardPutsBackEveryPartThatMissesItsDistanceRule) {
   const BentPatch s;
-  const SurfaceIndex index(s.target);
-  const TargetSurface target(s.target, index, false);
-  const EdgeTopology topo = edges(s.flat.grid);
-  const ArapModel model = make_arap_model(s.flat.grid);
+  const auto& [index, target, topo, model] = test::PassSetup(s.flat.grid, s.target);
   Points P = s.mapped;
   ReembedOptions o;
   o.max_region_share = 0.6;
@@ -102,10 +96,7 @@ TEST(Reembed, TheGuardPutsBackEveryPartThatMissesItsDistanceRule) {
 TEST(Reembed, AWidePatchIsUntangledByOneSolve) {
   // A patch 13 vertices across, one round: one Tutte solve per part, no sweeps.
   const BentPatch s(0.65);
-  const SurfaceIndex index(s.target);
-  const TargetSurface target(s.target, index, false);
-  const EdgeTopology topo = edges(s.flat.grid);
-  const ArapModel model = make_arap_model(s.flat.grid);
+  const auto& [index, target, topo, model] = test::PassSetup(s.flat.grid, s.target);
   Points P = s.mapped;
   ReembedOptions o;
   o.max_region_share = 0.9;
@@ -121,10 +112,7 @@ TEST(Reembed, APatchTooCurvedForAPlaneIsUntangledByTheMembrane) {
   // Every rim counts as curved (normals within half a degree): each part is solved in space with
   // its rim fixed and lifted onto the cylinder along the membrane's normals.
   const BentPatch s;
-  const SurfaceIndex index(s.target);
-  const TargetSurface target(s.target, index, false);
-  const EdgeTopology topo = edges(s.flat.grid);
-  const ArapModel model = make_arap_model(s.flat.grid);
+  const auto& [index, target, topo, model] = test::PassSetup(s.flat.grid, s.target);
   Points P = s.mapped;
   ReembedOptions o;
   o.max_region_share = 0.6;
@@ -146,10 +134,7 @@ TEST(Reembed, APatchTooCurvedForAPlaneIsUntangledByTheMembrane) {
 
 TEST(Reembed, LeavesFlipFreeMapsHeldVerticesAndCurvedRimsAlone) {
   const BentPatch s;
-  const SurfaceIndex index(s.target);
-  const TargetSurface target(s.target, index, false);
-  const EdgeTopology topo = edges(s.flat.grid);
-  const ArapModel model = make_arap_model(s.flat.grid);
+  const auto& [index, target, topo, model] = test::PassSetup(s.flat.grid, s.target);
   const Index n = s.flat.grid.num_vertices();
   Points P = s.target.vertices();
   ReembedResult r = reembed_flipped_regions(s.flat.grid, topo, target, model, P, {});
@@ -179,10 +164,7 @@ TEST(Reembed, LeavesFlipFreeMapsHeldVerticesAndCurvedRimsAlone) {
 
 TEST(Reembed, BadRowCountsThrow) {
   const BentPatch s;
-  const SurfaceIndex index(s.target);
-  const TargetSurface target(s.target, index, false);
-  const EdgeTopology topo = edges(s.flat.grid);
-  const ArapModel model = make_arap_model(s.flat.grid);
+  const auto& [index, target, topo, model] = test::PassSetup(s.flat.grid, s.target);
   Points P = s.mapped.topRows(10);
   EXPECT_THROW(reembed_flipped_regions(s.flat.grid, topo, target, model, P, {}), InputError);
   P = s.mapped;

@@ -18,10 +18,7 @@ using test::MirroredPatch;
 TEST(Relax, AnInvertedPatchOnTheSurfaceIsUntangledAndStaysOnIt) {
   for (const bool mean_value : {true, false}) {
     const MirroredPatch s;
-    const SurfaceIndex index(s.grid);
-    const TargetSurface target(s.grid, index, false);
-    const EdgeTopology topo = edges(s.grid);
-    const ArapModel model = make_arap_model(s.grid);
+    const auto& [index, target, topo, model] = test::PassSetup(s.grid, s.grid);
     const Index n = s.grid.num_vertices();
     std::vector<std::uint8_t> locked(static_cast<std::size_t>(n), 0);
     locked[0] = 1;
@@ -65,10 +62,7 @@ TEST(Relax, AnInvertedPatchOnTheSurfaceIsUntangledAndStaysOnIt) {
 // distance rule goes back where it was, bit for bit, and its flags are not taken.
 TEST(Relax, TheGuardPutsBackEveryPartThatMissesItsDistanceRule) {
   const MirroredPatch s;
-  const SurfaceIndex index(s.grid);
-  const TargetSurface target(s.grid, index, false);
-  const EdgeTopology topo = edges(s.grid);
-  const ArapModel model = make_arap_model(s.grid);
+  const auto& [index, target, topo, model] = test::PassSetup(s.grid, s.grid);
   Points P = s.mirrored;
   RelaxOptions o;
   o.max_region_share = 0.6;
@@ -84,10 +78,7 @@ TEST(Relax, TheGuardPutsBackEveryPartThatMissesItsDistanceRule) {
 
 TEST(Relax, LeavesAFlipFreeMapAndHeldVerticesAlone) {
   const MirroredPatch s;
-  const SurfaceIndex index(s.grid);
-  const TargetSurface target(s.grid, index, false);
-  const EdgeTopology topo = edges(s.grid);
-  const ArapModel model = make_arap_model(s.grid);
+  const auto& [index, target, topo, model] = test::PassSetup(s.grid, s.grid);
   const Index n = s.grid.num_vertices();
   Points P = s.grid.vertices();
   RelaxResult r = relax_flipped_faces(s.grid, topo, target, model, P, {});
@@ -114,10 +105,7 @@ TEST(Relax, LeavesAFlipFreeMapAndHeldVerticesAlone) {
 
 TEST(Relax, BadRowCountsThrow) {
   const MirroredPatch s;
-  const SurfaceIndex index(s.grid);
-  const TargetSurface target(s.grid, index, false);
-  const EdgeTopology topo = edges(s.grid);
-  const ArapModel model = make_arap_model(s.grid);
+  const auto& [index, target, topo, model] = test::PassSetup(s.grid, s.grid);
   Points P = s.mirrored.topRows(10);
   EXPECT_THROW(relax_flipped_faces(s.grid, topo, target, model, P, {}), InputError);
   P = s.mirrored;

@@ -54,10 +54,7 @@ TEST(Untangle, FlippedFacesAreThoseFacingAgainstTheTargetAtTheirClosestPoint) {
 
 TEST(Untangle, ATurnedOverRegionIsRestartedFromItsRestShapeAndPutBack) {
   const FoldedStrip s;
-  const SurfaceIndex index(s.strip);
-  const TargetSurface target(s.strip, index, false);
-  const EdgeTopology topo = edges(s.strip);
-  const ArapModel model = make_arap_model(s.strip);
+  const auto& [index, target, topo, model] = test::PassSetup(s.strip, s.strip);
   const Index n = s.strip.num_vertices();
   std::vector<std::uint8_t> locked(static_cast<std::size_t>(n), 0);
   locked[0] = 1;
@@ -101,10 +98,7 @@ TEST(Untangle, ATurnedOverRegionIsRestartedFromItsRestShapeAndPutBack) {
 
 TEST(Untangle, LeavesAFlipFreeCopyAndRegionsBelowTheSizeAlone) {
   const FoldedStrip s;
-  const SurfaceIndex index(s.strip);
-  const TargetSurface target(s.strip, index, false);
-  const EdgeTopology topo = edges(s.strip);
-  const ArapModel model = make_arap_model(s.strip);
+  const auto& [index, target, topo, model] = test::PassSetup(s.strip, s.strip);
   Points P = s.strip.vertices();
   P.col(2).array() += 1e-3;
   const Points start = P;
@@ -195,10 +189,7 @@ Scalar worst_distance(const Points& P, const SurfaceIndex& index) {
 
 TEST(Untangle, PairsAlongTheNormalBringTheRestartedRegionOntoTheTarget) {
   const CurvedTarget c;
-  const SurfaceIndex index(c.target);
-  const TargetSurface target(c.target, index, false);
-  const EdgeTopology topo = edges(c.s.strip);
-  const ArapModel model = make_arap_model(c.s.strip);
+  const auto& [index, target, topo, model] = test::PassSetup(c.s.strip, c.target);
   UntangleOptions o;
   o.max_region_share = 0.6;
   o.repair_folds = false;  // the ICP alone brings the end onto the curve
@@ -226,10 +217,7 @@ TEST(Untangle, PairsAlongTheNormalBringTheRestartedRegionOntoTheTarget) {
 
 TEST(Untangle, ARejectedRegionIsRetriedOnceWithThePairsAlongTheNormalAndGoesBackIfStillRejected) {
   const CurvedTarget c;
-  const SurfaceIndex index(c.target);
-  const TargetSurface target(c.target, index, false);
-  const EdgeTopology topo = edges(c.s.strip);
-  const ArapModel model = make_arap_model(c.s.strip);
+  const auto& [index, target, topo, model] = test::PassSetup(c.s.strip, c.target);
   UntangleOptions o;
   o.max_region_share = 0.6;
   o.rounds = 1;
@@ -280,10 +268,7 @@ void expect_same_measure(const UntangleMeasure& a, const UntangleMeasure& b, con
 
 TEST(Untangle, GivenTheMeasureItQueriesLessAndLeavesTheMeasureOfItsResult) {
   const CurvedTarget c;
-  const SurfaceIndex index(c.target);
-  const TargetSurface target(c.target, index, false);
-  const EdgeTopology topo = edges(c.s.strip);
-  const ArapModel model = make_arap_model(c.s.strip);
+  const auto& [index, target, topo, model] = test::PassSetup(c.s.strip, c.target);
   UntangleOptions kept;  // the region kept (one round)
   kept.max_region_share = 0.6;
   UntangleOptions rejected = kept;  // a guard that rejects everything, over three rounds
