@@ -23,6 +23,19 @@ expect_exit() {
   [[ -z $pattern ]] || grep -qF -- "$pattern" "$tmp/err" || fail "$*: stderr lacks '$pattern': $(cat "$tmp/err")"
 }
 json_get() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval('d'+sys.argv[2]))" "$@"; }
+# register_e2 DIR ARGS...: the E2 tori mapped into $tmp/DIR from the landmarks only, registered
+# from the enriched start (no early-out: 1-2 % off the surface), with ARGS: the registration's
+# option tests.
+register_e2() {
+  local dir=$1
+  shift
+  expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/$dir" \
+    --threads 1 --progress none --iterations 0 --register-start enriched "$@"
+}
+# usage_error ARGS...: an E2 map with ARGS exits 2 (a bad option value).
+usage_error() {
+  expect_exit 2 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" "$@"
+}
 
 # A successful map writes every output, with the DESIGN report keys.
 out="$tmp/map"
@@ -125,7 +138,7 @@ for d in ("m1_as_m2", "m2_as_m1"):
 PY
 # Landmarks only (no early-out: 1-2 % off the surface), from the enriched start: it registers,
 # and a start that is not landmarks or enriched is a usage error.
-expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/start" --threads 1 --progress none --iterations 0 --register-start enriched
+register_e2 start
 python3 - "$tmp/start/report.json" <<'PY' || fail "report: --register-start enriched --iterations 0 wrong"
 import json, sys
 r = json.load(open(sys.argv[1]))
@@ -146,7 +159,7 @@ assert u["retries"] == 0 and u["retries_kept"] == 0, u
 PY
 # The two-sided consistency step is on by default and reports what it did on each side; off, it
 # reports nothing, and a side where it kept nothing has the same M' as without it (byte for byte).
-expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/consistency" --threads 1 --progress none --iterations 0 --register-start enriched --register-consistency off
+register_e2 consistency --register-consistency off
 python3 - "$tmp/consistency" "$tmp/start" <<'PY' || fail "report: --register-consistency wrong"
 import json, sys
 off = json.load(open(sys.argv[1] + "/report.json"))
@@ -165,7 +178,7 @@ for d, f in (("m1_as_m2", "m1_as_m2.obj"), ("m2_as_m1", "m2_as_m1.obj")):
         assert on["registration"][d]["flipped_after"] <= off["registration"][d]["flipped_after"], d
 PY
 # --register-untangle-retry both: every region the untangle tries is tried with both pairings.
-expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/retry" --threads 1 --progress none --iterations 0 --register-start enriched --register-untangle-retry both
+register_e2 retry --register-untangle-retry both
 python3 - "$tmp/retry/report.json" <<'PY' || fail "report: --register-untangle-retry both wrong"
 import json, sys
 r = json.load(open(sys.argv[1]))
@@ -175,10 +188,10 @@ for d in ("m1_as_m2", "m2_as_m1"):
     assert u["retries"] == u["regions"] and u["retries_kept"] <= u["retries"], u
     assert u["regions_kept"] <= u["regions"], u
 PY
-expect_exit 2 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --register-untangle-retry sometimes
+usage_error --register-untangle-retry sometimes
 # --register-relax: on by default, it reports what it did on each side and never leaves a side
 # flipping more; off, it reports nothing.
-expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/relax" --threads 1 --progress none --iterations 0 --register-start enriched --register-relax off
+register_e2 relax --register-relax off
 python3 - "$tmp/start" "$tmp/relax" <<'PY' || fail "report: --register-relax wrong"
 import json, sys
 on = json.load(open(sys.argv[1] + "/report.json"))
@@ -193,10 +206,10 @@ for d in ("m1_as_m2", "m2_as_m1"):
     assert sum(x["flipped_by_region_size"].values()) == x["flipped_faces_before"], x
     assert on["registration"][d]["flipped_after"] <= off["registration"][d]["flipped_after"], d
 PY
-expect_exit 2 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --register-relax sometimes
+usage_error --register-relax sometimes
 # --register-reembed: on by default, it reports what it did on each side and never leaves a side
 # flipping more than with it off (which reports nothing).
-expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/noreembed" --threads 1 --progress none --iterations 0 --register-start enriched --register-reembed off
+register_e2 noreembed --register-reembed off
 python3 - "$tmp/noreembed" "$tmp/start" <<'PY' || fail "report: --register-reembed wrong"
 import json, sys
 off = json.load(open(sys.argv[1] + "/report.json"))
@@ -212,8 +225,8 @@ for d in ("m1_as_m2", "m2_as_m1"):
     assert x["flipped_faces_before"] == on["registration"][d]["relax"]["flipped_faces_after"] or not on["registration"][d]["relax"]["kept"], x
     assert on["registration"][d]["flipped_after"] <= off["registration"][d]["flipped_after"], d
 PY
-expect_exit 2 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --register-reembed sometimes
-expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/nountangle" --threads 1 --progress none --iterations 0 --register-start enriched --register-untangle off
+usage_error --register-reembed sometimes
+register_e2 nountangle --register-untangle off
 python3 - "$tmp/nountangle/report.json" <<'PY' || fail "report: --register-untangle off wrong"
 import json, sys
 r = json.load(open(sys.argv[1]))
@@ -221,14 +234,14 @@ assert r["options"]["register_untangle"] is False, r["options"]
 u = r["registration"]["m1_as_m2"]["untangle"]
 assert not u["kept"] and u["regions"] == 0 and u["seconds"] == 0, u
 PY
-expect_exit 2 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --register-start middle
+usage_error --register-start middle
 # --register none: no registration in the report; paper mode's default is none.
 expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/noreg" --threads 1 --progress none --register none --iterations 1
 [[ $(json_get "$tmp/noreg/report.json" '["options"]["register"]') == none ]] || fail "--register none not honoured"
 json_get "$tmp/noreg/report.json" '["registration"]' >/dev/null 2>&1 && fail "--register none ran a registration"
 expect_exit 0 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/paper" --threads 1 --progress none --mode paper --iterations 1
 [[ $(json_get "$tmp/paper/report.json" '["options"]["register"]') == none ]] || fail "paper mode registered"
-expect_exit 2 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --register icp
+usage_error --register icp
 
 # correspondences.csv: the landmarks first, then one line per added pair.
 pairs=$(grep -vc '^#' "$out/correspondences.csv")
@@ -245,7 +258,7 @@ expect_exit 3 "line 1" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$tmp/conflict.
 expect_exit 3 "missing.off" "$lsmap" map "$tmp/missing.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none"
 [[ ! -e "$tmp/none" ]] || fail "failed map left $tmp/none behind"
 # Bad usage: exit 2.
-expect_exit 2 "" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --mode slow
+usage_error --mode slow
 expect_exit 2 "" "$lsmap" map "$e2/m1.off"
 expect_exit 2 "Laplacian" "$lsmap" map "$e2/m1.off" "$e2/m2.off" -l "$e2/landmarks.csv" -o "$tmp/none" --laplacian nope
 [[ ! -e "$tmp/none" ]] || fail "failed map left $tmp/none behind"
