@@ -537,12 +537,12 @@ TEST(RegistrationStage, RegistrationBeatsLandmarksOnlyAndUnfoldsOnAGroundTruthPa
   // which must be that of the map it returns (a stale one would give the flips before it).
   Index kept = 0, averaged = 0;
   for (const SideRegistration& side : reg.registration) {
-    kept += side.stats.untangle_kept;
+    kept += side.stats.untangle.regions_kept;
     averaged += side.averaged;
     // The averaging pass halves the maps' disagreement where it is kept.
     if (side.averaged) {
-      EXPECT_LT(side.stats.average_disagreement_after,
-                0.8 * side.stats.average_disagreement_before);
+      EXPECT_LT(side.stats.average.disagreement_after,
+                0.8 * side.stats.average.disagreement_before);
     }
   }
   EXPECT_GT(kept, 0);

@@ -146,15 +146,15 @@ TEST(Untangle, RegisterSurfaceUntanglesWhenAskedAndKeepsTheLandmarksExact) {
   const RegistrationStats a =
       register_surface(s.strip, s.strip, index, fixed, fixed_targets, off, o);
   EXPECT_GT(count(flipped_faces(s.strip.faces(), off, target)), 60);
-  EXPECT_EQ(a.untangle_regions, 0);
+  EXPECT_EQ(a.untangle.regions, 0);
   o.untangle_regions = true;
   Points on = s.folded;
   const RegistrationStats b =
       register_surface(s.strip, s.strip, index, fixed, fixed_targets, on, o);
   EXPECT_EQ(count(flipped_faces(s.strip.faces(), on, target)), 0);
-  EXPECT_GT(b.untangle_flipped_before, 60);
-  EXPECT_EQ(b.untangle_flipped_after, 0);
-  EXPECT_GE(b.untangle_kept, 1);
+  EXPECT_GT(b.untangle.flipped_before, 60);
+  EXPECT_EQ(b.untangle.flipped_after, 0);
+  EXPECT_GE(b.untangle.regions_kept, 1);
   for (int k = 0; k < 3; ++k)
     EXPECT_EQ(on.row(fixed[static_cast<std::size_t>(k)].vertices[0]), fixed_targets.row(k));
   EXPECT_LT((on - s.strip.vertices()).rowwise().norm().maxCoeff(), 1e-3);

@@ -663,7 +663,8 @@ void SurfaceMapper::register_sides() {
       UntangleMeasure measured{s.mapped_hits[i], work[i].faces};  // updated by the untangle
       const UntangleResult u = work[i].system->untangle(p, nullptr, &measured);
       if (adopt_if_better(i, p, false, &measured)) s.registration[i].untangled = true;
-      record_untangle(u, ut.seconds(), s.registration[i].stats);
+      s.registration[i].stats.untangle = u;
+      s.registration[i].stats.untangle_seconds = ut.seconds();
     });
   // The two-sided consistency step (RegistrationOptions::consistency_pass): each kept M' against
   // the inverse estimate from the other side's M' (both as they are here), kept itself only
@@ -701,10 +702,12 @@ void SurfaceMapper::register_sides() {
       changed[i] = kept;
       if (averaging) {
         s.registration[i].averaged = kept;
-        record_average(c, ct.seconds(), s.registration[i].stats);
+        s.registration[i].stats.average = c;
+        s.registration[i].stats.average_seconds = ct.seconds();
       } else {
         s.registration[i].consistent = kept;
-        record_consistency(c, ct.seconds(), s.registration[i].stats);
+        s.registration[i].stats.consistency = c;
+        s.registration[i].stats.consistency_seconds = ct.seconds();
       }
     });
   }
@@ -717,7 +720,8 @@ void SurfaceMapper::register_sides() {
       Points p = s.sides[i].mapped;
       const RelaxResult r = work[i].system->relax(p, &work[i].faces);
       if (r.parts_kept > 0 && adopt_if_better(i, p, false)) s.registration[i].relaxed = true;
-      record_relax(r, rt.seconds(), s.registration[i].stats);
+      s.registration[i].stats.relax = r;
+      s.registration[i].stats.relax_seconds = rt.seconds();
     });
   // The local re-embedding (RegistrationOptions::reembed_flips) of what the relaxation left,
   // under the same rule.
@@ -728,7 +732,8 @@ void SurfaceMapper::register_sides() {
       Points p = s.sides[i].mapped;
       const ReembedResult r = work[i].system->reembed(p, &work[i].faces);
       if (r.parts_kept > 0 && adopt_if_better(i, p, false)) s.registration[i].reembedded = true;
-      record_reembed(r, et.seconds(), s.registration[i].stats);
+      s.registration[i].stats.reembed = r;
+      s.registration[i].stats.reembed_seconds = et.seconds();
     });
   s.times.registration += t.seconds();
   s.registered = true;

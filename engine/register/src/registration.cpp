@@ -20,61 +20,6 @@ namespace lsmap {
 
 RegistrationOptions RegistrationOptions::resolved() const { return resolved(0); }
 
-void record_consistency(const ConsistencyResult& c, double seconds, RegistrationStats& stats) {
-  stats.consistency_disagreeing = c.disagreeing;
-  stats.consistency_regions = c.regions;
-  stats.consistency_trusted = c.regions_trusted;
-  stats.consistency_parts = c.parts;
-  stats.consistency_kept = c.parts_kept;
-  stats.consistency_disagreement_before = c.disagreement_before;
-  stats.consistency_disagreement_after = c.disagreement_after;
-  stats.consistency_seconds = seconds;
-}
-
-void record_average(const ConsistencyResult& c, double seconds, RegistrationStats& stats) {
-  stats.average_guarded = c.parts_kept > 0;
-  stats.average_disagreement_before = c.disagreement_before;
-  stats.average_disagreement_after = c.disagreement_after;
-  stats.average_seconds = seconds;
-}
-
-void record_relax(const RelaxResult& r, double seconds, RegistrationStats& stats) {
-  stats.relax_flipped_before = r.flipped_before;
-  stats.relax_flipped_after = r.flipped_after;
-  stats.relax_folded_before = r.folded_before;
-  stats.relax_folded_after = r.folded_after;
-  stats.relax_single = r.flipped_single;
-  stats.relax_pair = r.flipped_pair;
-  stats.relax_small = r.flipped_small;
-  stats.relax_medium = r.flipped_medium;
-  stats.relax_large = r.flipped_large;
-  stats.relax_parts = r.parts;
-  stats.relax_kept = r.parts_kept;
-  stats.relax_seconds = seconds;
-}
-
-void record_reembed(const ReembedResult& r, double seconds, RegistrationStats& stats) {
-  stats.reembed_flipped_before = r.flipped_before;
-  stats.reembed_flipped_after = r.flipped_after;
-  stats.reembed_folded_before = r.folded_before;
-  stats.reembed_folded_after = r.folded_after;
-  stats.reembed_parts = r.parts;
-  stats.reembed_curved = r.parts_curved;
-  stats.reembed_injective = r.parts_injective;
-  stats.reembed_kept = r.parts_kept;
-  stats.reembed_seconds = seconds;
-}
-
-void record_untangle(const UntangleResult& u, double seconds, RegistrationStats& stats) {
-  stats.untangle_flipped_before = u.flipped_before;
-  stats.untangle_flipped_after = u.flipped_after;
-  stats.untangle_regions = u.regions;
-  stats.untangle_kept = u.regions_kept;
-  stats.untangle_retries = u.retries;
-  stats.untangle_retries_kept = u.retries_kept;
-  stats.untangle_seconds = seconds;
-}
-
 RegistrationOptions RegistrationOptions::resolved(Index vertices) const {
   RegistrationOptions o = *this;
   const bool large = vertices > kRegistrationFullBudgetVertices;
@@ -898,7 +843,8 @@ RegistrationStats register_surface(const Mesh& source, const Mesh& target,
   if (system.options().untangle_regions) {
     Timer ut;
     const UntangleResult u = system.untangle(positions);
-    record_untangle(u, ut.seconds(), stats);
+    stats.untangle = u;
+    stats.untangle_seconds = ut.seconds();
   }
   stats.seconds = total.seconds();
   return stats;

@@ -228,39 +228,20 @@ struct RegistrationStats {
   Scalar on_sheet_mean_move = 0, on_sheet_max_move = 0;
   Index on_sheet_folds = 0;
   double on_sheet_seconds = 0;
-  /// The region untangle (RegistrationOptions::untangle_regions; all 0 when off): flipped faces
-  /// before / after it, regions re-solved and kept, its wall seconds.
-  Index untangle_flipped_before = 0, untangle_flipped_after = 0;
-  Index untangle_regions = 0, untangle_kept = 0;
-  /// ... regions tried again with the other pairing (UntangleOptions::retry_rejected) / kept so
-  Index untangle_retries = 0, untangle_retries_kept = 0;
+  /// The post-passes' own figures (all 0 when a pass is off) and wall seconds: the region
+  /// untangle (RegistrationOptions::untangle_regions), the two-sided consistency step
+  /// (consistency_pass), the averaging pass (average_pass: its re-solve passed the consistency
+  /// guard where average.parts_kept > 0), the surface relaxation (relax_flips) and the local
+  /// re-embedding (reembed_flips).
+  UntangleResult untangle;
   double untangle_seconds = 0;
-  /// The two-sided consistency step (RegistrationOptions::consistency_pass; all 0 when off):
-  /// disagreeing vertices, regions, regions trusted to the inverse estimate, parts re-solved and
-  /// kept, mean disagreement before / after (over sqrt(area(target))), its wall seconds.
-  Index consistency_disagreeing = 0, consistency_regions = 0, consistency_trusted = 0;
-  Index consistency_parts = 0, consistency_kept = 0;
-  Scalar consistency_disagreement_before = 0, consistency_disagreement_after = 0;
+  ConsistencyResult consistency;
   double consistency_seconds = 0;
-  /// The averaging pass (RegistrationOptions::average_pass; all 0 when off): whether its re-solve
-  /// passed the consistency guard, the mean disagreement before / after, its wall seconds.
-  bool average_guarded = false;
-  Scalar average_disagreement_before = 0, average_disagreement_after = 0;
+  ConsistencyResult average;
   double average_seconds = 0;
-  /// The surface relaxation (RegistrationOptions::relax_flips; all 0 when off): flipped and
-  /// folded faces before / after it, the flipped faces before it by region size (single, 2,
-  /// 3-20, 21-200, over 200 faces), parts relaxed and kept, its wall seconds.
-  Index relax_flipped_before = 0, relax_flipped_after = 0;
-  Index relax_folded_before = 0, relax_folded_after = 0;
-  Index relax_single = 0, relax_pair = 0, relax_small = 0, relax_medium = 0, relax_large = 0;
-  Index relax_parts = 0, relax_kept = 0;
+  RelaxResult relax;
   double relax_seconds = 0;
-  /// The local re-embedding (RegistrationOptions::reembed_flips; all 0 when off): flipped and
-  /// folded faces before / after it, parts found, left out as curved, embedded injectively in
-  /// their plane, kept; its wall seconds.
-  Index reembed_flipped_before = 0, reembed_flipped_after = 0;
-  Index reembed_folded_before = 0, reembed_folded_after = 0;
-  Index reembed_parts = 0, reembed_curved = 0, reembed_injective = 0, reembed_kept = 0;
+  ReembedResult reembed;
   double reembed_seconds = 0;
   /// Data vertices of the coarse stages (RegistrationOptions::coarse_stages; equal to
   /// data_vertices when there are none), and how many coarse stages ran.
@@ -270,17 +251,6 @@ struct RegistrationStats {
   /// that was not frozen), and pairs reused from a frozen vertex instead of a query.
   Index queries = 0, frozen_pairs = 0;
 };
-
-/// Copies an untangle's figures (and its wall seconds) into `stats`' untangle_* fields.
-void record_untangle(const UntangleResult& u, double seconds, RegistrationStats& stats);
-/// Copies a surface relaxation's figures (and its wall seconds) into `stats`' relax_* fields.
-void record_relax(const RelaxResult& r, double seconds, RegistrationStats& stats);
-/// Copies a local re-embedding's figures (and its wall seconds) into `stats`' reembed_* fields.
-void record_reembed(const ReembedResult& r, double seconds, RegistrationStats& stats);
-/// Copies a consistency step's figures (and its wall seconds) into `stats`' consistency_* fields.
-void record_consistency(const ConsistencyResult& c, double seconds, RegistrationStats& stats);
-/// Copies an averaging pass's figures (and its wall seconds) into `stats`' average_* fields.
-void record_average(const ConsistencyResult& c, double seconds, RegistrationStats& stats);
 
 /// The one-off registration (RegistrationSystem with one start).
 ///
