@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 #include <utility>
+#include <vector>
 
 #include "generated_meshes.h"
 #include "lsmap/spatial/closest_point_triangle.h"
@@ -102,6 +103,43 @@ TEST(SurfaceIndex, MatchesExhaustiveSearch) {
                          p.weights[2] * m.vertex(F(p.face, 2));
     EXPECT_NEAR((rebuilt - p.point).norm(), 0, 1e-12);
     EXPECT_NEAR((q - p.point).norm(), p.distance, 1e-12);
+  }
+}
+
+// The index skips a face whose bounding sphere lies beyond the best distance so far; the answer
+// must still be the exhaustive search's, bit for bit, ties to the lowest face: near the surface
+// (where neighbouring faces' spheres reach the query), at the corners (every face around one at
+// distance 0), and far away.
+TEST(SurfaceIndex, SkippingFacesBeyondTheBestKeepsTheExhaustiveAnswerBitForBit) {
+  const Mesh m = bumpy_torus(40, 25);
+  const SurfaceIndex index(m);
+  const auto& F = m.faces();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.6, 1.6), w(0, 1), off(-0.02, 0.02);
+  std::vector<Vec3> queries;
+  for (int k = 0; k < 200; ++k) {
+    const Index f = static_cast<Index>(rng() % static_cast<unsigned>(m.num_faces()));
+    double a = w(rng), b = w(rng);
+    if (a + b > 1) a = 1 - a, b = 1 - b;
+    const Vec3 on = (1 - a - b) * m.vertex(F(f, 0)) + a * m.vertex(F(f, 1)) + b * m.vertex(F(f, 2));
+    queries.push_back(on + Vec3(off(rng), off(rng), off(rng)));
+  }
+  for (Index v = 0; v < m.num_vertices(); v += 37) queries.push_back(m.vertex(v));
+  for (int k = 0; k < 100; ++k) queries.push_back(Vec3(3 * u(rng), 3 * u(rng), 3 * u(rng)));
+  for (const Vec3& q : queries) {
+    SurfacePoint best;
+    for (Index f = 0; f < m.num_faces(); ++f) {
+      const TrianglePoint tp =
+          closest_point_on_triangle(q, m.vertex(F(f, 0)), m.vertex(F(f, 1)), m.vertex(F(f, 2)));
+      const double d = std::sqrt(tp.squared_distance);
+      if (d < best.distance || (d == best.distance && f < best.face))
+        best = {f, tp.weights, tp.point, d};
+    }
+    const SurfacePoint p = index.closest_point(q);
+    ASSERT_EQ(p.face, best.face);
+    EXPECT_EQ(p.distance, best.distance);
+    EXPECT_EQ(p.point, best.point);
+    EXPECT_EQ(p.weights, best.weights);
   }
 }
 

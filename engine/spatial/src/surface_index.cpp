@@ -2,7 +2,9 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "embree_device.h"
 #include "lsmap/spatial/closest_point_triangle.h"
@@ -12,6 +14,10 @@ namespace lsmap {
 struct SurfaceIndex::Impl {
   RTCScene scene = nullptr;
   double scale = 1;  // bounding-box diagonal, for the culling slack
+  // Per face its bounding sphere (centroid x, y, z, largest corner distance): a face whose
+  // sphere lies beyond the best distance so far cannot improve on it, so its exact test is
+  // skipped (closest_point_callback).
+  std::vector<double> spheres;
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
   }
@@ -19,11 +25,30 @@ struct SurfaceIndex::Impl {
 
 namespace {
 
-using QueryState = detail::NearestQuery<Mesh, SurfacePoint>;
+struct QueryState {
+  const Mesh* target;
+  Vec3 q;
+  double scale;
+  SurfacePoint best;
+  const double* spheres;  // SurfaceIndex::Impl::spheres
+};
+
+// Whether face f's bounding sphere (4 entries at `sphere`) lies farther from q than `best`
+// (with a margin well above the round-off of the exact test): then every point of the face
+// is farther than best, so the face cannot improve on it (detail::improves) and its exact
+// test can be skipped without changing the answer.
+bool beyond(const double* sphere, const Vec3& q, double best, double scale) {
+  const double dx = q.x() - sphere[0], dy = q.y() - sphere[1], dz = q.z() - sphere[2];
+  const double reach = sphere[3] + best * (1 + 1e-9) + 1e-12 * scale;
+  return dx * dx + dy * dy + dz * dz > reach * reach;
+}
 
 bool closest_point_callback(RTCPointQueryFunctionArguments* args) {
   auto* s = static_cast<QueryState*>(args->userPtr);
   const Index f = static_cast<Index>(args->primID);
+  if (s->best.found() &&
+      beyond(s->spheres + 4 * static_cast<std::size_t>(f), s->q, s->best.distance, s->scale))
+    return false;
   const Mesh& mesh = *s->target;
   const auto& F = mesh.faces();
   const TrianglePoint tp = closest_point_on_triangle(s->q, mesh.vertex(F(f, 0)),
@@ -65,6 +90,15 @@ SurfaceIndex::SurfaceIndex(const Mesh& mesh) : mesh_(&mesh), impl_(std::make_uni
   for (Index f = 0; f < m; ++f) {
     for (int k = 0; k < 3; ++k) ib[3 * f + k] = static_cast<unsigned>(mesh.faces()(f, k));
   }
+  impl_->spheres.resize(4 * static_cast<std::size_t>(m));
+  for (Index f = 0; f < m; ++f) {
+    const Vec3 a = mesh.vertex(mesh.faces()(f, 0)), b = mesh.vertex(mesh.faces()(f, 1)),
+               c = mesh.vertex(mesh.faces()(f, 2));
+    const Vec3 center = (a + b + c) / 3;
+    double* sphere = impl_->spheres.data() + 4 * static_cast<std::size_t>(f);
+    for (int k = 0; k < 3; ++k) sphere[k] = center[k];
+    sphere[3] = std::max({(a - center).norm(), (b - center).norm(), (c - center).norm()});
+  }
   rtcCommitGeometry(geom);
   rtcAttachGeometry(impl_->scene, geom);
   rtcReleaseGeometry(geom);
@@ -77,7 +111,7 @@ SurfaceIndex::SurfaceIndex(SurfaceIndex&&) noexcept = default;
 SurfaceIndex& SurfaceIndex::operator=(SurfaceIndex&&) noexcept = default;
 
 SurfacePoint SurfaceIndex::closest_point(const Vec3& q, Scalar max_distance) const {
-  QueryState state{mesh_, q, impl_->scale, {}};
+  QueryState state{mesh_, q, impl_->scale, {}, impl_->spheres.data()};
   if (mesh_->num_faces() == 0) return state.best;
   detail::run_point_query(impl_->scene, q, max_distance, impl_->scale, closest_point_callback,
                           &state);
