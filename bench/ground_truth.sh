@@ -23,6 +23,9 @@
 #           fast with --register-relax on (surface relaxation of what stays flipped; the default)
 #   fast-no-reembed
 #           fast with --register-reembed off (no local re-embedding of what the relaxation leaves)
+#   fast-polish / fast-no-polish
+#           fast with --register-polish on (the default) / off (vertex polish of what the
+#           re-embedding leaves)
 # Collects perf-reports/ground-truth.{json,md}.
 #
 # Usage: bench/ground_truth.sh [BUILD_DIR]   (from anywhere; default BUILD_DIR = build)
@@ -136,6 +139,8 @@ config_args() {
     x[0-9]) v="GT_ARGS_$1"; echo "--mode fast --iterations 3 ${!v:?set $v to the options of configuration $1}" ;;
     fast-relax) echo "--mode fast --iterations 3 --register-relax on" ;;
     fast-no-reembed) echo "--mode fast --iterations 3 --register-reembed off" ;;
+    fast-polish) echo "--mode fast --iterations 3 --register-polish on" ;;
+    fast-no-polish) echo "--mode fast --iterations 3 --register-polish off" ;;
     *) echo "ground_truth.sh: unknown configuration '$1'" >&2; exit 2 ;;
   esac
 }
@@ -217,7 +222,8 @@ labels = {"lo": "landmarks only", "paper": "paper", "fastnr": "fast, no registra
           "fast-untangle-retry": "fast, untangle retry (both pairings)",
           "fast-no-average": "fast without the averaging pass",
           "fast-relax": "fast, surface relaxation",
-          "fast-no-reembed": "fast, no local re-embedding"}
+          "fast-no-reembed": "fast, no local re-embedding",
+          "fast-polish": "fast, vertex polish", "fast-no-polish": "fast, no vertex polish"}
 
 
 def last_line(path):

@@ -142,6 +142,16 @@ nlohmann::json registration_json(const SideRegistration& side) {
             {"parts_injective", st.reembed.parts_injective},
             {"parts_kept", st.reembed.parts_kept},
             {"seconds", st.reembed_seconds}}},
+          {"polish",
+           {{"kept", side.polished},
+            {"flipped_faces_before", st.polish.flipped_before},
+            {"flipped_faces_after", st.polish.flipped_after},
+            {"folded_faces_before", st.polish.folded_before},
+            {"folded_faces_after", st.polish.folded_after},
+            {"vertices_tried", st.polish.moves_tried},
+            {"vertices_moved", st.polish.moves_kept},
+            {"sweeps", st.polish.sweeps},
+            {"seconds", st.polish_seconds}}},
           {"mean_distance", st.mean_distance},
           {"accepted_share", st.accepted_share}};
 }
@@ -234,6 +244,7 @@ int run_map(const MapArgs& a) {
         {"register_average", used.registration.average_pass},
         {"register_relax", used.registration.relax_flips},
         {"register_reembed", used.registration.reembed_flips},
+        {"register_polish", used.registration.polish_flips},
         {"register_untangle_retry", !used.registration.untangle.retry_rejected ? "off"
                                     : used.registration.untangle.best_of_both  ? "both"
                                                                                : "rejected"},

@@ -23,6 +23,7 @@ MapOptions MappingArgs::map_options() const {
   if (!register_average.empty()) opt.registration.average_pass = register_average == "on";
   if (!register_relax.empty()) opt.registration.relax_flips = register_relax == "on";
   if (!register_reembed.empty()) opt.registration.reembed_flips = register_reembed == "on";
+  if (!register_polish.empty()) opt.registration.polish_flips = register_polish == "on";
   if (!register_untangle_retry.empty()) {
     opt.registration.untangle.retry_rejected = register_untangle_retry != "off";
     opt.registration.untangle.best_of_both = register_untangle_retry == "both";
@@ -95,6 +96,11 @@ void add_mapping_options(CLI::App& app, MappingArgs& a) {
                  "Local re-embedding after the relaxation: on (default) or off: each part still "
                  "flipped or folded, plus rings, embedded in a plane with its rim fixed (Tutte) "
                  "and lifted back onto the other surface, kept where it flips less")
+      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--register-polish", a.register_polish,
+                 "Vertex polish after the re-embedding: on (default) or off: each vertex of a "
+                 "face still flipped or folded moved on the other surface toward its "
+                 "neighbours where no face is newly flipped and flipped + folded faces drop")
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--component-policy", a.policy,
                  "A component without landmarks: require (error, default) or pin (kept in "

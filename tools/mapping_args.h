@@ -25,7 +25,8 @@ struct MappingArgs {
       register_consistency = "",     ///< "" = the default (RegistrationOptions::consistency_pass)
       register_average = "",         ///< "" = the default (RegistrationOptions::average_pass)
       register_relax = "",           ///< "" = the default (RegistrationOptions::relax_flips)
-      register_reembed = "";         ///< "" = the default (RegistrationOptions::reembed_flips)
+      register_reembed = "",         ///< "" = the default (RegistrationOptions::reembed_flips)
+      register_polish = "";          ///< "" = the default (RegistrationOptions::polish_flips)
   int refine = -1;
   Index batch = 0, block = 0;
   double alpha = kDefaultAlpha, separation = 1.0, distance_ratio = -1, guard_tolerance = -1;
@@ -37,7 +38,7 @@ struct MappingArgs {
 
 /// Adds --mode, --laplacian, --distance, --batch, --block, --refine,
 /// --separation, --distance-ratio, --alpha, --register, --register-start, --register-untangle,
-/// --register-untangle-retry, --register-relax, --register-reembed,
+/// --register-untangle-retry, --register-relax, --register-reembed, --register-polish,
 /// --guard-tolerance and --component-policy to a subcommand.
 void add_mapping_options(CLI::App& app, MappingArgs& args);
 

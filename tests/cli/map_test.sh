@@ -226,6 +226,27 @@ for d in ("m1_as_m2", "m2_as_m1"):
     assert on["registration"][d]["flipped_after"] <= off["registration"][d]["flipped_after"], d
 PY
 usage_error --register-reembed sometimes
+# --register-polish: on by default, it reports what it did on each side, never leaves a side
+# flipping more than with it off (which reports nothing) and never adds flipped faces.
+register_e2 nopolish --register-polish off
+python3 - "$tmp/nopolish" "$tmp/start" <<'PY' || fail "report: --register-polish wrong"
+import json, sys
+off = json.load(open(sys.argv[1] + "/report.json"))
+on = json.load(open(sys.argv[2] + "/report.json"))
+assert off["options"]["register_polish"] is False, off["options"]
+assert on["options"]["register_polish"] is True, on["options"]
+for d in ("m1_as_m2", "m2_as_m1"):
+    x0 = off["registration"][d]["polish"]
+    assert not x0["kept"] and x0["vertices_tried"] == 0 and x0["seconds"] == 0, x0
+    x = on["registration"][d]["polish"]
+    assert x["vertices_moved"] <= x["vertices_tried"] and x["seconds"] >= 0, x
+    assert x["flipped_faces_after"] <= x["flipped_faces_before"], x
+    if x["vertices_moved"] > 0:
+        assert (x["flipped_faces_after"] + x["folded_faces_after"]
+                < x["flipped_faces_before"] + x["folded_faces_before"]), x
+    assert on["registration"][d]["flipped_after"] <= off["registration"][d]["flipped_after"], d
+PY
+usage_error --register-polish sometimes
 register_e2 nountangle --register-untangle off
 python3 - "$tmp/nountangle/report.json" <<'PY' || fail "report: --register-untangle off wrong"
 import json, sys

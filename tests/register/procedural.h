@@ -97,6 +97,25 @@ struct MirroredPatch {
   }
 };
 
+// A flat 21 x 21 grid over [0, 2]^2 (spacing 0.1), and a copy of it in which a few interior
+// vertices, far apart, are each pushed (0.15, 0.03) across their right neighbour, so that some
+// of their faces lie on the plane facing down (single flipped faces and their folds, each region
+// a vertex wide: below the untangle's min_faces). The vertex polish's planted faults.
+struct PoppedVertices {
+  Mesh grid = test::grid(21, 21, 2, 2);
+  Points popped;
+  std::vector<Index> moved;  // the pushed vertices
+  PoppedVertices() : popped(grid.vertices()) {
+    for (const int j : {4, 10, 16})
+      for (const int i : {4, 10, 15}) {
+        const Index v = j * 21 + i;
+        popped(v, 0) += 0.15;
+        popped(v, 1) += 0.03;
+        moved.push_back(v);
+      }
+  }
+};
+
 // The number of set flags (flipped_faces(), folded faces, ...).
 inline Index count(const std::vector<std::uint8_t>& flags) {
   Index c = 0;

@@ -735,6 +735,18 @@ void SurfaceMapper::register_sides() {
       s.registration[i].stats.reembed = r;
       s.registration[i].stats.reembed_seconds = et.seconds();
     });
+  // The vertex polish (RegistrationOptions::polish_flips) of what is still flipped or folded:
+  // its moves never add a flipped face, so the side's M' is kept at no more flips.
+  if (ro.polish_flips)
+    timed_both_sides(s.parallel(), s.times.side.registration, [&](Side i) {
+      if (!refined(i)) return;
+      Timer pt;
+      Points p = s.sides[i].mapped;
+      const PolishResult r = work[i].system->polish(p, &work[i].faces);
+      if (r.moves_kept > 0 && adopt_if_better(i, p, true)) s.registration[i].polished = true;
+      s.registration[i].stats.polish = r;
+      s.registration[i].stats.polish_seconds = pt.seconds();
+    });
   s.times.registration += t.seconds();
   s.registered = true;
 }

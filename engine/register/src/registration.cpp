@@ -788,6 +788,15 @@ ReembedResult RegistrationSystem::reembed(Points& positions,
                                  centroid_faces);
 }
 
+PolishResult RegistrationSystem::polish(Points& positions,
+                                        const std::vector<Index>* centroid_faces) const {
+  if (!impl_) throw UsageError("RegistrationSystem: used after a move");
+  const Impl& m = *impl_;
+  check_positions(m.source, positions);
+  return polish_flips_and_folds(m.source, m.topo, m.surface, positions, m.locked, m.o.polish,
+                                centroid_faces);
+}
+
 ConsistencyResult RegistrationSystem::make_consistent(
     Points& positions, const std::vector<SurfacePoint>& inverse,
     const std::vector<Index>* centroid_faces) const {

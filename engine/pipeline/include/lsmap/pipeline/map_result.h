@@ -88,6 +88,9 @@ struct SideRegistration {
   /// The local re-embedding (RegistrationOptions::reembed_flips) ran on the kept M' and its
   /// result was kept (it flipped less, within the error bound); `stats` holds its counts.
   bool reembedded = false;
+  /// The vertex polish (RegistrationOptions::polish_flips) ran on the kept M' and its result
+  /// was kept (no more flipped faces, the keep rule's error bound held).
+  bool polished = false;
   /// Approximation error mean (diagonals) and flipped share of the enriched
   /// least-squares M' (before), of the landmarks-only one, and of the
   /// registered M' (after).

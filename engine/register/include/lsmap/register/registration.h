@@ -26,6 +26,7 @@
 #include "lsmap/register/correspondences.h"
 #include "lsmap/register/folds.h"
 #include "lsmap/register/on_sheet.h"
+#include "lsmap/register/polish.h"
 #include "lsmap/register/reembed.h"
 #include "lsmap/register/relax.h"
 #include "lsmap/register/untangle.h"
@@ -154,6 +155,15 @@ struct RegistrationOptions {
   /// A)"). register_surface() never runs it.
   bool reembed_flips = true;
   ReembedOptions reembed;  ///< used when reembed_flips
+  /// The vertex polish (polish.h) after the local re-embedding: each free vertex of a flipped or
+  /// folded face moved on the target toward its neighbours' average where, counted exactly on
+  /// the faces the move changes, no face is newly flipped and flipped + folded faces drop; kept
+  /// per side under the keep rule (flipped share no higher). On by default: fewer flipped and
+  /// fewer folded faces on every side of the four training and two held-out pairs, E1 and the
+  /// demo, GT mean within 0.00001 (docs/registration.md, "Flips and folds: the vertex polish
+  /// (engineer F)"). register_surface() never runs it.
+  bool polish_flips = true;
+  PolishOptions polish;  ///< used when polish_flips
   CorrespondenceOptions correspondences;
   ArapWeightOptions weights;
   FoldRepairOptions fold_repair;
@@ -243,6 +253,9 @@ struct RegistrationStats {
   double relax_seconds = 0;
   ReembedResult reembed;
   double reembed_seconds = 0;
+  /// The vertex polish (RegistrationOptions::polish_flips; all 0 when off).
+  PolishResult polish;
+  double polish_seconds = 0;
   /// Data vertices of the coarse stages (RegistrationOptions::coarse_stages; equal to
   /// data_vertices when there are none), and how many coarse stages ran.
   Index coarse_data_vertices = 0;
@@ -372,6 +385,11 @@ class RegistrationSystem {
   /// @throws UsageError after a move; InputError if positions has the wrong row count.
   ReembedResult reembed(Points& positions,
                         const std::vector<Index>* centroid_faces = nullptr) const;
+  /// The vertex polish (polish.h, options().polish) of `positions` (a registered M' of this
+  /// system's source), on this system's target and locked vertices. `centroid_faces`
+  /// (optional): as reembed()'s (polish_flips_and_folds()'s, the same result).
+  /// @throws UsageError after a move; InputError if positions has the wrong row count.
+  PolishResult polish(Points& positions, const std::vector<Index>* centroid_faces = nullptr) const;
   /// The two-sided consistency step (consistency.h, options().consistency with the system's
   /// parallelism and fold repair options) of `positions` (a registered M' of this system's
   /// source) towards `inverse` (inverse_estimate(): one point on the target per source vertex),
