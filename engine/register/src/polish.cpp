@@ -160,16 +160,21 @@ PolishResult polish_flips_and_folds(const Mesh& source, const EdgeTopology& topo
           to = a.point;
         }
         P.row(v) = to.transpose();
+        // The fold test first (no query); the flipped test, a query per face, only while the
+        // move can still win (the same choice as testing everything).
+        Index fa = 0, ga = 0;
+        trial_folded.resize(near.size());
+        for (std::size_t a = 0; a < near.size(); ++a) ga += trial_folded[a] = is_folded(near[a]);
+        if (ga >= best_score) continue;
         for (Index f : ring) {
           const Vec3 a = P.row(F(f, 0)), b = P.row(F(f, 1)), c = P.row(F(f, 2));
           const SurfacePoint hc = target.index->closest_point((a + b + c) / 3);
           const Vec3 theirs = hc.found() ? face_normal(TV, TF, hc.face) : Vec3(Vec3::Zero());
-          flipped[static_cast<std::size_t>(f)] = orientation * (b - a).cross(c - a).dot(theirs) < 0;
+          const bool now = orientation * (b - a).cross(c - a).dot(theirs) < 0;
+          flipped[static_cast<std::size_t>(f)] = now;
+          fa += now;
+          if (fa > fb || fa + ga >= best_score) break;
         }
-        Index fa = 0, ga = 0;
-        for (Index f : ring) fa += flipped[static_cast<std::size_t>(f)];
-        trial_folded.resize(near.size());
-        for (std::size_t a = 0; a < near.size(); ++a) ga += trial_folded[a] = is_folded(near[a]);
         if (fa <= fb && fa + ga < best_score) {
           best_score = fa + ga;
           best_flipped = fa;
