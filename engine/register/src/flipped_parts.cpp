@@ -4,6 +4,14 @@
 
 namespace lsmap::flipped_parts {
 
+Vec3 target_normal_at(const TargetSurface& target, const SurfacePoint& h) {
+  const Triangles& TF = target.mesh->faces();
+  Vec3 nt = Vec3::Zero();
+  for (int c = 0; c < 3; ++c) nt += h.weights[c] * target.normals.row(TF(h.face, c)).transpose();
+  const Scalar len = nt.norm();
+  return len > 0 ? Vec3(nt / len) : Vec3(Vec3::Zero());
+}
+
 Index count(const std::vector<std::uint8_t>& flags) {
   Index c = 0;
   for (std::uint8_t x : flags) c += x != 0;

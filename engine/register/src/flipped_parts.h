@@ -1,16 +1,22 @@
 #pragma once
-// Private helpers of the two part-by-part passes over flipped and folded faces: the surface
-// relaxation (relax.cpp) and the local re-embedding (reembed.cpp). Both find parts the same way
-// and judge each moved part by the same guard; only how a part is moved differs.
+// Private helpers of the passes over flipped and folded faces: the surface relaxation
+// (relax.cpp) and the local re-embedding (reembed.cpp) find parts the same way and judge each
+// moved part by the same guard, only how a part is moved differs; the vertex polish (polish.cpp)
+// shares the held vertices and the target's normal.
 
 #include <cstdint>
 #include <vector>
 
 #include "lsmap/core/types.h"
 #include "lsmap/mesh/topology.h"
+#include "lsmap/register/correspondences.h"
 #include "lsmap/spatial/surface_index.h"
 
 namespace lsmap::flipped_parts {
+
+/// The unit target normal interpolated (target.normals, barycentric) at a point on the target;
+/// zero where it vanishes. A moved vertex's "sheet".
+Vec3 target_normal_at(const TargetSurface& target, const SurfacePoint& h);
 
 /// Count of the nonzero flags.
 Index count(const std::vector<std::uint8_t>& flags);

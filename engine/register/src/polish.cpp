@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "flipped_parts.h"
 #include "lsmap/core/error.h"
 #include "lsmap/register/folds.h"
 #include "lsmap/register/normal_search.h"
@@ -13,24 +14,11 @@ namespace lsmap {
 
 namespace {
 
+using flipped_parts::count;
+
 Vec3 face_normal(const Points& V, const Triangles& F, Index f) {
   const Vec3 a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
   return (b - a).cross(c - a);
-}
-
-// The unit target normal interpolated at a surface point (zero if it vanishes).
-Vec3 normal_at(const TargetSurface& target, const SurfacePoint& h) {
-  const Triangles& TF = target.mesh->faces();
-  Vec3 nt = Vec3::Zero();
-  for (int c = 0; c < 3; ++c) nt += h.weights[c] * target.normals.row(TF(h.face, c)).transpose();
-  const Scalar len = nt.norm();
-  return len > 0 ? Vec3(nt / len) : Vec3(Vec3::Zero());
-}
-
-Index count(const std::vector<std::uint8_t>& flags) {
-  Index c = 0;
-  for (std::uint8_t x : flags) c += x != 0;
-  return c;
 }
 
 }  // namespace
@@ -49,12 +37,7 @@ PolishResult polish_flips_and_folds(const Mesh& source, const EdgeTopology& topo
   const Points& X = source.vertices();
   if (n == 0 || F.rows() == 0) return result;
 
-  std::vector<std::uint8_t> held(static_cast<std::size_t>(n), 0);
-  for (Index i = 0; i < n; ++i)
-    held[static_cast<std::size_t>(i)] = !locked.empty() && locked[static_cast<std::size_t>(i)];
-  for (Index e = 0; e < topo.num_edges(); ++e)
-    if (topo.face_count[e] != 2)
-      for (int c = 0; c < 2; ++c) held[static_cast<std::size_t>(topo.endpoints(e, c))] = 1;
+  const std::vector<std::uint8_t> held = flipped_parts::held_vertices(n, locked, topo);
 
   std::vector<std::uint8_t> flipped = centroid_faces != nullptr
                                           ? flipped_faces(F, P, target, *centroid_faces)
@@ -130,7 +113,7 @@ PolishResult polish_flips_and_folds(const Mesh& source, const EdgeTopology& topo
       const Vec3 p0 = P.row(v).transpose();
       const SurfacePoint h0 = target.index->closest_point(p0);
       if (!h0.found()) continue;
-      const Vec3 sheet = normal_at(target, h0);
+      const Vec3 sheet = flipped_parts::target_normal_at(target, h0);
       if (sheet.squaredNorm() == 0) continue;
       // The uniform average of its neighbours.
       Vec3 avg = Vec3::Zero();
@@ -152,7 +135,7 @@ PolishResult polish_flips_and_folds(const Mesh& source, const EdgeTopology& topo
         // Back onto the target on the vertex's sheet.
         Vec3 to;
         const SurfacePoint h = target.index->closest_point(q);
-        if (h.found() && normal_at(target, h).dot(sheet) >= min_cos) {
+        if (h.found() && flipped_parts::target_normal_at(target, h).dot(sheet) >= min_cos) {
           to = h.point;
         } else {
           const SurfacePoint a = search_along_normal(target, q, sheet, min_cos, reach);

@@ -42,15 +42,6 @@ SparseMatrix symmetric_mean_value_weights(const Mesh& source) {
   return W;
 }
 
-// The unit target normal interpolated at a surface point (zero if it vanishes).
-Vec3 normal_at(const TargetSurface& target, const SurfacePoint& h) {
-  const Triangles& TF = target.mesh->faces();
-  Vec3 nt = Vec3::Zero();
-  for (int c = 0; c < 3; ++c) nt += h.weights[c] * target.normals.row(TF(h.face, c)).transpose();
-  const Scalar len = nt.norm();
-  return len > 0 ? Vec3(nt / len) : Vec3(Vec3::Zero());
-}
-
 using flipped_parts::count;
 
 }  // namespace
@@ -169,7 +160,7 @@ ReembedResult reembed_flipped_regions(const Mesh& source, const EdgeTopology& to
       std::vector<Vec3> rn(rim.size(), Vec3::Zero());
       for (std::size_t r = 0; r < rim.size(); ++r) {
         origin += rq.row(static_cast<Index>(r)).transpose();
-        if (rh[r].found()) rn[r] = normal_at(target, rh[r]);
+        if (rh[r].found()) rn[r] = flipped_parts::target_normal_at(target, rh[r]);
         nsum += rn[r];
       }
       origin /= static_cast<Scalar>(rim.size());
@@ -210,7 +201,8 @@ ReembedResult reembed_flipped_regions(const Mesh& source, const EdgeTopology& to
               to = a.point;
             } else {
               const SurfacePoint h = target.index->closest_point(p);
-              if (h.found() && normal_at(target, h).dot(nn) >= min_cos) to = h.point;
+              if (h.found() && flipped_parts::target_normal_at(target, h).dot(nn) >= min_cos)
+                to = h.point;
             }
           }
           lifted_to[static_cast<std::size_t>(k)] = to;
@@ -267,7 +259,8 @@ ReembedResult reembed_flipped_regions(const Mesh& source, const EdgeTopology& to
         if (a.found()) {
           P.row(i) = a.point.transpose();
         } else if (ch[static_cast<std::size_t>(k)].found() &&
-                   normal_at(target, ch[static_cast<std::size_t>(k)]).dot(nrm) >= min_cos) {
+                   flipped_parts::target_normal_at(target, ch[static_cast<std::size_t>(k)])
+                           .dot(nrm) >= min_cos) {
           P.row(i) = ch[static_cast<std::size_t>(k)].point.transpose();
         } else {
           P.row(i) = p.transpose();

@@ -64,15 +64,6 @@ Neighbours relaxation_weights(const Mesh& source, bool uniform) {
   return out;
 }
 
-// The unit target normal interpolated at a surface point (zero if it vanishes).
-Vec3 sheet_normal(const TargetSurface& target, const SurfacePoint& h) {
-  const Triangles& TF = target.mesh->faces();
-  Vec3 nt = Vec3::Zero();
-  for (int c = 0; c < 3; ++c) nt += h.weights[c] * target.normals.row(TF(h.face, c)).transpose();
-  const Scalar len = nt.norm();
-  return len > 0 ? Vec3(nt / len) : Vec3(Vec3::Zero());
-}
-
 // The flipped faces by the size of their edge-connected region (RelaxResult's classes).
 void classify(const EdgeTopology& topo, const std::vector<std::uint8_t>& flipped, RelaxResult& r) {
   const Index nf = static_cast<Index>(flipped.size());
@@ -158,7 +149,7 @@ RelaxResult relax_flipped_faces(const Mesh& source, const EdgeTopology& topo,
       const SurfacePoint& h = hits[static_cast<std::size_t>(k)];
       if (!h.found()) continue;
       dist_before[static_cast<std::size_t>(k)] = h.distance;
-      sheet[static_cast<std::size_t>(k)] = sheet_normal(target, h);
+      sheet[static_cast<std::size_t>(k)] = flipped_parts::target_normal_at(target, h);
     }
 
     // The tangent step of free vertex k: toward the weighted average of its neighbours, in its
@@ -188,7 +179,7 @@ RelaxResult relax_flipped_faces(const Mesh& source, const EdgeTopology& topo,
       const Index i = free[sk];
       Vec3& s = sheet[sk];
       if (h.found()) {
-        const Vec3 ns = sheet_normal(target, h);
+        const Vec3 ns = flipped_parts::target_normal_at(target, h);
         if (s.squaredNorm() == 0 || ns.dot(s) >= min_cos) {
           P.row(i) = h.point.transpose();
           s = ns;
@@ -199,7 +190,7 @@ RelaxResult relax_flipped_faces(const Mesh& source, const EdgeTopology& topo,
         const SurfacePoint a = search_along_normal(target, p, s, min_cos, reach);
         if (a.found()) {
           P.row(i) = a.point.transpose();
-          const Vec3 ns = sheet_normal(target, a);
+          const Vec3 ns = flipped_parts::target_normal_at(target, a);
           if (ns.squaredNorm() > 0) s = ns;
           return;
         }
