@@ -21,6 +21,11 @@ Vec3 face_normal(const Points& V, const Triangles& F, Index f) {
 
 }  // namespace
 
+bool is_fold(const Triangles& F, const Points& X, const Points& P, Index f, Index g) {
+  return face_normal(P, F, f).dot(face_normal(P, F, g)) < 0 &&
+         face_normal(X, F, f).dot(face_normal(X, F, g)) > 0;
+}
+
 FoldReport find_folds(const Mesh& source, const EdgeTopology& topo, const Points& P) {
   if (P.rows() != source.num_vertices())
     throw_input_error(source.source(), "",
@@ -36,8 +41,7 @@ FoldReport find_folds(const Mesh& source, const EdgeTopology& topo, const Points
     const IndexRange fs = topo.edge_faces.row(e);
     const Index f = fs[0], g = fs[1];
     if (f == g) continue;
-    if (face_normal(P, F, f).dot(face_normal(P, F, g)) < 0 &&
-        face_normal(X, F, f).dot(face_normal(X, F, g)) > 0) {
+    if (is_fold(F, X, P, f, g)) {
       out.fold_edges.push_back(e);
       folded[static_cast<std::size_t>(f)] = folded[static_cast<std::size_t>(g)] = 1;
     }

@@ -56,17 +56,14 @@ PolishResult polish_flips_and_folds(const Mesh& source, const EdgeTopology& topo
   const Scalar min_cos = std::cos(std::clamp<Scalar>(o.sheet_angle_degrees, 0, 180) * M_PI / 180);
   const Scalar reach = o.reach_edges * target.mean_edge_length;
 
-  // Face g is folded (folds.h) when one of its edges has a second face h whose normal in P is
-  // more than 90 degrees from g's while on the source it is less.
+  // Face g is folded (folds.h) when one of its edges is a fold.
   auto is_folded = [&](Index g) -> std::uint8_t {
-    const Vec3 ng = face_normal(P, F, g), sg = face_normal(X, F, g);
     for (int c = 0; c < 3; ++c) {
       const Index e = topo.face_edges(g, c);
       if (e < 0 || topo.face_count[e] != 2) continue;
       const IndexRange fs = topo.edge_faces.row(e);
       const Index h = fs[0] == g ? fs[1] : fs[0];
-      if (h == g) continue;
-      if (ng.dot(face_normal(P, F, h)) < 0 && sg.dot(face_normal(X, F, h)) > 0) return 1;
+      if (h != g && is_fold(F, X, P, g, h)) return 1;
     }
     return 0;
   };

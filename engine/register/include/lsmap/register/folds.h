@@ -23,6 +23,11 @@ struct FoldReport {
   std::vector<Index> folded_faces;  ///< faces with a fold edge, ascending
 };
 
+/// Whether the edge shared by faces f and g is a fold: their normals more than 90 degrees apart
+/// at `positions`, less on `rest` (both one row per vertex of `faces`). find_folds()' test, edge
+/// by edge, for passes that retest the faces around one moved vertex. No bounds check.
+bool is_fold(const Triangles& faces, const Points& rest, const Points& positions, Index f, Index g);
+
 /// The folds of `positions` (one row per vertex of `source`), as defined in this header.
 /// `topology` must be edges(source). O(F).
 /// @throws InputError if positions does not have one row per vertex.
